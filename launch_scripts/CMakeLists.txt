@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.16)
+project(ncs_launch)
+find_package(catkin REQUIRED)
+catkin_package()
+install(PROGRAMS ncs DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

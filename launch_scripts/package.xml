@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>ncs_launch</name>
+  <version>0.1.0</version>
+  <description>Launch files, scenario overlays and the ncs entry script of the ncs project.</description>
+  <maintainer email="ncs@example.org">ncs developers</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>ncs_compensation</exec_depend>
+  <exec_depend>ncs_plant</exec_depend>
+</package>

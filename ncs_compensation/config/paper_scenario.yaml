@@ -1,0 +1,72 @@
+# The paper's simulation scenario (§5), and the manual of every scenario key.
+# Load with: simulate_scenario --scenario paper_scenario.yaml, or ./launch_scripts/ncs run.
+# Every key is required unless a default is given. Unknown keys are rejected (a typo is an error).
+# Matrices are lists of rows: [[a11, a12], [a21, a22]]. Sizes: n states, q inputs, p outputs.
+
+# Free text, written into summary.md.
+name: "paper scenario (Sec. 5): square wave, F(k) = sin(k), P^r over ages {1,2,3}"
+
+# Sampling period T in seconds, > 0. The discrete results do not depend on it; the ROS loop
+# runs at this period unless --sampling-period overrides it.
+sampling_period_s: 0.5
+
+# Logged samples N, integer > 0: rows and metrics cover k = 0..N-1.
+steps: 200
+
+# Warm-up samples W before k = 0 with the plant at rest and h = 0, integer >= horizon + 1.
+# Default horizon + 1. They fill the actuator buffer (the paper's "initially at a steady state").
+warmup_steps: 4
+
+# Seed of the age sequence r_k (integer >= 0). All three variants of one run share it.
+seed: 1
+
+# Plant, eq. (1) and (3): X(k+1) = (A + D F(k) E1) X(k) + (B + D F(k) E2) U(k), Y = C X.
+plant:
+  A: [[1.0013, 0.05], [0.05, 1.0013]]   # n x n nominal state matrix (the controller's model)
+  B: [[0.0013], [0.05]]                 # n x q nominal input matrix
+  C: [[0.5, 0.2]]                       # p x n output matrix
+  D: [[0.1, 0.0], [0.0, 0.1]]           # n x s1 uncertainty structure, eq. (3)
+  E1: [[0.02, 0.17], [0.15, 0.12]]      # s2 x n uncertainty structure, eq. (3)
+  E2: [[0.1], [0.09]]                   # s2 x q uncertainty structure, eq. (3)
+
+# F(k) of eq. (3), always with F'F <= I (eq. 4).
+uncertainty:
+  # zero: F = 0 (nominal plant) | sin: F = sin(k) I, k from 0 at run start (the paper's) |
+  # constant: F = `constant` (s1 x s2, spectral norm <= 1) | random: seeded draw per k,
+  # entries uniform in [-1, 1] scaled to norm <= 1.
+  kind: sin
+  # constant: [[0.5, 0.0], [0.0, 0.5]]   # only for kind: constant
+  seed: 7                                # only for kind: random; integer >= 0, default 1
+
+controller:
+  # q x n state feedback, U = N h - K X, designed without the network.
+  K: [[10.3, 3.38]]
+  # Set-point feed-forward N (q x p): "auto" (default) = unit DC gain from h to y of the nominal
+  # closed loop, N = (C (I - A + BK)^-1 B)^+; or a matrix. The paper's plain h(k) is N = [[1]],
+  # which settles y at 0.054 for h = 1.
+  feedforward: auto
+  # m: the largest age (in samples) under normal network conditions, integer >= 0.
+  m: 3
+  # H: the packet carries U(s..s+H|s), integer >= m, default m. Ages > H mean network collapse:
+  # the actuator holds its last value (paper Sec. 3.3).
+  horizon: 3
+
+# The age chain r_k of eq. (6): the age of the packet applied at k, in samples.
+delay:
+  # State values (ages), distinct integers in 0..m, in the order of the matrix rows.
+  states: [1, 2, 3]
+  # Row-stochastic P^r: entries in [0, 1], rows sum to 1 (within 1e-9). An age can grow by at
+  # most one per step, so P(i -> j) must be 0 for j > i + 1 (the paper's row 1 cannot reach 3).
+  transition_matrix:
+    - [0.4, 0.6, 0.0]
+    - [0.2, 0.3, 0.5]
+    - [0.2, 0.3, 0.5]
+  # Age at k = -W, one of `states`. Default: drawn from the stationary distribution.
+  # initial_state: 1
+
+# Set-point h(k), piecewise constant, known ahead; 0 before the first step and during warm-up.
+setpoint:
+  # k: first sample index with the new value (>= 0, strictly increasing); value: one per output.
+  steps:
+    - {k: 0, value: [1.0]}
+    - {k: 100, value: [0.0]}

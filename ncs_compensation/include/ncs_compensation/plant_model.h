@@ -1,0 +1,101 @@
+/**
+ * @file plant_model.h
+ * @brief The uncertain discrete plant of the paper, eq. (1), (3), (4).
+ *
+ *   X(k+1) = (A + ΔA(k)) X(k) + (B + ΔB(k)) U(k),   Y(k) = C X(k)            (1)
+ *   [ΔA ΔB] = D F(k) [E1 E2]                                                  (3)
+ *   Fᵀ(k) F(k) ≤ I                                                            (4)
+ *
+ * The nominal pair (A, B) is what the controller predicts with; D, E1, E2 and F(k) are the
+ * uncertainty that only the simulated plant (and the robust stability test) sees. Time is the
+ * sample index k; the sampling period does not enter the discrete model.
+ */
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <string>
+
+namespace ncs {
+
+/// The plant matrices. Dimensions: n states, q inputs, p outputs, D n×s1, E1 s2×n, E2 s2×q.
+struct PlantMatrices {
+  Eigen::MatrixXd A;   ///< n×n nominal state matrix
+  Eigen::MatrixXd B;   ///< n×q nominal input matrix
+  Eigen::MatrixXd C;   ///< p×n output matrix
+  Eigen::MatrixXd D;   ///< n×s1 uncertainty input structure, eq. (3)
+  Eigen::MatrixXd E1;  ///< s2×n uncertainty state structure, eq. (3)
+  Eigen::MatrixXd E2;  ///< s2×q uncertainty input structure, eq. (3)
+
+  int stateSize() const { return static_cast<int>(A.rows()); }
+  int inputSize() const { return static_cast<int>(B.cols()); }
+  int outputSize() const { return static_cast<int>(C.rows()); }
+  int uncertaintyRows() const { return static_cast<int>(D.cols()); }  ///< s1
+  int uncertaintyCols() const { return static_cast<int>(E1.rows()); }  ///< s2
+
+  /**
+   * @brief Checks dimensions and finiteness; throws ConfigError naming @p where + ".A" etc.
+   * @param where prefix for the error location, e.g. "scenario.yaml: plant"
+   */
+  void validate(const std::string& where) const;
+};
+
+/// How F(k) of eq. (3) evolves. All kinds satisfy eq. (4), ‖F(k)‖₂ ≤ 1.
+enum class UncertaintyKind {
+  kZero,      ///< F(k) = 0: the plant is exactly the nominal model
+  kSin,       ///< F(k) = sin(k)·I (the paper's §5), I the s1×s2 rectangular identity
+  kConstant,  ///< F(k) = F0 for all k, with ‖F0‖₂ ≤ 1
+  kRandom     ///< F(k) drawn per k from a seeded distribution, scaled so that ‖F(k)‖₂ ≤ 1
+};
+
+/// Parses "zero", "sin", "constant", "random"; throws ConfigError naming @p where otherwise.
+UncertaintyKind parseUncertaintyKind(const std::string& text, const std::string& where);
+std::string toString(UncertaintyKind kind);
+
+/// Options of F(k).
+struct UncertaintyOptions {
+  UncertaintyKind kind = UncertaintyKind::kSin;
+  Eigen::MatrixXd constant;  ///< F0 for kConstant (s1×s2)
+  uint64_t seed = 1;         ///< stream for kRandom; F(k) depends on (seed, k) only
+};
+
+/**
+ * @brief F(k) as a pure function of the sample index k (so the ROS plant and the offline simulator
+ *        agree step by step whatever the order of evaluation).
+ */
+class Uncertainty {
+ public:
+  Uncertainty() = default;
+  /// @throws ConfigError if the constant has the wrong size or norm > 1.
+  Uncertainty(const UncertaintyOptions& options, int rows, int cols, const std::string& where);
+
+  /// F(k), s1×s2. k counts from 0 at the start of a run (negative during warm-up).
+  Eigen::MatrixXd at(int64_t k) const;
+  const UncertaintyOptions& options() const { return options_; }
+
+ private:
+  UncertaintyOptions options_;
+  int rows_ = 0;
+  int cols_ = 0;
+};
+
+/// The true (uncertain) plant: eq. (1) with (3).
+class PlantModel {
+ public:
+  PlantModel() = default;
+  PlantModel(PlantMatrices matrices, Uncertainty uncertainty);
+
+  /// X(k+1) = (A + D F(k) E1) X(k) + (B + D F(k) E2) U(k).
+  Eigen::VectorXd step(const Eigen::VectorXd& x, const Eigen::VectorXd& u, int64_t k) const;
+  /// Y(k) = C X(k).
+  Eigen::VectorXd output(const Eigen::VectorXd& x) const { return m_.C * x; }
+
+  const PlantMatrices& matrices() const { return m_; }
+  const Uncertainty& uncertainty() const { return uncertainty_; }
+
+ private:
+  PlantMatrices m_;
+  Uncertainty uncertainty_;
+};
+
+}  // namespace ncs

@@ -1,0 +1,45 @@
+/**
+ * @file setpoint_schedule.h
+ * @brief The set-point h(k) of eq. (2), known ahead over the whole run.
+ *
+ * Piecewise constant: h(k) is the value of the last step whose start index is ≤ k, and 0 before
+ * the first step (in particular during warm-up, k < 0, the paper's "initially at a steady state").
+ */
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ncs {
+
+/// One set-point change: from sample index @c k on, h = @c value.
+struct SetpointStep {
+  int64_t k = 0;          ///< first sample index with the new value (≥ 0)
+  Eigen::VectorXd value;  ///< new set-point, one entry per output (p)
+};
+
+class SetpointSchedule {
+ public:
+  SetpointSchedule() = default;
+  /**
+   * @param steps strictly increasing in k, every k ≥ 0, every value of size @p outputs and finite
+   * @throws ConfigError naming @p where otherwise
+   */
+  SetpointSchedule(std::vector<SetpointStep> steps, int outputs, const std::string& where);
+
+  /// The square wave of the paper's §5: @p high from k = 0, back to 0 at @p back_at_k.
+  static SetpointSchedule squareWave(double high, int64_t back_at_k);
+
+  /// h(k); zero before the first step.
+  Eigen::VectorXd at(int64_t k) const;
+  const std::vector<SetpointStep>& steps() const { return steps_; }
+  int outputs() const { return outputs_; }
+
+ private:
+  std::vector<SetpointStep> steps_;
+  int outputs_ = 1;
+};
+
+}  // namespace ncs

@@ -1,0 +1,20 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>ncs_compensation</name>
+  <version>0.1.0</version>
+  <description>
+    Random-delay compensation for networked state-feedback control: m-step prediction in the
+    controller, a buffer of future control actions in the actuator, Markov delay models, the
+    offline loop simulator, the delay-chain fit and the stability analysis.
+  </description>
+  <maintainer email="ncs@example.org">ncs developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
+  <depend>std_msgs</depend>
+  <depend>eigen</depend>
+  <depend>yaml-cpp</depend>
+  <exec_depend>message_runtime</exec_depend>
+  <test_depend>gtest</test_depend>
+</package>

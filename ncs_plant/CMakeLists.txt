@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.16)
+project(ncs_plant)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(catkin REQUIRED COMPONENTS ncs_compensation)
+find_package(Eigen3 REQUIRED NO_MODULE)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ncs_plant_core
+  CATKIN_DEPENDS ncs_compensation
+  DEPENDS EIGEN3)
+
+# ROS-free core (DESIGN.md §4): sampling clock, simulated plant and sensor.
+add_library(ncs_plant_core src/plant_simulator.cpp)
+target_include_directories(ncs_plant_core PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(ncs_plant_core PUBLIC ${catkin_LIBRARIES} Eigen3::Eigen)
+
+install(TARGETS ncs_plant_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(DIRECTORY include/ncs_plant/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_plant_simulator test/test_plant_simulator.cpp)
+  target_link_libraries(test_plant_simulator ncs_plant_core gtest_main)
+endif()

@@ -1,0 +1,37 @@
+#include "ncs_plant/plant_simulator.h"
+
+#include <cmath>
+
+namespace ncs {
+
+int64_t SampleClock::indexAt(double t_s) const {
+  return static_cast<int64_t>(std::floor((t_s - t0_s_) / period_s_));
+}
+
+PlantSimulator::PlantSimulator(PlantModel plant, int64_t first_k)
+    : plant_(std::move(plant)),
+      k_(first_k),
+      x_(Eigen::VectorXd::Zero(plant_.matrices().stateSize())),
+      last_u_(Eigen::VectorXd::Zero(plant_.matrices().inputSize())) {}
+
+Sample PlantSimulator::sample() { return Sample{k_, sequence_++, x_}; }
+
+PlantStep PlantSimulator::step(const std::optional<Eigen::VectorXd>& u) {
+  PlantStep out;
+  out.k = k_;
+  if (!u) {
+    out.deadline_miss = true;
+    ++deadline_misses_;
+  } else if (u->size() != last_u_.size() || !u->allFinite()) {
+    out.deadline_miss = true;
+    ++rejected_inputs_;
+  } else {
+    last_u_ = *u;
+  }
+  out.u = last_u_;
+  x_ = plant_.step(x_, last_u_, k_);
+  ++k_;
+  return out;
+}
+
+}  // namespace ncs

@@ -1,0 +1,50 @@
+#include <gtest/gtest.h>
+
+#include "ncs_plant/plant_simulator.h"
+
+namespace ncs {
+namespace {
+
+PlantModel scalarPlant() {
+  PlantMatrices m;
+  m.A = Eigen::MatrixXd::Constant(1, 1, 0.5);
+  m.B = Eigen::MatrixXd::Constant(1, 1, 1.0);
+  m.C = Eigen::MatrixXd::Constant(1, 1, 1.0);
+  m.D = Eigen::MatrixXd::Constant(1, 1, 0.1);
+  m.E1 = Eigen::MatrixXd::Constant(1, 1, 1.0);
+  m.E2 = Eigen::MatrixXd::Constant(1, 1, 0.0);
+  UncertaintyOptions o;
+  o.kind = UncertaintyKind::kZero;
+  return PlantModel(m, Uncertainty(o, 1, 1, "t"));
+}
+
+TEST(SampleClock, MapsIndicesAndTimes) {
+  SampleClock clock(100.0, 0.02);
+  EXPECT_DOUBLE_EQ(clock.instantOf(0), 100.0);
+  EXPECT_DOUBLE_EQ(clock.instantOf(-4), 99.92);
+  EXPECT_EQ(clock.indexAt(100.0 + 0.02 * 7 + 0.01), 7);
+  EXPECT_EQ(clock.indexAt(99.99), -1);
+}
+
+TEST(PlantSimulator, StepsWithTheAppliedValueAndHoldsOnADeadlineMiss) {
+  PlantSimulator sim(scalarPlant(), -4);
+  Sample s = sim.sample();
+  EXPECT_EQ(s.k, -4);
+  EXPECT_EQ(s.sequence, 0u);
+  EXPECT_DOUBLE_EQ(s.x(0), 0.0);
+  sim.step(Eigen::VectorXd::Constant(1, 2.0));  // x = 0.5*0 + 2
+  EXPECT_DOUBLE_EQ(sim.state()(0), 2.0);
+  const PlantStep miss = sim.step(std::nullopt);  // hold u = 2: x = 1 + 2
+  EXPECT_TRUE(miss.deadline_miss);
+  EXPECT_DOUBLE_EQ(miss.u(0), 2.0);
+  EXPECT_DOUBLE_EQ(sim.state()(0), 3.0);
+  EXPECT_EQ(sim.deadlineMisses(), 1u);
+  const PlantStep bad = sim.step(Eigen::VectorXd::Constant(2, 1.0));  // wrong size
+  EXPECT_TRUE(bad.deadline_miss);
+  EXPECT_EQ(sim.rejectedInputs(), 1u);
+  EXPECT_EQ(sim.k(), -1);
+  EXPECT_EQ(sim.sample().sequence, 1u);
+}
+
+}  // namespace
+}  // namespace ncs
