@@ -12,7 +12,7 @@ find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 
-add_message_files(FILES Measurement.msg ControlPacket.msg AppliedControl.msg)
+add_message_files(FILES Measurement.msg ControlPacket.msg AppliedControl.msg ProxyEvent.msg)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
