@@ -8,17 +8,17 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 
-add_message_files(FILES Measurement.msg ControlPacket.msg AppliedControl.msg ProxyEvent.msg)
+add_message_files(FILES Measurement.msg ControlPacket.msg AppliedControl.msg ProxyEvent.msg Counters.msg)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ncs_core
-  CATKIN_DEPENDS message_runtime std_msgs
+  LIBRARIES ncs_core ncs_ros
+  CATKIN_DEPENDS roscpp message_runtime std_msgs
   DEPENDS EIGEN3 YAML_CPP)
 
 # ROS-free core: Eigen and yaml-cpp only (DESIGN.md §4).
@@ -28,9 +28,11 @@ add_library(ncs_core
   src/loop_simulator.cpp
   src/markov_chain.cpp
   src/matrix_format.cpp
+  src/measurement_filter.cpp
   src/metrics.cpp
   src/plant_model.cpp
   src/predictor.cpp
+  src/replay.cpp
   src/results_writer.cpp
   src/scenario.cpp
   src/setpoint_schedule.cpp
@@ -40,8 +42,26 @@ target_link_libraries(ncs_core PUBLIC Eigen3::Eigen ${YAML_CPP_LIBRARIES})
 
 add_executable(simulate_scenario src/tools/simulate_scenario_main.cpp)
 target_link_libraries(simulate_scenario ncs_core)
+add_executable(replay_check src/tools/replay_check_main.cpp)
+target_link_libraries(replay_check ncs_core)
 
-install(TARGETS ncs_core simulate_scenario
+# Thin ROS adapters over the core (DESIGN.md §4) and the nodes' few-line mains.
+add_library(ncs_ros
+  src/ros/actuator_node.cpp
+  src/ros/controller_node.cpp
+  src/ros/msg_conversions.cpp
+  src/ros/node_runner.cpp
+  src/ros/param_yaml.cpp
+  src/ros/run_logger_node.cpp)
+target_include_directories(ncs_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(ncs_ros PUBLIC ncs_core ${catkin_LIBRARIES})
+add_dependencies(ncs_ros ${PROJECT_NAME}_generate_messages_cpp)
+foreach(node controller actuator run_logger)
+  add_executable(${node}_node src/nodes/${node}_node_main.cpp)
+  target_link_libraries(${node}_node ncs_ros)
+endforeach()
+
+install(TARGETS ncs_core ncs_ros simulate_scenario replay_check controller_node actuator_node run_logger_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -49,7 +69,7 @@ install(DIRECTORY include/ncs_compensation/ DESTINATION ${CATKIN_PACKAGE_INCLUDE
 install(DIRECTORY config/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(name actuator_buffer loop_simulator markov_chain metrics plant_model predictor
+  foreach(name actuator_buffer loop_simulator markov_chain measurement_filter metrics plant_model predictor
                results_writer scenario)
     catkin_add_gtest(test_${name} test/test_${name}.cpp
                      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

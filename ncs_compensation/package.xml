@@ -12,6 +12,7 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>message_generation</build_depend>
+  <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>

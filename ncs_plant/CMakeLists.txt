@@ -8,13 +8,13 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-find_package(catkin REQUIRED COMPONENTS ncs_compensation)
+find_package(catkin REQUIRED COMPONENTS roscpp ncs_compensation)
 find_package(Eigen3 REQUIRED NO_MODULE)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ncs_plant_core
-  CATKIN_DEPENDS ncs_compensation
+  CATKIN_DEPENDS roscpp ncs_compensation
   DEPENDS EIGEN3)
 
 # ROS-free core (DESIGN.md §4): sampling clock, simulated plant and sensor.
@@ -22,7 +22,14 @@ add_library(ncs_plant_core src/plant_simulator.cpp)
 target_include_directories(ncs_plant_core PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(ncs_plant_core PUBLIC ${catkin_LIBRARIES} Eigen3::Eigen)
 
-install(TARGETS ncs_plant_core
+# The ROS node: a thin adapter over the core.
+add_library(ncs_plant_ros src/plant_node.cpp)
+target_link_libraries(ncs_plant_ros PUBLIC ncs_plant_core ${catkin_LIBRARIES})
+add_executable(plant_node src/nodes/plant_node_main.cpp)
+target_link_libraries(plant_node ncs_plant_ros)
+
+install(TARGETS ncs_plant_core ncs_plant_ros plant_node
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/ncs_plant/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})

@@ -7,6 +7,7 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>roscpp</depend>
   <depend>ncs_compensation</depend>
   <depend>eigen</depend>
   <test_depend>gtest</test_depend>

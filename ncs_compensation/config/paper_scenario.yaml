@@ -10,6 +10,10 @@ name: "paper scenario (Sec. 5): square wave, F(k) = sin(k), P^r over ages {1,2,3
 # runs at this period unless --sampling-period overrides it.
 sampling_period_s: 0.5
 
+# Actuator phase θ, in (0, 1), default 0.5: the actuator applies U(k) at t_k + θT, the plant
+# steps at t_k+1. Used by the ROS loop (actuator, delay proxy's age model); no effect offline.
+actuator_phase: 0.5
+
 # Logged samples N, integer > 0: rows and metrics cover k = 0..N-1.
 steps: 200
 

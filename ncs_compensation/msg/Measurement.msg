@@ -7,3 +7,6 @@ int64 k                  # sample index (negative during warm-up)
 time sample_stamp        # t_k = t_0 + kT on the plant host
 time send_stamp          # when the sensor published the sample
 float64[] x              # X(k), n entries
+float64[] u_prev         # input the plant actually used from t_(k-1) to t_k (empty for the first sample)
+bool prev_deadline_miss  # u_prev is a held value: the actuator's value for k-1 was missing at t_k
+uint64 deadline_misses   # cumulative count of such steps in this session

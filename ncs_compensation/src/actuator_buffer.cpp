@@ -23,6 +23,13 @@ uint64_t ActuatorCounters::droppedTotal() const {
 ActuatorBuffer::ActuatorBuffer(int inputs, int horizon, ActuatorMode mode)
     : inputs_(inputs), horizon_(horizon), mode_(mode), last_applied_(Eigen::VectorXd::Zero(inputs)) {}
 
+void ActuatorBuffer::resetForPlantSession(uint64_t session) {
+  plant_session_ = session;
+  has_packet_ = false;
+  packet_ = ControlPacket();
+  last_applied_.setZero();
+}
+
 AcceptResult ActuatorBuffer::accept(const ControlPacket& packet, int64_t current_k) {
   AcceptResult result;
   auto drop = [&](DropReason reason) {

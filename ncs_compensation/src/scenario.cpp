@@ -48,7 +48,7 @@ SetpointSchedule parseSetpoint(const YamlReader& r, int outputs) {
 }  // namespace
 
 Scenario parseScenario(const YamlReader& root) {
-  root.rejectUnknownKeys({"name", "sampling_period_s", "steps", "warmup_steps", "seed", "plant",
+  root.rejectUnknownKeys({"name", "sampling_period_s", "actuator_phase", "steps", "warmup_steps", "seed", "plant",
                           "uncertainty", "controller", "delay", "setpoint"});
   Scenario s;
   s.source = root.location();
@@ -56,6 +56,11 @@ Scenario parseScenario(const YamlReader& root) {
   s.sampling_period_s = root.getDouble("sampling_period_s");
   if (!(s.sampling_period_s > 0.0)) {
     throw ConfigError(root.where("sampling_period_s"), std::to_string(s.sampling_period_s), "must be > 0 (seconds)");
+  }
+  s.actuator_phase = root.getDouble("actuator_phase", s.actuator_phase);
+  if (!(s.actuator_phase > 0.0 && s.actuator_phase < 1.0)) {
+    throw ConfigError(root.where("actuator_phase"), std::to_string(s.actuator_phase),
+                      "must be in (0, 1): the actuator ticks between t_k and t_k+1");
   }
   s.steps = root.getInt("steps");
   if (s.steps <= 0) throw ConfigError(root.where("steps"), std::to_string(s.steps), "must be > 0");

@@ -99,3 +99,26 @@ TEST(ActuatorBuffer, WithoutAnyPacketItHoldsZeroAndFlagsIt) {
 
 }  // namespace
 }  // namespace ncs
+
+namespace ncs {
+namespace {
+
+TEST(ActuatorBuffer, APlantRestartForgetsThePacketButKeepsCounting) {
+  ActuatorBuffer buffer(1, 3, ActuatorMode::kCompensated);
+  buffer.setPlantSession(1);
+  ControlPacket p = packet(10, 3, 5.0);
+  p.plant_session = 1;
+  buffer.accept(p, 10);
+  EXPECT_DOUBLE_EQ(buffer.apply(10).u(0), 5.0);
+  buffer.resetForPlantSession(2);
+  EXPECT_FALSE(buffer.hasPacket());
+  const AppliedControl a = buffer.apply(-4);
+  EXPECT_TRUE(a.held);
+  EXPECT_DOUBLE_EQ(a.u(0), 0.0);  // the new run starts at rest, not with the old value
+  EXPECT_EQ(buffer.accept(p, 11).reason, DropReason::kStaleSession);
+  EXPECT_EQ(buffer.counters().accepted, 1u);
+  EXPECT_EQ(buffer.counters().applied, 2u);
+}
+
+}  // namespace
+}  // namespace ncs

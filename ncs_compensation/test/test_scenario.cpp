@@ -116,3 +116,17 @@ TEST(Scenario, ExplicitFeedforwardAndInitialState) {
 
 }  // namespace
 }  // namespace ncs
+
+namespace ncs {
+namespace {
+
+TEST(Scenario, ActuatorPhaseMustLieInsideThePeriod) {
+  for (const char* bad : {"actuator_phase: 0", "actuator_phase: 1", "actuator_phase: 1.5"}) {
+    const ConfigError e = errorOf(edited("actuator_phase: 0.5", bad));
+    EXPECT_EQ(e.where(), "bad.yaml: actuator_phase") << bad;
+    EXPECT_NE(e.rule().find("(0, 1)"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ncs

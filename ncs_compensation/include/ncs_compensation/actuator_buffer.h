@@ -76,6 +76,11 @@ class ActuatorBuffer {
 
   /// Only packets from this plant session are accepted from now on (0 accepts any session).
   void setPlantSession(uint64_t session) { plant_session_ = session; }
+  /**
+   * @brief The plant restarted: forget the buffered packet and the held value (the new run starts
+   *        at rest), accept only @p session from now on; the counters keep counting.
+   */
+  void resetForPlantSession(uint64_t session);
 
   /**
    * @brief Offers a packet received while the current sample index is @p current_k.

@@ -26,6 +26,7 @@ struct Scenario {
   std::string name;                 ///< free text, written into summary.md
   std::string source;               ///< file it was read from
   double sampling_period_s = 0.5;   ///< T > 0
+  double actuator_phase = 0.5;      ///< θ in (0, 1): the actuator applies U(k) at t_k + θT
   int64_t steps = 200;              ///< N > 0 logged samples k = 0..N−1
   int64_t warmup_steps = 4;         ///< W ≥ H + 1
   uint64_t seed = 1;                ///< seed of the age sequence

@@ -1,0 +1,51 @@
+<!-- One closed loop in namespace /$(arg variant): plant + sensor, controller, actuator, and a delay
+     proxy on each channel. The scenario must be loaded at /scenario (or /<variant>/scenario)
+     by the including launch file. Topics inside the namespace:
+       plant/measurement -> [proxy_measurement] -> controller/measurement
+       controller/control -> [proxy_control] -> actuator/control ; actuator/applied -> plant -->
+<launch>
+  <arg name="variant" default="compensated"/>            <!-- delay_free | uncompensated | compensated -->
+  <arg name="mode" default="compensated"/>               <!-- actuator mode -->
+  <arg name="proxy" default="true"/>                     <!-- false: direct links (delay-free) -->
+  <arg name="proxy_measurement_config" default="$(find ncs_compensation)/config/proxy_passthrough.yaml"/>
+  <arg name="proxy_control_config" default="$(find ncs_compensation)/config/proxy_paper_age.yaml"/>
+  <arg name="output" default="log"/>
+
+  <group ns="$(arg variant)">
+    <node pkg="ncs_plant" type="plant_node" name="plant" output="$(arg output)">
+      <rosparam file="$(find ncs_plant)/config/plant.yaml" command="load"/>
+      <remap from="measurement" to="plant/measurement"/>
+      <remap from="applied" to="actuator/applied"/>
+    </node>
+
+    <node pkg="ncs_compensation" type="controller_node" name="controller" output="$(arg output)">
+      <remap from="measurement" to="controller/measurement" if="$(arg proxy)"/>
+      <remap from="measurement" to="plant/measurement" unless="$(arg proxy)"/>
+      <remap from="control" to="controller/control"/>
+    </node>
+
+    <node pkg="ncs_compensation" type="actuator_node" name="actuator" output="$(arg output)">
+      <rosparam file="$(find ncs_compensation)/config/actuator.yaml" command="load"/>
+      <param name="mode" value="$(arg mode)"/>
+      <remap from="control" to="actuator/control" if="$(arg proxy)"/>
+      <remap from="control" to="controller/control" unless="$(arg proxy)"/>
+      <remap from="measurement" to="plant/measurement"/>
+      <remap from="applied" to="actuator/applied"/>
+    </node>
+
+    <group if="$(arg proxy)">
+      <node pkg="ncs_compensation" type="delay_proxy_node" name="proxy_measurement" output="$(arg output)">
+        <rosparam file="$(arg proxy_measurement_config)" command="load"/>
+        <param name="stream" value="measurement"/>
+        <remap from="in" to="plant/measurement"/>
+        <remap from="out" to="controller/measurement"/>
+      </node>
+      <node pkg="ncs_compensation" type="delay_proxy_node" name="proxy_control" output="$(arg output)">
+        <rosparam file="$(arg proxy_control_config)" command="load"/>
+        <param name="stream" value="control"/>
+        <remap from="in" to="controller/control"/>
+        <remap from="out" to="actuator/control"/>
+      </node>
+    </group>
+  </group>
+</launch>

@@ -1,0 +1,44 @@
+<!-- The paper scenario with its three loops side by side, fed the same age sequence (the control
+     proxies of /uncompensated and /compensated run the same age model with the same seed):
+       /delay_free     direct links, compensated actuator (ages 0)
+       /uncompensated  age model on the control channel, actuator applies U(s|s)   (eq. 5)
+       /compensated    age model on the control channel, actuator buffer U(k|s)    (eq. 9)
+     The run logger writes the results contract to $(arg output_dir) and ends the launch;
+     rosbag records every topic to $(arg output_dir)/ncs.bag when record:=true. -->
+<launch>
+  <arg name="scenario" default="$(find ncs_compensation)/config/paper_scenario.yaml"/>
+  <arg name="sampling_period_s" default="0.02"/>
+  <arg name="output_dir" default="/tmp/ncs_results"/>
+  <arg name="record" default="true"/>
+  <arg name="proxy_control_config" default="$(find ncs_compensation)/config/proxy_paper_age.yaml"/>
+  <arg name="output" default="log"/>
+
+  <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
+  <!-- The discrete results do not depend on T; a short period gives a sub-minute run. -->
+  <param name="scenario/sampling_period_s" value="$(arg sampling_period_s)" type="double"/>
+
+  <include file="$(find ncs_launch)/launch/loop.launch">
+    <arg name="variant" value="delay_free"/>
+    <arg name="proxy" value="false"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <include file="$(find ncs_launch)/launch/loop.launch">
+    <arg name="variant" value="uncompensated"/>
+    <arg name="mode" value="uncompensated"/>
+    <arg name="proxy_control_config" value="$(arg proxy_control_config)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <include file="$(find ncs_launch)/launch/loop.launch">
+    <arg name="variant" value="compensated"/>
+    <arg name="proxy_control_config" value="$(arg proxy_control_config)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+
+  <node pkg="ncs_compensation" type="run_logger_node" name="run_logger" output="screen" required="true">
+    <rosparam file="$(find ncs_compensation)/config/run_logger.yaml" command="load"/>
+    <param name="output_dir" value="$(arg output_dir)"/>
+  </node>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="record"
+        args="-a -O $(arg output_dir)/ncs.bag --tcpnodelay"/>
+</launch>

@@ -1,0 +1,26 @@
+/**
+ * @file loop_subscribe.h
+ * @brief The one way the loop subscribes: tcpNoDelay (Nagle adds ~40 ms otherwise) and a callback
+ *        queue of the caller's, served by its own spinner (DESIGN.md §4).
+ */
+#pragma once
+
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include <string>
+
+namespace ncs {
+
+template <class Msg, class Callback>
+ros::Subscriber subscribeLoop(ros::NodeHandle& nh, const std::string& topic,
+                              ros::CallbackQueue* queue, Callback callback,
+                              uint32_t queue_size = 100) {
+  ros::SubscribeOptions o = ros::SubscribeOptions::create<Msg>(
+      topic, queue_size, boost::function<void(const boost::shared_ptr<const Msg>&)>(callback),
+      ros::VoidPtr(), queue);
+  o.transport_hints = ros::TransportHints().tcpNoDelay();
+  return nh.subscribe(o);
+}
+
+}  // namespace ncs

@@ -1,0 +1,9 @@
+#include "ncs_compensation/ros/controller_node.h"
+#include "ncs_compensation/ros/node_runner.h"
+
+int main(int argc, char** argv) {
+  return ncs::runNode(argc, argv, "controller", [] {
+    ncs::ControllerNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    node.spin();
+  });
+}

@@ -1,0 +1,9 @@
+#include "ncs_compensation/ros/node_runner.h"
+#include "ncs_compensation/ros/run_logger_node.h"
+
+int main(int argc, char** argv) {
+  return ncs::runNode(argc, argv, "run_logger", [] {
+    ncs::RunLoggerNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    node.spin();
+  });
+}

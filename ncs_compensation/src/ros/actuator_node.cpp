@@ -1,0 +1,139 @@
+#include "ncs_compensation/ros/actuator_node.h"
+
+#include "ncs_compensation/config_error.h"
+#include "ncs_compensation/ros/loop_clock.h"
+#include "ncs_compensation/ros/loop_subscribe.h"
+#include "ncs_compensation/ros/msg_conversions.h"
+#include "ncs_compensation/ros/node_runner.h"
+#include "ncs_compensation/ros/param_yaml.h"
+
+namespace ncs {
+
+ActuatorNodeOptions parseActuatorOptions(const YamlReader& r) {
+  r.rejectUnknownKeys({"mode", "plant_silence_periods"});
+  ActuatorNodeOptions o;
+  const std::string mode = r.getString("mode", "compensated");
+  if (mode == "compensated") {
+    o.mode = ActuatorMode::kCompensated;
+  } else if (mode == "uncompensated") {
+    o.mode = ActuatorMode::kUncompensated;
+  } else {
+    throw ConfigError(r.where("mode"), "'" + mode + "'", "must be compensated or uncompensated");
+  }
+  o.plant_silence_periods = r.getDouble("plant_silence_periods", o.plant_silence_periods);
+  if (!(o.plant_silence_periods >= 1.0)) {
+    throw ConfigError(r.where("plant_silence_periods"), std::to_string(o.plant_silence_periods), "must be >= 1");
+  }
+  return o;
+}
+
+ActuatorNode::ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : nh_(nh),
+      private_nh_(private_nh),
+      scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
+      options_(parseActuatorOptions(privateParams(private_nh))),
+      period_s_(scenario_.sampling_period_s),
+      buffer_(scenario_.plant.inputSize(), scenario_.horizon, options_.mode) {
+  applied_pub_ = nh_.advertise<ncs_compensation::AppliedControl>("applied", 100);
+  counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
+  control_sub_ = subscribeLoop<ncs_compensation::ControlPacket>(
+      nh_, "control", &loop_queue_, [this](const auto& m) { onControl(m); });
+  measurement_sub_ = subscribeLoop<ncs_compensation::Measurement>(
+      nh_, "measurement", &loop_queue_, [this](const auto& m) { onMeasurement(m); });
+  counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+    publishCounters();
+  });
+}
+
+ActuatorNode::~ActuatorNode() {
+  if (tick_thread_.joinable()) tick_thread_.join();
+}
+
+void ActuatorNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  last_measurement_receipt_ = ros::Time::now();
+  if (have_grid_ && msg->plant_session == plant_session_) return;
+  // A new plant session (first start or restart): anchor the grid on its exact stamps and forget
+  // everything computed for the previous run.
+  plant_session_ = msg->plant_session;
+  t0_ = msg->sample_stamp - ros::Duration(static_cast<double>(msg->k) * period_s_);
+  next_k_ = msg->k;
+  have_grid_ = true;
+  ++plant_sessions_;
+  buffer_.resetForPlantSession(plant_session_);
+  ROS_INFO("%s: plant session %lu, grid anchored at k = %ld", ros::this_node::getName().c_str(),
+           static_cast<unsigned long>(plant_session_), static_cast<long>(msg->k));
+}
+
+void ActuatorNode::onControl(const ncs_compensation::ControlPacket::ConstPtr& msg) {
+  const ControlPacket packet = fromMsg(*msg, scenario_.plant.inputSize(), scenario_.horizon);
+  std::lock_guard<std::mutex> lock(mutex_);
+  // The newest instant that has begun: a packet from a later sample cannot be genuine.
+  const int64_t current_k =
+      have_grid_ ? static_cast<int64_t>(std::floor((ros::Time::now() - t0_).toSec() / period_s_))
+                 : packet.source_k;
+  const AcceptResult r = buffer_.accept(packet, current_k);
+  if (r.accepted) controller_session_ = packet.controller_session;
+}
+
+void ActuatorNode::tickLoop() {
+  while (!stopRequested()) {
+    int64_t k;
+    ros::Time target;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      const bool plant_alive =
+          have_grid_ && (ros::Time::now() - last_measurement_receipt_).toSec() <
+                            options_.plant_silence_periods * period_s_;
+      if (!plant_alive) {
+        k = 0;
+      } else {
+        k = next_k_;
+        target = gridInstant(t0_, period_s_, k, scenario_.actuator_phase);
+      }
+      if (!plant_alive) target = ros::Time();
+    }
+    if (target.isZero()) {  // no plant yet, or it stopped: wait for it
+      ros::WallDuration(std::min(0.01, period_s_ / 4)).sleep();
+      continue;
+    }
+    if (!sleepUntil(target, [] { return stopRequested(); })) break;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (k != next_k_) continue;  // the grid was re-anchored meanwhile (plant restart)
+    const ros::Time now = ros::Time::now();
+    // Too late when the plant has already stepped past instant k.
+    const bool late = now >= gridInstant(t0_, period_s_, k + 1);
+    if (late) ++ticks_late_;
+    const AppliedControl applied = buffer_.apply(k);
+    applied_pub_.publish(toMsg(applied, plant_session_, controller_session_, late, now));
+    next_k_ = k + 1;
+  }
+}
+
+void ActuatorNode::publishCounters() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const ActuatorCounters& c = buffer_.counters();
+  std::vector<std::pair<std::string, uint64_t>> out = {{"accepted", c.accepted}};
+  for (int r = 0; r < static_cast<int>(DropReason::kCount); ++r) {
+    out.emplace_back(std::string("dropped_") + toString(static_cast<DropReason>(r)), c.dropped[r]);
+  }
+  out.emplace_back("applied", c.applied);
+  out.emplace_back("held", c.held);
+  out.emplace_back("ticks_late", ticks_late_);
+  out.emplace_back("plant_sessions", plant_sessions_);
+  counters_pub_.publish(countersMsg(ros::this_node::getName(), plant_session_, out));
+}
+
+void ActuatorNode::spin() {
+  loop_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &loop_queue_);
+  loop_spinner_->start();
+  ros::AsyncSpinner main_spinner(1);
+  main_spinner.start();
+  tick_thread_ = std::thread([this] { tickLoop(); });
+  waitForStop();
+  tick_thread_.join();
+  loop_spinner_->stop();
+  publishCounters();
+}
+
+}  // namespace ncs

@@ -1,0 +1,79 @@
+#include "ncs_compensation/ros/controller_node.h"
+
+#include "ncs_compensation/ControlPacket.h"
+#include "ncs_compensation/ros/loop_subscribe.h"
+#include "ncs_compensation/ros/msg_conversions.h"
+#include "ncs_compensation/ros/node_runner.h"
+#include "ncs_compensation/ros/param_yaml.h"
+
+namespace ncs {
+
+ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : nh_(nh),
+      private_nh_(private_nh),
+      scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
+      predictor_(scenario_.predictor()),
+      filter_(scenario_.plant.stateSize()),
+      session_(newSessionId()) {
+  privateParams(private_nh_).rejectUnknownKeys({});
+  control_pub_ = nh_.advertise<ncs_compensation::ControlPacket>("control", 100);
+  counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
+  measurement_sub_ = subscribeLoop<ncs_compensation::Measurement>(
+      nh_, "measurement", &loop_queue_, [this](const auto& m) { onMeasurement(m); });
+  counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+    publishCounters();
+  });
+  ROS_INFO("%s: session %lu, H = %d, predicting from %s", ros::this_node::getName().c_str(),
+           static_cast<unsigned long>(session_), predictor_.horizon(),
+           measurement_sub_.getTopic().c_str());
+}
+
+void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
+  const Eigen::VectorXd x = toVector(msg->x, scenario_.plant.stateSize());
+  std::lock_guard<std::mutex> lock(mutex_);
+  const MeasurementVerdict verdict = filter_.offer(msg->plant_session, msg->k, x);
+  if (!isAccepted(verdict)) {
+    ROS_DEBUG("dropped measurement k=%ld: %s", static_cast<long>(msg->k), toString(verdict));
+    return;
+  }
+  if (verdict == MeasurementVerdict::kNewSession) {
+    ROS_INFO("%s: plant session %lu starts at k = %ld", ros::this_node::getName().c_str(),
+             static_cast<unsigned long>(msg->plant_session), static_cast<long>(msg->k));
+  }
+  ControlPacket packet;
+  packet.source_k = msg->k;
+  packet.plant_session = msg->plant_session;
+  packet.controller_session = session_;
+  packet.sequence = sequence_++;
+  packet.u = predictor_.predict(msg->k, x, scenario_.setpoint).u;
+  ncs_compensation::ControlPacket out;
+  toMsg(packet, &out);
+  out.sample_stamp = msg->sample_stamp;  // carried, never rewritten
+  out.send_stamp = ros::Time::now();
+  out.header.stamp = out.send_stamp;
+  control_pub_.publish(out);
+  ++published_;
+}
+
+void ControllerNode::publishCounters() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::pair<std::string, uint64_t>> c;
+  for (int v = 0; v < static_cast<int>(MeasurementVerdict::kCount); ++v) {
+    const auto verdict = static_cast<MeasurementVerdict>(v);
+    c.emplace_back(std::string("measurement_") + toString(verdict), filter_.count(verdict));
+  }
+  c.emplace_back("packets_published", published_);
+  counters_pub_.publish(countersMsg(ros::this_node::getName(), session_, c));
+}
+
+void ControllerNode::spin() {
+  loop_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &loop_queue_);
+  loop_spinner_->start();
+  ros::AsyncSpinner main_spinner(1);  // counters timer
+  main_spinner.start();
+  waitForStop();
+  loop_spinner_->stop();
+  publishCounters();
+}
+
+}  // namespace ncs

@@ -1,0 +1,57 @@
+// Replays a logged run (results dir) through the core loop simulator with its logged ages.
+#include <cstdio>
+#include <iostream>
+
+#include "ncs_compensation/cli_args.h"
+#include "ncs_compensation/config_error.h"
+#include "ncs_compensation/replay.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: replay_check --scenario FILE --results DIR [--tolerance 1e-9] [--variants LIST]\n"
+    "  Replays DIR/<variant>/{trajectory,ages}.csv through the loop simulator and prints the\n"
+    "  largest relative differences. Exit 0 when every variant is within the tolerance and\n"
+    "  applied the same ages, 1 otherwise.\n";
+
+int run(const ncs::CliArgs& args) {
+  const ncs::Scenario scenario = ncs::loadScenario(args.require("scenario"));
+  const std::string dir = args.require("results");
+  const double tolerance = args.getDouble("tolerance", 1e-9);
+  std::vector<ncs::Variant> variants = ncs::allVariants();
+  if (args.has("variants")) {
+    variants.clear();
+    std::string list = args.get("variants", "") + ",";
+    for (size_t at = 0, next; (next = list.find(',', at)) != std::string::npos; at = next + 1) {
+      if (next > at) variants.push_back(ncs::parseVariant(list.substr(at, next - at), "--variants"));
+    }
+  }
+  bool ok = true;
+  std::printf("%-14s %6s %14s %14s %s\n", "variant", "rows", "max_rel_err_x", "max_rel_err_u", "ages");
+  for (ncs::Variant v : variants) {
+    const ncs::ReplayReport r = ncs::replayVariant(scenario, dir, v);
+    const bool pass = r.ages_equal && r.max_rel_error_x <= tolerance && r.max_rel_error_u <= tolerance;
+    ok = ok && pass;
+    std::printf("%-14s %6zu %14.3e %14.3e %s\n", ncs::toString(v).c_str(), r.rows, r.max_rel_error_x,
+                r.max_rel_error_u, r.ages_equal ? "equal" : r.first_difference.c_str());
+  }
+  std::printf("replay %s (tolerance %.1e)\n", ok ? "matches" : "DIFFERS", tolerance);
+  return ok ? ncs::kExitOk : ncs::kExitFailure;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(ncs::CliArgs(argc, argv, {"scenario", "results", "tolerance", "variants"}, {}));
+  } catch (const ncs::UsageError& e) {
+    std::cerr << "replay_check: " << e.what() << "\n" << kUsage;
+    return ncs::kExitUsage;
+  } catch (const ncs::ConfigError& e) {
+    std::cerr << "replay_check: " << e.what() << "\n";
+    return ncs::kExitConfig;
+  } catch (const std::exception& e) {
+    std::cerr << "replay_check: " << e.what() << "\n";
+    return ncs::kExitIo;
+  }
+}

@@ -1,0 +1,9 @@
+#include "ncs_compensation/ros/node_runner.h"
+#include "ncs_plant/plant_node.h"
+
+int main(int argc, char** argv) {
+  return ncs::runNode(argc, argv, "plant", [] {
+    ncs::PlantNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    node.spin();
+  });
+}

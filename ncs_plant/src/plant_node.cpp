@@ -1,0 +1,155 @@
+#include "ncs_plant/plant_node.h"
+
+#include "ncs_compensation/Measurement.h"
+#include "ncs_compensation/config_error.h"
+#include "ncs_compensation/ros/loop_clock.h"
+#include "ncs_compensation/ros/loop_subscribe.h"
+#include "ncs_compensation/ros/msg_conversions.h"
+#include "ncs_compensation/ros/node_runner.h"
+#include "ncs_compensation/ros/param_yaml.h"
+
+namespace ncs {
+
+PlantNodeOptions parsePlantOptions(const YamlReader& r) {
+  r.rejectUnknownKeys({"start_delay_s", "connection_timeout_s", "expected_subscribers"});
+  PlantNodeOptions o;
+  o.start_delay_s = r.getDouble("start_delay_s", o.start_delay_s);
+  if (!(o.start_delay_s >= 0)) throw ConfigError(r.where("start_delay_s"), std::to_string(o.start_delay_s), "must be >= 0 s");
+  o.connection_timeout_s = r.getDouble("connection_timeout_s", o.connection_timeout_s);
+  if (!(o.connection_timeout_s > 0)) {
+    throw ConfigError(r.where("connection_timeout_s"), std::to_string(o.connection_timeout_s), "must be > 0 s");
+  }
+  o.expected_subscribers = static_cast<int>(r.getInt("expected_subscribers", o.expected_subscribers));
+  if (o.expected_subscribers < 0) {
+    throw ConfigError(r.where("expected_subscribers"), std::to_string(o.expected_subscribers), "must be >= 0");
+  }
+  return o;
+}
+
+PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : nh_(nh),
+      private_nh_(private_nh),
+      scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
+      options_(parsePlantOptions(privateParams(private_nh))),
+      session_(newSessionId()),
+      sim_(std::make_unique<PlantSimulator>(scenario_.plantModel(), -scenario_.warmup_steps)),
+      last_stepped_k_(-scenario_.warmup_steps - 1) {
+  measurement_pub_ = nh_.advertise<ncs_compensation::Measurement>("measurement", 100);
+  counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
+  applied_sub_ = subscribeLoop<ncs_compensation::AppliedControl>(
+      nh_, "applied", &loop_queue_, [this](const auto& m) { onApplied(m); });
+  counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+    publishCounters();
+  });
+}
+
+PlantNode::~PlantNode() {
+  if (run_thread_.joinable()) run_thread_.join();
+}
+
+void PlantNode::onApplied(const ncs_compensation::AppliedControl::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++applied_received_;
+  if (msg->plant_session != session_ || msg->k <= last_stepped_k_) {
+    ++applied_stale_;
+    return;
+  }
+  if (applied_.count(msg->k)) {
+    ++applied_duplicate_;
+    return;
+  }
+  // Stored as sent; PlantSimulator::step rejects (and counts) a wrong size or non-finite value.
+  applied_[msg->k] = Eigen::Map<const Eigen::VectorXd>(msg->u.data(), static_cast<Eigen::Index>(msg->u.size()));
+}
+
+bool PlantNode::waitForConnections() {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(options_.connection_timeout_s);
+  while (!stopRequested()) {
+    const bool ready = measurement_pub_.getNumSubscribers() >= static_cast<uint32_t>(options_.expected_subscribers) &&
+                       applied_sub_.getNumPublishers() >= 1;
+    if (ready) return true;
+    if (ros::WallTime::now() > deadline) {
+      ROS_WARN("%s: after %.1f s only %u of %d subscribers of %s and %u publishers of %s; starting anyway",
+               ros::this_node::getName().c_str(), options_.connection_timeout_s,
+               measurement_pub_.getNumSubscribers(), options_.expected_subscribers,
+               measurement_pub_.getTopic().c_str(), applied_sub_.getNumPublishers(),
+               applied_sub_.getTopic().c_str());
+      return true;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+  return false;
+}
+
+void PlantNode::run() {
+  if (!waitForConnections()) return;
+  const double T = scenario_.sampling_period_s;
+  const int64_t first_k = -scenario_.warmup_steps;
+  // t_0 is chosen so that the first sample, k = -W, is start_delay_s from now.
+  const ros::Time t0 = ros::Time::now() + ros::Duration(options_.start_delay_s - static_cast<double>(first_k) * T);
+  ROS_INFO("%s: session %lu, T = %g s, k = %ld..%ld", ros::this_node::getName().c_str(),
+           static_cast<unsigned long>(session_), T, static_cast<long>(first_k),
+           static_cast<long>(scenario_.steps));
+  for (int64_t k = first_k; k <= scenario_.steps; ++k) {
+    const ros::Time t_k = gridInstant(t0, T, k);
+    if (!sleepUntil(t_k, [] { return stopRequested(); })) return;
+    ncs_compensation::Measurement msg;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (k > first_k) {
+        const auto it = applied_.find(k - 1);
+        std::optional<Eigen::VectorXd> u;
+        if (it != applied_.end()) u = it->second;
+        const PlantStep step = sim_->step(u);
+        last_stepped_k_ = k - 1;
+        applied_.erase(applied_.begin(), applied_.upper_bound(k - 1));
+        if (step.deadline_miss) {
+          ROS_WARN_THROTTLE(1.0, "%s: deadline miss at k = %ld (%s): holding the previous input",
+                            ros::this_node::getName().c_str(), static_cast<long>(k - 1),
+                            u ? "invalid value" : "no value from the actuator");
+        }
+        msg.u_prev = toStd(step.u);
+        msg.prev_deadline_miss = step.deadline_miss;
+      }
+      const Sample s = sim_->sample();
+      msg.plant_session = session_;
+      msg.sequence = s.sequence;
+      msg.k = s.k;
+      msg.x = toStd(s.x);
+      msg.deadline_misses = sim_->deadlineMisses() + sim_->rejectedInputs();
+    }
+    msg.sample_stamp = t_k;
+    msg.header.stamp = t_k;
+    msg.send_stamp = ros::Time::now();
+    measurement_pub_.publish(msg);
+  }
+  ROS_INFO("%s: run complete (k = %ld), %lu deadline misses", ros::this_node::getName().c_str(),
+           static_cast<long>(scenario_.steps),
+           static_cast<unsigned long>(sim_->deadlineMisses() + sim_->rejectedInputs()));
+  publishCounters();
+}
+
+void PlantNode::publishCounters() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  counters_pub_.publish(countersMsg(ros::this_node::getName(), session_,
+                                    {{"samples", static_cast<uint64_t>(sim_->k() + scenario_.warmup_steps + 1)},
+                                     {"deadline_misses", sim_->deadlineMisses()},
+                                     {"rejected_inputs", sim_->rejectedInputs()},
+                                     {"applied_received", applied_received_},
+                                     {"applied_stale", applied_stale_},
+                                     {"applied_duplicate", applied_duplicate_}}));
+}
+
+void PlantNode::spin() {
+  loop_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &loop_queue_);
+  loop_spinner_->start();
+  ros::AsyncSpinner main_spinner(1);
+  main_spinner.start();
+  run_thread_ = std::thread([this] { run(); });
+  waitForStop();
+  run_thread_.join();
+  loop_spinner_->stop();
+  publishCounters();
+}
+
+}  // namespace ncs
