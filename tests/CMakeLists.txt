@@ -3,7 +3,7 @@ project(ncs_tests)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-find_package(catkin REQUIRED COMPONENTS ncs_compensation ncs_plant)
+find_package(catkin REQUIRED COMPONENTS roscpp std_msgs rostest ncs_compensation ncs_plant)
 catkin_package()
 
 if(CATKIN_ENABLE_TESTING)
@@ -15,4 +15,9 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_simulate_tool PRIVATE
     NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
     NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
+
+  # Whole-loop rostests: the nodes, launched as a user would, checked against the core.
+  add_rostest_gtest(test_paper_loop rostest/paper_loop.test rostest/test_paper_loop.cpp)
+  target_include_directories(test_paper_loop PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_paper_loop ${catkin_LIBRARIES})
 endif()

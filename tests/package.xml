@@ -8,5 +8,8 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>ncs_compensation</depend>
   <depend>ncs_plant</depend>
+  <depend>roscpp</depend>
+  <depend>std_msgs</depend>
   <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
 </package>

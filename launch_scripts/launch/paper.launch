@@ -12,6 +12,7 @@
   <arg name="record" default="true"/>
   <arg name="proxy_control_config" default="$(find ncs_compensation)/config/proxy_paper_age.yaml"/>
   <arg name="output" default="log"/>
+  <arg name="logger_exit" default="true"/>  <!-- the logger ends the launch once it has written -->
 
   <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
   <!-- The discrete results do not depend on T; a short period gives a sub-minute run. -->
@@ -37,6 +38,7 @@
   <node pkg="ncs_compensation" type="run_logger_node" name="run_logger" output="screen" required="true">
     <rosparam file="$(find ncs_compensation)/config/run_logger.yaml" command="load"/>
     <param name="output_dir" value="$(arg output_dir)"/>
+    <param name="exit_when_done" value="$(arg logger_exit)"/>
   </node>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="record"

@@ -38,10 +38,10 @@ TEST(LoopSimulator, CompensatedEqualsDelayFreeExactlyForTheNominalPlant) {
                                            ages, s.loopOptions());
       ASSERT_EQ(comp.rows.size(), free.rows.size());
       for (size_t i = 0; i < comp.rows.size(); ++i) {
-        // The prediction is exact and the buffer supplies U(k|k-r): the same arithmetic path,
-        // so equality is expected to within a few ulps of the states' size.
-        EXPECT_LT((comp.rows[i].x - free.rows[i].x).norm(), 1e-12) << "k=" << i << " seed=" << seed;
-        EXPECT_LT((comp.rows[i].u - free.rows[i].u).norm(), 1e-11) << "k=" << i;
+        // The prediction repeats the plant's own arithmetic (A x + B u with F = 0), so the
+        // buffer's U(k|k-r) is bit for bit the delay-free U(k): exact equality, not a tolerance.
+        EXPECT_EQ(comp.rows[i].x, free.rows[i].x) << "k=" << i << " seed=" << seed;
+        EXPECT_EQ(comp.rows[i].u, free.rows[i].u) << "k=" << i << " seed=" << seed;
         EXPECT_FALSE(comp.rows[i].held);
       }
     }

@@ -122,6 +122,8 @@ void PlantNode::run() {
     msg.header.stamp = t_k;
     msg.send_stamp = ros::Time::now();
     measurement_pub_.publish(msg);
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++samples_published_;
   }
   ROS_INFO("%s: run complete (k = %ld), %lu deadline misses", ros::this_node::getName().c_str(),
            static_cast<long>(scenario_.steps),
@@ -132,7 +134,7 @@ void PlantNode::run() {
 void PlantNode::publishCounters() {
   std::lock_guard<std::mutex> lock(mutex_);
   counters_pub_.publish(countersMsg(ros::this_node::getName(), session_,
-                                    {{"samples", static_cast<uint64_t>(sim_->k() + scenario_.warmup_steps + 1)},
+                                    {{"samples", samples_published_},
                                      {"deadline_misses", sim_->deadlineMisses()},
                                      {"rejected_inputs", sim_->rejectedInputs()},
                                      {"applied_received", applied_received_},

@@ -53,6 +53,7 @@ class PlantNode {
 
   std::mutex mutex_;  // guards the applied values and the counters
   std::map<int64_t, Eigen::VectorXd> applied_;  // the actuator's value per instant
+  uint64_t samples_published_ = 0;
   uint64_t applied_received_ = 0;
   uint64_t applied_stale_ = 0;     // other plant session or an instant already stepped
   uint64_t applied_duplicate_ = 0;

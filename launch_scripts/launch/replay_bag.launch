@@ -1,0 +1,18 @@
+<!-- Plays a recorded run (ncs.bag) into the run logger, which writes the results contract again:
+     the same files as the live run, byte for byte. Give the scenario and period the run used. -->
+<launch>
+  <arg name="bag"/>
+  <arg name="scenario" default="$(find ncs_compensation)/config/paper_scenario.yaml"/>
+  <arg name="sampling_period_s" default="0.02"/>
+  <arg name="output_dir"/>
+  <arg name="variants" default="[delay_free, uncompensated, compensated]"/>
+
+  <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
+  <param name="scenario/sampling_period_s" value="$(arg sampling_period_s)" type="double"/>
+  <node pkg="ncs_compensation" type="run_logger_node" name="run_logger" output="screen" required="true">
+    <param name="output_dir" value="$(arg output_dir)"/>
+    <rosparam param="variants" subst_value="true">$(arg variants)</rosparam>
+  </node>
+  <!-- Give the logger's subscriptions a moment before the first message is played. -->
+  <node pkg="rosbag" type="play" name="play" args="--delay=2 --quiet $(arg bag)"/>
+</launch>
