@@ -20,4 +20,12 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_paper_loop rostest/paper_loop.test rostest/test_paper_loop.cpp)
   target_include_directories(test_paper_loop PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_paper_loop ${catkin_LIBRARIES})
+  add_rostest_gtest(test_proxy_models rostest/proxy_models.test rostest/test_proxy_models.cpp)
+  target_include_directories(test_proxy_models PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_proxy_models ${catkin_LIBRARIES})
+
+  # rosbag round trip of a whole run (shell-driven: two launches in sequence).
+  catkin_run_tests_target("bag" "replay" "bag-replay.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bag_replay.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/bag-replay.xml"
+    DEPENDENCIES run_logger_node plant_node controller_node actuator_node)
 endif()

@@ -10,10 +10,12 @@
   <arg name="proxy_measurement_config" default="$(find ncs_compensation)/config/proxy_passthrough.yaml"/>
   <arg name="proxy_control_config" default="$(find ncs_compensation)/config/proxy_paper_age.yaml"/>
   <arg name="output" default="log"/>
+  <arg name="start_delay_s" default="1.0"/>                <!-- plant: wait before the first sample -->
 
   <group ns="$(arg variant)">
     <node pkg="ncs_plant" type="plant_node" name="plant" output="$(arg output)">
       <rosparam file="$(find ncs_plant)/config/plant.yaml" command="load"/>
+      <param name="start_delay_s" value="$(arg start_delay_s)" type="double"/>
       <remap from="measurement" to="plant/measurement"/>
       <remap from="applied" to="actuator/applied"/>
     </node>

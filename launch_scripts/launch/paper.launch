@@ -12,7 +12,10 @@
   <arg name="record" default="true"/>
   <arg name="proxy_control_config" default="$(find ncs_compensation)/config/proxy_paper_age.yaml"/>
   <arg name="output" default="log"/>
-  <arg name="logger_exit" default="true"/>  <!-- the logger ends the launch once it has written -->
+  <arg name="logger_exit" default="true"/>
+  <!-- rosbag record looks for new topics once a second: give it time before the first sample. -->
+  <arg name="start_delay_s" default="3.0" if="$(arg record)"/>
+  <arg name="start_delay_s" default="1.0" unless="$(arg record)"/>  <!-- the logger ends the launch once it has written -->
 
   <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
   <!-- The discrete results do not depend on T; a short period gives a sub-minute run. -->
@@ -22,17 +25,20 @@
     <arg name="variant" value="delay_free"/>
     <arg name="proxy" value="false"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="start_delay_s" value="$(arg start_delay_s)"/>
   </include>
   <include file="$(find ncs_launch)/launch/loop.launch">
     <arg name="variant" value="uncompensated"/>
     <arg name="mode" value="uncompensated"/>
     <arg name="proxy_control_config" value="$(arg proxy_control_config)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="start_delay_s" value="$(arg start_delay_s)"/>
   </include>
   <include file="$(find ncs_launch)/launch/loop.launch">
     <arg name="variant" value="compensated"/>
     <arg name="proxy_control_config" value="$(arg proxy_control_config)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="start_delay_s" value="$(arg start_delay_s)"/>
   </include>
 
   <node pkg="ncs_compensation" type="run_logger_node" name="run_logger" output="screen" required="true">

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# rosbag round trip: a recorded run of the paper scenario, played back with `rosbag play` into the
+# run logger, reproduces the live run's summary.csv and trajectories byte for byte.
+# Usage: test_bag_replay.sh JUNIT_XML   (registered with catkin_run_tests_target; needs the
+# workspace environment). Writes a JUnit file with one test case per check.
+set -u
+xml="$1"
+work="$(mktemp -d /tmp/ncs_bag_replay.XXXXXX)"
+trap 'rm -rf "$work"' EXIT
+scenario="$(rospack find ncs_compensation)/config/paper_scenario.yaml"
+cases=()
+check() {  # name, command...
+  local name="$1"; shift
+  local out
+  if out="$("$@" 2>&1)"; then
+    cases+=("<testcase classname=\"bag_replay\" name=\"$name\"/>")
+    echo "PASS $name"
+  else
+    out="$(echo "$out" | tail -5 | sed 's/&/\&amp;/g; s/</\&lt;/g; s/>/\&gt;/g; s/"/\&quot;/g')"
+    cases+=("<testcase classname=\"bag_replay\" name=\"$name\"><failure message=\"$name failed\">$out</failure></testcase>")
+    echo "FAIL $name: $out"
+  fi
+}
+# Its own master port, so a master of the user (or another test) is left alone.
+export ROS_MASTER_URI=http://localhost:11411
+check live_run_records_a_bag bash -c "roslaunch -p 11411 ncs_launch paper.launch output_dir:='$work/live' \
+  sampling_period_s:=0.02 > '$work/live.log' 2>&1 && test -f '$work/live/ncs.bag' && test -f '$work/live/summary.csv'"
+check bag_is_indexed bash -c "rosbag info '$work/live/ncs.bag' | grep -q 'ncs_compensation/AppliedControl'"
+check replay_writes_results bash -c "roslaunch -p 11411 ncs_launch replay_bag.launch bag:='$work/live/ncs.bag' \
+  output_dir:='$work/replayed' sampling_period_s:=0.02 > '$work/replay.log' 2>&1 && test -f '$work/replayed/summary.csv'"
+check summary_csv_identical cmp "$work/live/summary.csv" "$work/replayed/summary.csv"
+for v in delay_free uncompensated compensated; do
+  check "${v}_trajectory_identical" cmp "$work/live/$v/trajectory.csv" "$work/replayed/$v/trajectory.csv"
+  check "${v}_ages_identical" cmp "$work/live/$v/ages.csv" "$work/replayed/$v/ages.csv"
+done
+failures=0
+for c in "${cases[@]}"; do [[ "$c" == *"<failure"* ]] && failures=$((failures + 1)); done
+mkdir -p "$(dirname "$xml")"
+{
+  echo "<?xml version=\"1.0\" encoding=\"UTF-8\"?>"
+  echo "<testsuite name=\"bag_replay\" tests=\"${#cases[@]}\" failures=\"$failures\" errors=\"0\">"
+  printf '%s\n' "${cases[@]}"
+  echo "</testsuite>"
+} > "$xml"
+[ "$failures" -eq 0 ]
