@@ -38,6 +38,15 @@ add_library(ncs_core
 target_include_directories(ncs_core PUBLIC include ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(ncs_core PUBLIC Eigen3::Eigen ${YAML_CPP_LIBRARIES})
 
+# Delay proxy core (DESIGN.md §2): ROS-free network emulator on top of ncs_core.
+add_library(ncs_proxy_core
+  src/age_schedule.cpp
+  src/chi_square.cpp
+  src/delay_trace.cpp
+  src/emulator_options.cpp
+  src/network_emulator.cpp)
+target_link_libraries(ncs_proxy_core PUBLIC ncs_core)
+
 add_executable(simulate_scenario src/tools/simulate_scenario_main.cpp)
 target_link_libraries(simulate_scenario ncs_core)
 
@@ -45,6 +54,9 @@ install(TARGETS ncs_core simulate_scenario
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS ncs_proxy_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/ncs_compensation/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
 
@@ -54,6 +66,16 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_${name} test/test_${name}.cpp
                      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_${name} ncs_core gtest_main)
+    target_compile_definitions(test_${name} PRIVATE
+      NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  endforeach()
+endif()
+
+if(CATKIN_ENABLE_TESTING)
+  foreach(name age_model chi_square emulator_options network_emulator)
+    catkin_add_gtest(test_${name} test/test_${name}.cpp
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(test_${name} ncs_proxy_core gtest_main)
     target_compile_definitions(test_${name} PRIVATE
       NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   endforeach()
