@@ -8,7 +8,12 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
+# rosbag brings pluginlib, whose CMake runs ament's Python helpers through FindPython3: make that
+# the interpreter catkin uses (Debian's, DESIGN.md §5), not whatever python3 is first on PATH.
+if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE ${PYTHON_EXECUTABLE})
+endif()
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs rosbag)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 
@@ -47,6 +52,13 @@ add_library(ncs_proxy_core
   src/network_emulator.cpp)
 target_link_libraries(ncs_proxy_core PUBLIC ncs_core)
 
+# Delay proxy, ROS side: the bag trace reader (rosbag); its header is ROS-free.
+add_library(ncs_proxy_ros src/ros/delay_trace_bag.cpp)
+target_include_directories(ncs_proxy_ros PUBLIC src
+                           PRIVATE ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(ncs_proxy_ros PUBLIC ncs_proxy_core PRIVATE ${catkin_LIBRARIES})
+add_dependencies(ncs_proxy_ros ${PROJECT_NAME}_generate_messages_cpp)
+
 add_executable(simulate_scenario src/tools/simulate_scenario_main.cpp)
 target_link_libraries(simulate_scenario ncs_core)
 
@@ -54,7 +66,7 @@ install(TARGETS ncs_core simulate_scenario
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS ncs_proxy_core
+install(TARGETS ncs_proxy_core ncs_proxy_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/ncs_compensation/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -79,4 +91,9 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(test_${name} PRIVATE
       NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   endforeach()
+  catkin_add_gtest(test_delay_trace_bag test/test_delay_trace_bag.cpp)
+  target_include_directories(test_delay_trace_bag PRIVATE ${catkin_INCLUDE_DIRS}
+                             ${CATKIN_DEVEL_PREFIX}/include)
+  target_link_libraries(test_delay_trace_bag ncs_proxy_ros ${catkin_LIBRARIES} gtest_main)
+  add_dependencies(test_delay_trace_bag ${PROJECT_NAME}_generate_messages_cpp)
 endif()

@@ -13,6 +13,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>message_generation</build_depend>
   <depend>std_msgs</depend>
+  <depend>rosbag</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <exec_depend>message_runtime</exec_depend>
