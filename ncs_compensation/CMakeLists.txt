@@ -8,7 +8,12 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs)
+# rosbag brings pluginlib, whose CMake runs ament's Python helpers through FindPython3: make that
+# the interpreter catkin uses (Debian's, DESIGN.md §5), not whatever python3 is first on PATH.
+if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE ${PYTHON_EXECUTABLE})
+endif()
+find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs rosbag)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 
@@ -17,8 +22,8 @@ generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ncs_core ncs_ros
-  CATKIN_DEPENDS roscpp message_runtime std_msgs
+  LIBRARIES ncs_core ncs_proxy_core ncs_proxy_ros ncs_ros
+  CATKIN_DEPENDS roscpp rosbag message_runtime std_msgs
   DEPENDS EIGEN3 YAML_CPP)
 
 # ROS-free core: Eigen and yaml-cpp only (DESIGN.md §4).
@@ -40,6 +45,22 @@ add_library(ncs_core
 target_include_directories(ncs_core PUBLIC include ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(ncs_core PUBLIC Eigen3::Eigen ${YAML_CPP_LIBRARIES})
 
+# Delay proxy core (DESIGN.md §2): ROS-free network emulator on top of ncs_core.
+add_library(ncs_proxy_core
+  src/age_schedule.cpp
+  src/chi_square.cpp
+  src/delay_trace.cpp
+  src/emulator_options.cpp
+  src/network_emulator.cpp)
+target_link_libraries(ncs_proxy_core PUBLIC ncs_core)
+
+# Delay proxy, ROS side: the bag trace reader (rosbag); its header is ROS-free.
+add_library(ncs_proxy_ros src/ros/delay_trace_bag.cpp)
+target_include_directories(ncs_proxy_ros PUBLIC src
+                           PRIVATE ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(ncs_proxy_ros PUBLIC ncs_proxy_core PRIVATE ${catkin_LIBRARIES})
+add_dependencies(ncs_proxy_ros ${PROJECT_NAME}_generate_messages_cpp)
+
 add_executable(simulate_scenario src/tools/simulate_scenario_main.cpp)
 target_link_libraries(simulate_scenario ncs_core)
 add_executable(replay_check src/tools/replay_check_main.cpp)
@@ -49,22 +70,27 @@ target_link_libraries(replay_check ncs_core)
 add_library(ncs_ros
   src/ros/actuator_node.cpp
   src/ros/controller_node.cpp
+  src/ros/delay_proxy_node.cpp
   src/ros/msg_conversions.cpp
   src/ros/node_runner.cpp
   src/ros/param_yaml.cpp
   src/ros/run_logger_node.cpp)
 target_include_directories(ncs_ros PUBLIC include ${catkin_INCLUDE_DIRS})
-target_link_libraries(ncs_ros PUBLIC ncs_core ${catkin_LIBRARIES})
+target_link_libraries(ncs_ros PUBLIC ncs_core ncs_proxy_ros ${catkin_LIBRARIES})
 add_dependencies(ncs_ros ${PROJECT_NAME}_generate_messages_cpp)
-foreach(node controller actuator run_logger)
+foreach(node controller actuator delay_proxy run_logger)
   add_executable(${node}_node src/nodes/${node}_node_main.cpp)
   target_link_libraries(${node}_node ncs_ros)
 endforeach()
 
-install(TARGETS ncs_core ncs_ros simulate_scenario replay_check controller_node actuator_node run_logger_node
+install(TARGETS ncs_core ncs_ros simulate_scenario replay_check controller_node actuator_node
+                delay_proxy_node run_logger_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS ncs_proxy_core ncs_proxy_ros
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/ncs_compensation/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
 
@@ -77,4 +103,19 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(test_${name} PRIVATE
       NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   endforeach()
+endif()
+
+if(CATKIN_ENABLE_TESTING)
+  foreach(name age_model chi_square emulator_options network_emulator)
+    catkin_add_gtest(test_${name} test/test_${name}.cpp
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(test_${name} ncs_proxy_core gtest_main)
+    target_compile_definitions(test_${name} PRIVATE
+      NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  endforeach()
+  catkin_add_gtest(test_delay_trace_bag test/test_delay_trace_bag.cpp)
+  target_include_directories(test_delay_trace_bag PRIVATE ${catkin_INCLUDE_DIRS}
+                             ${CATKIN_DEVEL_PREFIX}/include)
+  target_link_libraries(test_delay_trace_bag ncs_proxy_ros ${catkin_LIBRARIES} gtest_main)
+  add_dependencies(test_delay_trace_bag ${PROJECT_NAME}_generate_messages_cpp)
 endif()
