@@ -6,11 +6,14 @@
   <arg name="sampling_period_s" default="0.02"/>
   <arg name="output_dir"/>
   <arg name="variants" default="[delay_free, uncompensated, compensated]"/>
+  <!-- Write what arrived after this long when the bag lacks instants (they are counted). -->
+  <arg name="timeout_s" default="120"/>
 
   <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
   <param name="scenario/sampling_period_s" value="$(arg sampling_period_s)" type="double"/>
   <node pkg="ncs_compensation" type="run_logger_node" name="run_logger" output="screen" required="true">
     <param name="output_dir" value="$(arg output_dir)"/>
+    <param name="timeout_s" value="$(arg timeout_s)" type="double"/>
     <rosparam param="variants" subst_value="true">$(arg variants)</rosparam>
   </node>
   <!-- Give the logger's subscriptions a moment before the first message is played. -->
