@@ -58,3 +58,34 @@ if(CATKIN_ENABLE_TESTING)
       NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   endforeach()
 endif()
+
+# Delay-chain fit (README, "Fitting the delay chain"): ROS-free library ncs_fit (Ceres), and the
+# tool fit_delay_chain, whose bag reader is its only ROS-using part.
+find_package(Ceres REQUIRED)
+# Debian's rosbag pulls in pluginlib and ament_cmake, whose generators run Python3::Interpreter:
+# it must be Debian's python, the one given as PYTHON_EXECUTABLE (DESIGN.md section 5).
+if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE "${PYTHON_EXECUTABLE}")
+endif()
+find_package(rosbag REQUIRED)
+add_library(ncs_fit
+  src/age_log_reader.cpp
+  src/fit_report.cpp
+  src/fit_tool.cpp
+  src/markov_fit.cpp)
+target_include_directories(ncs_fit PUBLIC include)
+target_link_libraries(ncs_fit PUBLIC ncs_core Ceres::ceres)
+
+add_executable(fit_delay_chain src/tools/fit_delay_chain_main.cpp src/tools/age_bag_reader.cpp)
+target_include_directories(fit_delay_chain PRIVATE ${CATKIN_DEVEL_PREFIX}/include ${rosbag_INCLUDE_DIRS})
+target_link_libraries(fit_delay_chain ncs_fit ${rosbag_LIBRARIES})
+add_dependencies(fit_delay_chain ${PROJECT_NAME}_generate_messages_cpp)
+install(TARGETS ncs_fit fit_delay_chain
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_markov_fit test/test_markov_fit.cpp WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(test_markov_fit ncs_fit gtest_main)
+endif()

@@ -15,6 +15,8 @@
   <depend>std_msgs</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
+  <depend>libceres-dev</depend>
+  <depend>rosbag</depend>
   <exec_depend>message_runtime</exec_depend>
   <test_depend>gtest</test_depend>
 </package>
