@@ -16,3 +16,21 @@ if(CATKIN_ENABLE_TESTING)
     NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
     NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
 endif()
+
+if(CATKIN_ENABLE_TESTING)
+  # fit_delay_chain on CSVs and bags written by the test (rosbag C++ API), every bad input class.
+  # Debian's rosbag pulls in ament_cmake generators that must run under Debian's python.
+  if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
+    set(Python3_EXECUTABLE "${PYTHON_EXECUTABLE}")
+  endif()
+  find_package(rosbag REQUIRED)
+  find_package(std_msgs REQUIRED)
+  catkin_add_gtest(test_fit_tool integration/test_fit_tool.cpp)
+  target_include_directories(test_fit_tool PRIVATE ${catkin_INCLUDE_DIRS} ${rosbag_INCLUDE_DIRS}
+                             ${std_msgs_INCLUDE_DIRS})
+  target_link_libraries(test_fit_tool ${catkin_LIBRARIES} ${rosbag_LIBRARIES} gtest_main)
+  add_dependencies(test_fit_tool fit_delay_chain simulate_scenario)
+  target_compile_definitions(test_fit_tool PRIVATE
+    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
+    NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
+endif()

@@ -9,4 +9,6 @@
   <depend>ncs_compensation</depend>
   <depend>ncs_plant</depend>
   <test_depend>gtest</test_depend>
+  <test_depend>rosbag</test_depend>
+  <test_depend>std_msgs</test_depend>
 </package>

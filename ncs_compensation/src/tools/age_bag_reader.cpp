@@ -172,7 +172,9 @@ std::string chooseTopic(const std::string& path, const std::string& requested,
     for (const auto* c : connections) {
       if (c->datatype != kType) continue;
       typed.insert(c->topic);
-      if (endsWith(c->topic, kDefaultAppliedTopicSuffix)) preferred.insert(c->topic);
+      // Whole name components: /ncs/uncompensated/actuator/applied must not match.
+      const std::string suffix = kDefaultAppliedTopicSuffix;
+      if (c->topic == suffix || endsWith(c->topic, "/" + suffix)) preferred.insert(c->topic);
     }
     const std::set<std::string>& pool = preferred.empty() ? typed : preferred;
     if (pool.empty()) {

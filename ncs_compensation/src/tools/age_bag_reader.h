@@ -14,11 +14,12 @@
 
 namespace ncs {
 
-/// Suffix of the default topic: the compensated loop's actuator output.
+/// Last name components of the default topic: the compensated loop's actuator output.
 constexpr const char* kDefaultAppliedTopicSuffix = "compensated/actuator/applied";
 
 /**
- * @param topic empty: the AppliedControl topic ending in kDefaultAppliedTopicSuffix, else the only
+ * @param topic empty: the AppliedControl topic whose name ends in /compensated/actuator/applied
+ *              (whole components, so not .../uncompensated/actuator/applied), else the only
  *              AppliedControl topic
  * @throws AgeInputError kMissingFile, kNotABag, kUnindexedBag, kTruncatedBag (with the number of
  *         complete messages found before the cut), kWrongType, kNoTopic, kNegativeAge, kMalformed
