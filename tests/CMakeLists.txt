@@ -34,3 +34,8 @@ if(CATKIN_ENABLE_TESTING)
     NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
     NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
 endif()
+
+# Benchmark input generator for tests/bench/bench_fit.sh (not a test).
+add_executable(generate_ages bench/generate_ages.cpp)
+target_include_directories(generate_ages PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(generate_ages ${catkin_LIBRARIES})

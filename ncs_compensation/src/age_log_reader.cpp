@@ -82,7 +82,8 @@ class CsvAgeParser {
       return;
     }
     if (pending_blank_ > 0) malformed(pending_blank_, "(empty line)");
-    // Fields are located without copying: this loop runs 10^7 times for a large log.
+    // Anything unusual (sign, CR, bad value, field count) comes here: the careful path, with its
+    // messages, after fastLine() declined.
     const char* field_begin = begin;
     int field = 0;
     const char* age_begin = nullptr;
@@ -105,6 +106,33 @@ class CsvAgeParser {
     const int64_t age = value(age_begin, age_end, options_.column, line_number);
     const int64_t k = k_column_ >= 0 ? value(k_begin, k_end, options_.k_column, line_number) : line_number;
     tally_.add(k, age, line_number);
+  }
+
+  // The common data line, "123,2,0" with plain digits where needed, in one pass: this runs 10^7
+  // times for a large log. False leaves the line to line(), the careful path.
+  bool fastLine(const char* p, const char* end, int64_t line_number) {
+    if (line_number == 1 || pending_blank_ > 0) return false;
+    int64_t age = 0, k = 0;
+    for (int field = 0;; ++field) {
+      if (field == age_column_ || field == k_column_) {
+        const char* start = p;
+        int64_t v = 0;
+        while (p < end && static_cast<unsigned>(*p - '0') < 10u) v = v * 10 + (*p++ - '0');
+        if (p == start || p - start > 18 || (p < end && *p != ',')) return false;
+        if (field == age_column_) age = v;
+        if (field == k_column_) k = v;
+      } else {
+        const void* comma = std::memchr(p, ',', static_cast<size_t>(end - p));
+        p = comma ? static_cast<const char*>(comma) : end;
+      }
+      if (p == end) {
+        if (field + 1 != columns_) return false;
+        break;
+      }
+      ++p;
+    }
+    tally_.add(k_column_ >= 0 ? k : line_number, age, line_number);
+    return true;
   }
 
   AgeTally finish() {
@@ -185,8 +213,8 @@ AgeTally readAgeCsv(const std::string& path, const CsvAgeOptions& options) {
         carry.append(p, nl);
         parser.line(carry.data(), carry.data() + carry.size(), ++line_number);
         carry.clear();
-      } else {
-        parser.line(p, nl, ++line_number);
+      } else if (!parser.fastLine(p, nl, ++line_number)) {
+        parser.line(p, nl, line_number);
       }
       p = nl + 1;
     }

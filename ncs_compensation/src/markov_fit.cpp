@@ -35,9 +35,9 @@ std::string RecordLocation::format(int64_t record) const {
 // AgeTally
 
 AgeTally::AgeTally(RecordLocation location)
-    : location_(std::move(location)), dense_(kDenseGaps * kDenseAges * kDenseAges) {}
+    : location_(std::move(location)), dense_ages_(kDenseAges), dense_(kDenseGaps * kDenseAges * kDenseAges) {}
 
-void AgeTally::add(int64_t k, int64_t age, int64_t record) {
+void AgeTally::addSlow(int64_t k, int64_t age, int64_t record) {
   if (age < 0) {
     throw AgeInputError(AgeInputProblem::kNegativeAge, location_.format(record), std::to_string(age),
                         "an age r_k = k - s counts samples and must be >= 0");
@@ -59,12 +59,20 @@ void AgeTally::add(int64_t k, int64_t age, int64_t record) {
   } else {
     ++segments;
   }
-  Entry& seen = ages_[age];
+  Entry& seen = age < kDenseAges ? dense_ages_[static_cast<size_t>(age)] : sparse_ages_[age];
   if (seen.count++ == 0) seen.first_record = record;
   has_previous_ = true;
   previous_k_ = k;
   previous_age_ = age;
   ++samples_;
+}
+
+std::map<int64_t, AgeTally::Entry> AgeTally::ages() const {
+  std::map<int64_t, Entry> all = sparse_ages_;
+  for (int a = 0; a < kDenseAges; ++a) {
+    if (dense_ages_[static_cast<size_t>(a)].count > 0) all[a] = dense_ages_[static_cast<size_t>(a)];
+  }
+  return all;
 }
 
 std::map<AgeTally::TransitionKey, AgeTally::Entry> AgeTally::transitions() const {
@@ -145,8 +153,9 @@ TransitionStatistics summarize(const AgeTally& tally, const MarkovFitOptions& op
   stats.n_segments = tally.segments;
   stats.n_samples = tally.samples();
   stats.states = options.states;
+  const std::map<int64_t, AgeTally::Entry> ages = tally.ages();
   if (stats.states.empty()) {
-    for (int64_t s = tally.ages().begin()->first; s <= tally.ages().rbegin()->first; ++s) {
+    for (int64_t s = ages.begin()->first; s <= ages.rbegin()->first; ++s) {
       stats.states.push_back(s);
     }
   }
@@ -164,7 +173,7 @@ TransitionStatistics summarize(const AgeTally& tally, const MarkovFitOptions& op
   };
 
   std::string excluded;
-  for (const auto& [age, entry] : tally.ages()) {
+  for (const auto& [age, entry] : ages) {
     if (age > top) {
       stats.n_censored += entry.count;
       stats.censored_ages[age] = entry.count;

@@ -76,11 +76,27 @@ class AgeTally {
    * @brief Adds the age observed at sample @p k.
    * @throws AgeInputError (kNegativeAge) for age < 0, (kMalformed) when k does not increase
    */
-  void add(int64_t k, int64_t age, int64_t record);
+  void add(int64_t k, int64_t age, int64_t record) {
+    // Inline fast path (10^7 calls for a large log): small ages, a short gap, k increasing.
+    const int64_t gap = k - previous_k_;
+    if (has_previous_ && age >= 0 && age < kDenseAges && previous_age_ < kDenseAges && gap > 0 &&
+        gap <= kDenseGaps) {
+      Entry& entry = dense_[static_cast<size_t>(((gap - 1) * kDenseAges + previous_age_) * kDenseAges + age)];
+      if (entry.count++ == 0) entry.first_record = record;
+      Entry& seen = dense_ages_[static_cast<size_t>(age)];
+      if (seen.count++ == 0) seen.first_record = record;
+      previous_k_ = k;
+      previous_age_ = age;
+      ++samples_;
+      return;
+    }
+    addSlow(k, age, record);
+  }
 
   const RecordLocation& location() const { return location_; }
   int64_t samples() const { return samples_; }
-  const std::map<int64_t, Entry>& ages() const { return ages_; }
+  /// Every age seen, with its count and first record.
+  std::map<int64_t, Entry> ages() const;
   /// All transitions; call after the last add().
   std::map<TransitionKey, Entry> transitions() const;
 
@@ -92,13 +108,15 @@ class AgeTally {
   bool k_marks_gaps = false;
 
  private:
+  void addSlow(int64_t k, int64_t age, int64_t record);
   RecordLocation location_;
   bool has_previous_ = false;
   int64_t previous_k_ = 0, previous_age_ = 0;
   int64_t samples_ = 0;
-  std::map<int64_t, Entry> ages_;
-  // Dense fast path for the common case (small ages, short gaps); the rest goes to the map.
+  // Dense fast path for the common case (small ages, short gaps); the rest goes to the maps.
   static constexpr int kDenseAges = 16, kDenseGaps = 4;
+  std::vector<Entry> dense_ages_;
+  std::map<int64_t, Entry> sparse_ages_;
   std::vector<Entry> dense_;
   std::map<TransitionKey, Entry> sparse_;
 };
