@@ -15,6 +15,17 @@ std::string censoringText(const TransitionStatistics& stats) {
   return "ages above " + top + " are observations of the top state " + top + ", read as 'age >= " + top + "'";
 }
 
+// Counts as integers: formatDouble's shortest form would write 20 as "2e+01".
+void emitCounts(YAML::Emitter& out, const Eigen::MatrixXd& counts) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (Eigen::Index i = 0; i < counts.rows(); ++i) {
+    out << YAML::Flow << YAML::BeginSeq;
+    for (Eigen::Index j = 0; j < counts.cols(); ++j) out << static_cast<long long>(counts(i, j));
+    out << YAML::EndSeq;
+  }
+  out << YAML::EndSeq;
+}
+
 std::string fixed4(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.4f", v);
@@ -43,13 +54,13 @@ std::string fitYaml(const FitSource& source, const TransitionStatistics& stats, 
   out << YAML::Key << "stationary" << YAML::Value;
   emitVector(out, result.stationary);
   out << YAML::Key << "counts" << YAML::Value;
-  emitMatrix(out, stats.oneStepCounts());
+  emitCounts(out, stats.oneStepCounts());
   out << YAML::Key << "gap_counts" << YAML::Value << YAML::BeginSeq;
   for (const auto& [g, c] : stats.counts) {
     if (g == 1) continue;
     out << YAML::Flow << YAML::BeginMap << YAML::Key << "gap" << YAML::Value << g << YAML::Key << "counts"
         << YAML::Value;
-    emitMatrix(out, c);
+    emitCounts(out, c);
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;

@@ -311,6 +311,12 @@ TEST(MarkovFit, FitYamlIsReadBackByTheChainReaderBitForBit) {
   EXPECT_EQ(yaml.getInt("n_transitions"), stats.n_transitions);
   EXPECT_EQ(yaml.getMatrix("ci_upper"), fit.ci_upper);
   EXPECT_EQ(yaml.child("solver").getString("termination"), "CONVERGENCE");
+  const Eigen::MatrixXd C = stats.oneStepCounts();
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_EQ(yaml.node()["counts"][i][j].Scalar(), std::to_string(static_cast<long long>(C(i, j))));
+    }
+  }
   EXPECT_TRUE(yaml.node()["gap_counts"].IsSequence());
   EXPECT_GT(yaml.node()["gap_counts"].size(), 0u);
 }

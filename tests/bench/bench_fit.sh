@@ -56,26 +56,31 @@ PY
 echo
 echo "fit_delay_chain benchmark, $(nproc) cores, $(date -u +%Y-%m-%d), paper chain, seed 1"
 [ "$HAVE_R" = 1 ] || echo "(R's markovchain not installed: run with --install-r to compare)"
-printf "| %-22s | %-13s | %-13s | %-10s | %-10s | %-11s | %-12s | %-9s |\n" \
-  "input" "ncs wall (s)" "ncs peak MiB" "R read (s)" "R fit (s)" "R peak MiB" "R fit / ncs" "max |dP|"
-printf "|%s|%s|%s|%s|%s|%s|%s|%s|\n" "------------------------" "---------------" "---------------" \
-  "------------" "------------" "-------------" "--------------" "-----------"
+printf "| %-22s | %-12s | %-12s | %-10s | %-9s | %-10s | %-11s | %-15s | %-8s |\n" "input" "ncs wall (s)" \
+  "ncs peak MiB" "R read (s)" "R fit (s)" "R peak MiB" "R fit / ncs" "R read+fit / ncs" "max |dP|"
+printf "|%s|%s|%s|%s|%s|%s|%s|%s|%s|\n" "------------------------" "--------------" "--------------" \
+  "------------" "-----------" "------------" "-------------" "-----------------" "----------"
 run_row() {
   local label="$1" csv="$2" with_r="$3"
+  # Wall time from the shell's microsecond clock (time -v rounds to 10 ms); peak RSS from time -v.
+  local t0=$EPOCHREALTIME
   /usr/bin/time -v "$FIT" --input "$csv" --output "$csv.fit.yaml" >"$csv.fit.log" 2>"$csv.time" ||
     { cat "$csv.time" >&2; echo "bench_fit: fit_delay_chain failed" >&2; exit 1; }
-  read -r wall peak < <(measure "$csv.time")
-  local rread="-" rfit="-" rpeak="-" ratio="-" diff="-"
+  local t1=$EPOCHREALTIME
+  read -r _ peak < <(measure "$csv.time")
+  wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
+  local rread="-" rfit="-" rpeak="-" ratio="-" total="-" diff="-"
   if [ "$with_r" = 1 ]; then
     /usr/bin/time -v Rscript "$ROOT/tests/bench/markovchain_fit.R" "$csv" "$csv.R.csv" >"$csv.R.log" 2>"$csv.R.time"
     rread=$(awk '/read_seconds/ { print $2 }' "$csv.R.log")
     rfit=$(awk '/fit_seconds/ { print $2 }' "$csv.R.log")
     read -r _ rpeak < <(measure "$csv.R.time")
     ratio=$(awk -v r="$rfit" -v n="$wall" 'BEGIN { printf "%.1f x", r / n }')
+    total=$(awk -v r="$rfit" -v s="$rread" -v n="$wall" 'BEGIN { printf "%.1f x", (r + s) / n }')
     diff=$(max_diff "$csv.fit.yaml" "$csv.R.csv")
   fi
-  printf "| %-22s | %-13s | %-13s | %-10s | %-10s | %-11s | %-12s | %-9s |\n" \
-    "$label" "$wall" "$peak" "$rread" "$rfit" "$rpeak" "$ratio" "$diff"
+  printf "| %-22s | %-12s | %-12s | %-10s | %-9s | %-10s | %-11s | %-15s | %-8s |\n" \
+    "$label" "$wall" "$peak" "$rread" "$rfit" "$rpeak" "$ratio" "$total" "$diff"
 }
 largest=""
 for n in $SIZES; do
