@@ -72,7 +72,8 @@ add_library(ncs_fit
   src/age_log_reader.cpp
   src/fit_report.cpp
   src/fit_tool.cpp
-  src/markov_fit.cpp)
+  src/markov_fit.cpp
+  src/transition_statistics.cpp)
 target_include_directories(ncs_fit PUBLIC include)
 target_link_libraries(ncs_fit PUBLIC ncs_core Ceres::ceres)
 

@@ -356,6 +356,14 @@ TEST(FitTool, TransitionsTheStructureForbids) {
   EXPECT_EQ(runTool("--input " + csv + " --output " + dir() + "/jump.yaml").exit_code, 0);
 }
 
+TEST(FitTool, SolverOutcomesOtherThanConvergenceAreErrors) {
+  // Four samples whose maximum is P = [[0, 1], [0, 1]], where (P^9)(1, 2) = 1 - P(1, 1)^9 is flat
+  // to the 9th order: Ceres ends with NO_CONVERGENCE, which it calls "usable"; the tool does not.
+  const std::string csv = write("flat.csv", "k,age\n5,1\n14,2\n15,2\n17,3\n");
+  expectRefused("--input " + csv + " --states 1-2", 21, {"NO_CONVERGENCE", "--prior"});
+  EXPECT_EQ(runTool("--input " + csv + " --states 1-2 --prior 1 --output " + dir() + "/flat.yaml").exit_code, 0);
+}
+
 TEST(FitTool, UsageErrorsAndHelp) {
   const std::string csv = write("usage.csv", csvOf(paperAges(100, 11), false));
   expectRefused("--input " + csv + " --states 3-1", 2, {"--states", "increasing"});

@@ -25,6 +25,8 @@
 #include <Eigen/Dense>
 #include <cstdint>
 #include <map>
+#include <stdexcept>
+#include <tuple>
 #include <string>
 #include <vector>
 
