@@ -119,3 +119,29 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_delay_trace_bag ncs_proxy_ros ${catkin_LIBRARIES} gtest_main)
   add_dependencies(test_delay_trace_bag ${PROJECT_NAME}_generate_messages_cpp)
 endif()
+
+# Delay-chain fit (README, "Fitting the delay chain"): ROS-free library ncs_fit (Ceres), and the
+# tool fit_delay_chain, whose bag reader is its only ROS-using part.
+find_package(Ceres REQUIRED)
+add_library(ncs_fit
+  src/age_log_reader.cpp
+  src/fit_report.cpp
+  src/fit_tool.cpp
+  src/markov_fit.cpp
+  src/transition_statistics.cpp)
+target_include_directories(ncs_fit PUBLIC include)
+target_link_libraries(ncs_fit PUBLIC ncs_core Ceres::ceres)
+
+add_executable(fit_delay_chain src/tools/fit_delay_chain_main.cpp src/tools/age_bag_reader.cpp)
+target_include_directories(fit_delay_chain PRIVATE ${CATKIN_DEVEL_PREFIX}/include ${catkin_INCLUDE_DIRS})
+target_link_libraries(fit_delay_chain ncs_fit ${catkin_LIBRARIES})
+add_dependencies(fit_delay_chain ${PROJECT_NAME}_generate_messages_cpp)
+install(TARGETS ncs_fit fit_delay_chain
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_markov_fit test/test_markov_fit.cpp WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(test_markov_fit ncs_fit gtest_main)
+endif()

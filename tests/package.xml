@@ -12,4 +12,5 @@
   <depend>std_msgs</depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>rosbag</test_depend>
 </package>
