@@ -41,6 +41,13 @@ target_link_libraries(ncs_core PUBLIC Eigen3::Eigen ${YAML_CPP_LIBRARIES})
 add_executable(simulate_scenario src/tools/simulate_scenario_main.cpp)
 target_link_libraries(simulate_scenario ncs_core)
 
+# Stability analysis (README "Stability analysis"): ROS-free, Eigen + CSDP (libsdp-dev). CSDP is
+# only included by csdp_solver.cpp and only ever runs in a forked child (isolated_call.cpp).
+add_library(ncs_stability
+  src/extended_model.cpp)
+target_include_directories(ncs_stability PUBLIC include)
+target_link_libraries(ncs_stability PUBLIC ncs_core)
+
 install(TARGETS ncs_core simulate_scenario
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -54,6 +61,13 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_${name} test/test_${name}.cpp
                      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_${name} ncs_core gtest_main)
+    target_compile_definitions(test_${name} PRIVATE
+      NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  endforeach()
+  foreach(name extended_model)
+    catkin_add_gtest(test_${name} test/test_${name}.cpp
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(test_${name} ncs_stability gtest_main)
     target_compile_definitions(test_${name} PRIVATE
       NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   endforeach()
