@@ -44,10 +44,12 @@ target_link_libraries(simulate_scenario ncs_core)
 # Stability analysis (README "Stability analysis"): ROS-free, Eigen + CSDP (libsdp-dev). CSDP is
 # only included by csdp_solver.cpp and only ever runs in a forked child (isolated_call.cpp).
 add_library(ncs_stability
+  src/csdp_solver.cpp
   src/extended_model.cpp
+  src/isolated_call.cpp
   src/ms_stability.cpp)
 target_include_directories(ncs_stability PUBLIC include)
-target_link_libraries(ncs_stability PUBLIC ncs_core)
+target_link_libraries(ncs_stability PUBLIC ncs_core PRIVATE sdp lapack blas m)
 
 install(TARGETS ncs_core simulate_scenario
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -65,7 +67,7 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(test_${name} PRIVATE
       NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   endforeach()
-  foreach(name extended_model ms_stability)
+  foreach(name csdp_solver extended_model ms_stability)
     catkin_add_gtest(test_${name} test/test_${name}.cpp
                      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_${name} ncs_stability gtest_main)
