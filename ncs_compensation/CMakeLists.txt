@@ -47,6 +47,7 @@ add_library(ncs_stability
   src/csdp_solver.cpp
   src/extended_model.cpp
   src/isolated_call.cpp
+  src/lmi_condition.cpp
   src/ms_stability.cpp)
 target_include_directories(ncs_stability PUBLIC include)
 target_link_libraries(ncs_stability PUBLIC ncs_core PRIVATE sdp lapack blas m)
@@ -67,7 +68,7 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(test_${name} PRIVATE
       NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   endforeach()
-  foreach(name csdp_solver extended_model ms_stability)
+  foreach(name csdp_solver extended_model lmi_condition ms_stability)
     catkin_add_gtest(test_${name} test/test_${name}.cpp
                      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_${name} ncs_stability gtest_main)
