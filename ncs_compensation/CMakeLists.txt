@@ -48,10 +48,20 @@ add_library(ncs_stability
   src/extended_model.cpp
   src/isolated_call.cpp
   src/lmi_condition.cpp
-  src/ms_stability.cpp)
+  src/monte_carlo.cpp
+  src/ms_stability.cpp
+  src/stability_analysis.cpp
+  src/stability_tool.cpp)
 target_include_directories(ncs_stability PUBLIC include)
 target_link_libraries(ncs_stability PUBLIC ncs_core PRIVATE sdp lapack blas m)
 
+add_executable(check_stability src/tools/check_stability_main.cpp)
+target_link_libraries(check_stability ncs_stability)
+
+install(TARGETS ncs_stability check_stability
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS ncs_core simulate_scenario
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -68,7 +78,7 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(test_${name} PRIVATE
       NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   endforeach()
-  foreach(name csdp_solver extended_model lmi_condition ms_stability)
+  foreach(name csdp_solver extended_model lmi_condition ms_stability stability_analysis)
     catkin_add_gtest(test_${name} test/test_${name}.cpp
                      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_${name} ncs_stability gtest_main)

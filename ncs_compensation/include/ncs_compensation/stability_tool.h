@@ -1,0 +1,20 @@
+/**
+ * @file stability_tool.h
+ * @brief The command line of `check_stability` (README "Stability analysis").
+ *
+ * Exit codes: 0 analysed (whatever the verdict), 1 with --require-stable when the verdict is not
+ * "nominally mean-square stable and (18) feasible", 2 usage, 3 bad configuration or input data,
+ * 4 file I/O, 5 solver failure (CSDP exit, crash, timeout or a failing return code).
+ */
+#pragma once
+
+#include <iosfwd>
+
+namespace ncs {
+
+constexpr int kExitSolver = 5;  ///< CSDP did not deliver a usable result
+
+/// The tool's main: parses @p argv, runs the analysis, prints to @p out / @p err.
+int runCheckStability(int argc, char** argv, std::ostream& out, std::ostream& err);
+
+}  // namespace ncs
