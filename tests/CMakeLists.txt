@@ -15,4 +15,13 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_simulate_tool PRIVATE
     NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
     NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
+
+  # check_stability (README "Stability analysis").
+  catkin_add_gtest(test_stability_tool integration/test_stability_tool.cpp)
+  target_include_directories(test_stability_tool PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_stability_tool ${catkin_LIBRARIES} gtest_main)
+  add_dependencies(test_stability_tool check_stability)
+  target_compile_definitions(test_stability_tool PRIVATE
+    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
+    NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
 endif()
