@@ -66,6 +66,28 @@ target_link_libraries(simulate_scenario ncs_core)
 add_executable(replay_check src/tools/replay_check_main.cpp)
 target_link_libraries(replay_check ncs_core)
 
+# Stability analysis (README "Stability analysis"): ROS-free, Eigen + CSDP (libsdp-dev). CSDP is
+# only included by csdp_solver.cpp and only ever runs in a forked child (isolated_call.cpp).
+add_library(ncs_stability
+  src/csdp_solver.cpp
+  src/extended_model.cpp
+  src/isolated_call.cpp
+  src/lmi_condition.cpp
+  src/monte_carlo.cpp
+  src/ms_stability.cpp
+  src/stability_analysis.cpp
+  src/stability_tool.cpp)
+target_include_directories(ncs_stability PUBLIC include)
+target_link_libraries(ncs_stability PUBLIC ncs_core PRIVATE sdp lapack blas m)
+
+add_executable(check_stability src/tools/check_stability_main.cpp)
+target_link_libraries(check_stability ncs_stability)
+
+install(TARGETS ncs_stability check_stability
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # Thin ROS adapters over the core (DESIGN.md §4) and the nodes' few-line mains.
 add_library(ncs_ros
   src/ros/actuator_node.cpp
@@ -100,6 +122,13 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_${name} test/test_${name}.cpp
                      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_${name} ncs_core gtest_main)
+    target_compile_definitions(test_${name} PRIVATE
+      NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+  endforeach()
+  foreach(name csdp_solver extended_model lmi_condition ms_stability stability_analysis)
+    catkin_add_gtest(test_${name} test/test_${name}.cpp
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(test_${name} ncs_stability gtest_main)
     target_compile_definitions(test_${name} PRIVATE
       NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
   endforeach()
