@@ -18,7 +18,7 @@
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>libceres-dev</depend>
-  <depend>rosbag</depend>
+  <depend>libsdp-dev</depend>
   <exec_depend>message_runtime</exec_depend>
   <test_depend>gtest</test_depend>
 </package>

@@ -16,6 +16,11 @@ std::string formatDouble(double value) {
   // Shortest representation that reads back to the same double: CSV files must be reproducible
   // byte for byte and must not lose precision.
   char buffer[32];
+  // Integral values print as integers ("20", not the equally exact "2e+01").
+  if (value == std::floor(value) && std::abs(value) < 1e15) {
+    std::snprintf(buffer, sizeof(buffer), "%.0f", value);
+    return std::string(buffer) == "-0" ? "0" : buffer;
+  }
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
     if (std::strtod(buffer, nullptr) == value) break;

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "ncs_compensation/matrix_format.h"
 #include "ncs_compensation/results_writer.h"
 #include "ncs_compensation/scenario.h"
 
@@ -51,6 +52,24 @@ TEST(ResultsWriter, WritesTheContractAndReadsItBackExactly) {
   // Rewriting the same run is byte-identical.
   writeTrajectory(dir, results[2], metrics[2]);
   EXPECT_EQ(slurp(traj), text);
+}
+
+}  // namespace
+}  // namespace ncs
+
+namespace ncs {
+namespace {
+
+TEST(MatrixFormat, ShortestRoundTripWithIntegersAsIntegers) {
+  EXPECT_EQ(formatDouble(20.0), "20");
+  EXPECT_EQ(formatDouble(-0.0), "0");
+  EXPECT_EQ(formatDouble(0.1), "0.1");
+  EXPECT_EQ(formatDouble(1e20), "1e+20");
+  EXPECT_EQ(formatDouble(1.0 / 3.0), "0.3333333333333333");
+  for (double v : {1.0013, -3.38, 6.02214076e23, 1e-300, 123456.789}) {
+    EXPECT_EQ(std::stod(formatDouble(v)), v) << formatDouble(v);
+  }
+  EXPECT_EQ(formatDouble(std::nan("")), "nan");
 }
 
 }  // namespace
