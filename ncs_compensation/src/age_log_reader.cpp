@@ -71,7 +71,9 @@ std::vector<std::string> splitFields(const char* begin, const char* end) {
 class CsvAgeParser {
  public:
   CsvAgeParser(const std::string& path, const CsvAgeOptions& options)
-      : path_(path), options_(options), tally_(RecordLocation{path, true}) {}
+      : path_(path), options_(options), tally_(RecordLocation{path, true}) {
+    tally_.setKRange(options.k_range);
+  }
 
   // One line without its end-of-line characters; @p line_number counts from 1.
   void line(const char* begin, const char* end, int64_t line_number) {

@@ -75,6 +75,11 @@ std::string fitYaml(const FitSource& source, const TransitionStatistics& stats, 
   out << YAML::EndMap;
   out << YAML::Key << "censoring" << YAML::Value << censoringText(stats);
   out << YAML::Key << "n_no_packet" << YAML::Value << stats.n_no_packet;
+  out << YAML::Key << "n_outside_k_range" << YAML::Value << stats.n_outside_k_range;
+  if (!stats.k_range.all()) {
+    out << YAML::Key << "k_range" << YAML::Flow << YAML::BeginSeq << stats.k_range.min_k
+        << stats.k_range.max_k << YAML::EndSeq;
+  }
   out << YAML::Key << "n_segments" << YAML::Value << stats.n_segments;
   out << YAML::Key << "unobserved_rows" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (int64_t s : result.unobserved_rows) out << s;
@@ -114,7 +119,12 @@ std::string fitTable(const FitSource& source, const TransitionStatistics& stats,
   t += "input       " + source.path + " (" + source.kind + ", " + (source.kind == "bag" ? "topic " : "column ") +
        source.field + (source.k_marks_gaps ? ", k marks gaps" : "") + ")\n";
   t += "samples     " + std::to_string(stats.n_samples) + " used, " + std::to_string(stats.n_censored) +
-       " censored (" + censoringText(stats) + "), " + std::to_string(stats.n_no_packet) + " no packet (skipped)\n";
+       " censored (" + censoringText(stats) + "), " + std::to_string(stats.n_no_packet) + " no packet (skipped)" +
+       (stats.k_range.all() ? std::string()
+                            : ", " + std::to_string(stats.n_outside_k_range) + " outside --k-range " +
+                                  std::to_string(stats.k_range.min_k) + ":" + std::to_string(stats.k_range.max_k) +
+                                  " (skipped)") +
+       "\n";
   t += "transitions " + std::to_string(stats.n_transitions) + " scored, " + std::to_string(stats.n_gaps) +
        " over gaps (" + std::to_string(stats.n_missing) + " samples missing), " + std::to_string(stats.n_segments) +
        " segment(s)\n";

@@ -27,6 +27,8 @@ const char* kUsage =
     "  --prior ALPHA       pseudo-count per allowed entry: symmetric Dirichlet(ALPHA+1) posterior mode (default 0)\n"
     "  --confidence C      two-sided level of the Wald intervals, in (0, 1) (default 0.95)\n"
     "  --output FILE       fit.yaml to write (default fit.yaml)\n"
+    "  --k-range MIN:MAX   fit only samples with MIN <= k <= MAX (e.g. 0:199, the logged rows of a run\n"
+    "                      without warm-up); the others are skipped and counted (default: all)\n"
     "  --progress          show the progress bar even when stderr is not a terminal\n"
     "exit codes: 0 ok, 2 usage, 4 missing/unreadable input or unwritable output, 10 not a bag,\n"
     "  11 unindexed bag (rosbag reindex), 12 truncated bag, 13 wrong message type or md5, 14 no matching\n"
@@ -97,6 +99,18 @@ int run(const CliArgs& args, const BagAgeReader& read_bag) {
     throw UsageError("--confidence: value '" + args.get("confidence", "") + "' must be in (0, 1), e.g. 0.95");
   }
   const std::string output = args.get("output", "fit.yaml");
+  KRange k_range;
+  if (args.has("k-range")) {
+    const std::string spec = args.get("k-range", "");
+    const size_t colon = spec.find(':');
+    int64_t lo = 0, hi = 0;
+    if (colon == std::string::npos || !parseInt64(spec.data(), spec.data() + colon, &lo) ||
+        !parseInt64(spec.data() + colon + 1, spec.data() + spec.size(), &hi) || hi < lo) {
+      throw UsageError("--k-range: value '" + spec + "' must be MIN:MAX with integers MIN <= MAX, e.g. 0:199");
+    }
+    k_range.min_k = lo;
+    k_range.max_k = hi;
+  }
 
   requireReadableFile(input);
   const bool bag = looksLikeBag(input);
@@ -108,13 +122,14 @@ int run(const CliArgs& args, const BagAgeReader& read_bag) {
 
   AgeTally tally;
   if (bag) {
-    BagAges ages = read_bag(input, args.get("topic", ""), progress);
+    BagAges ages = read_bag(input, args.get("topic", ""), k_range, progress);
     tally = std::move(ages.tally);
     source.field = ages.topic;
   } else {
     CsvAgeOptions csv;
     csv.column = args.get("column", "age");
     csv.progress = progress;
+    csv.k_range = k_range;
     tally = readAgeCsv(input, csv);
     source.field = csv.column;
   }
@@ -135,7 +150,7 @@ const char* fitDelayChainUsage() { return kUsage; }
 
 int runFitDelayChain(int argc, char** argv, const BagAgeReader& read_bag) {
   try {
-    return run(CliArgs(argc, argv, {"input", "topic", "column", "states", "structure", "prior", "confidence", "output"},
+    return run(CliArgs(argc, argv, {"input", "topic", "column", "states", "structure", "prior", "confidence", "output", "k-range"},
                        {"progress", "help"}),
                read_bag);
   } catch (const UsageError& e) {

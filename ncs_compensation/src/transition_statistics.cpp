@@ -145,6 +145,8 @@ TransitionStatistics summarize(const AgeTally& tally, const MarkovFitOptions& op
   }
   TransitionStatistics stats;
   stats.n_no_packet = tally.no_packet;
+  stats.n_outside_k_range = tally.outside_k_range;
+  stats.k_range = tally.kRange();
   stats.n_segments = tally.segments;
   stats.n_samples = tally.samples();
   stats.states = options.states;

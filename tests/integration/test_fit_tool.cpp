@@ -216,6 +216,35 @@ TEST(FitTool, ReadsTheAppliedTopicOfABag) {
   EXPECT_EQ(other.exit_code, 0) << other.output;
 }
 
+TEST(FitTool, KRangeFitsOnlyTheLoggedRowsAndCountsTheRest) {
+  const auto ages = paperAges(400, 9);
+  const std::string csv = write("range.csv", csvOf(ages, false));
+  const std::string out = dir() + "/range.yaml";
+  // Rows 100..299 only: the closed form of exactly those 200 samples, 199 transitions.
+  const Outcome r = runTool("--input " + csv + " --k-range 100:299 --output " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("200 outside --k-range 100:299"), std::string::npos) << r.output;
+  const ncs::YamlReader yaml = ncs::YamlReader::fromFile(out);
+  EXPECT_EQ(yaml.getInt("n_samples"), 200);
+  EXPECT_EQ(yaml.getInt("n_outside_k_range"), 200);
+  EXPECT_EQ(yaml.getInt("n_transitions"), 199);
+  Eigen::MatrixXd counts = Eigen::MatrixXd::Zero(3, 3);
+  for (size_t k = 101; k < 300; ++k) counts(ages[k - 1] - 1, ages[k] - 1) += 1;
+  const Eigen::MatrixXd P = yaml.getMatrix("transition_matrix");
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(P(i, j), counts(i, j) / counts.row(i).sum(), 1e-9);
+  }
+  // A bag: the start-up messages (k < 0) fall outside 0:MAX and are counted there, not as no_packet.
+  const std::string bag = paperBag("range.bag", ages);
+  ASSERT_EQ(runTool("--input " + bag + " --k-range 0:399 --output " + out).exit_code, 0);
+  const ncs::YamlReader from_bag = ncs::YamlReader::fromFile(out);
+  EXPECT_EQ(from_bag.getInt("n_samples"), 400);
+  EXPECT_EQ(from_bag.getInt("n_no_packet"), 3);  // age -1 is recognized before the range
+  for (const char* bad : {"5", "9:1", "a:3", "1:"}) {
+    EXPECT_EQ(runTool("--input " + csv + " --k-range " + bad + " --output " + out).exit_code, 2) << bad;
+  }
+}
+
 // --- every class of bad input: message and exit code -------------------------------------------
 
 void expectRefused(const std::string& args, int code, const std::vector<std::string>& phrases) {

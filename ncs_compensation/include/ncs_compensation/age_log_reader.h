@@ -54,6 +54,7 @@ using ProgressCallback = std::function<void(double fraction)>;
 struct CsvAgeOptions {
   std::string column = "age";  ///< column holding the age
   std::string k_column = "k";  ///< optional: sample index; gaps where it jumps by more than 1
+  KRange k_range;              ///< samples to fit (by k, or by record number without a k column)
   ProgressCallback progress;
 };
 

@@ -19,7 +19,8 @@ struct BagAges {
 
 /// Reads the ages of ncs_compensation/AppliedControl messages; @p topic empty = default topic.
 using BagAgeReader =
-    std::function<BagAges(const std::string& path, const std::string& topic, const ProgressCallback& progress)>;
+    std::function<BagAges(const std::string& path, const std::string& topic, const KRange& k_range,
+                          const ProgressCallback& progress)>;
 
 /// The usage text, with options and exit codes.
 const char* fitDelayChainUsage();

@@ -24,6 +24,7 @@
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <tuple>
@@ -61,6 +62,16 @@ struct RecordLocation {
  * @brief The raw tally of an age log: counts of each age and of each (gap, age, next age) triple,
  *        with the first record where each occurred. Readers feed it one observation at a time.
  */
+/// The sample indices to fit, inclusive (e.g. the logged rows k = 0..N−1 of a run, without the
+/// warm-up and start-up transient). Samples outside are skipped and counted.
+struct KRange {
+  int64_t min_k = std::numeric_limits<int64_t>::min();
+  int64_t max_k = std::numeric_limits<int64_t>::max();
+  bool all() const {
+    return min_k == std::numeric_limits<int64_t>::min() && max_k == std::numeric_limits<int64_t>::max();
+  }
+};
+
 class AgeTally {
  public:
   struct Entry {
@@ -79,6 +90,10 @@ class AgeTally {
    * @throws AgeInputError (kNegativeAge) for age < 0, (kMalformed) when k does not increase
    */
   void add(int64_t k, int64_t age, int64_t record) {
+    if (k < range_.min_k || k > range_.max_k) {
+      ++outside_k_range;
+      return;
+    }
     // Inline fast path (10^7 calls for a large log): small ages, a short gap, k increasing.
     const int64_t gap = k - previous_k_;
     if (has_previous_ && age >= 0 && age < kDenseAges && previous_age_ < kDenseAges && gap > 0 &&
@@ -102,8 +117,13 @@ class AgeTally {
   /// All transitions; call after the last add().
   std::map<TransitionKey, Entry> transitions() const;
 
+  /// Only samples with k in @p range are tallied from now on.
+  void setKRange(const KRange& range) { range_ = range; }
+  const KRange& kRange() const { return range_; }
   /// Observations skipped by the reader and counted (bags: age -1, "no packet yet").
   int64_t no_packet = 0;
+  /// Observations outside the k range (setKRange), skipped and counted.
+  int64_t outside_k_range = 0;
   /// Plant sessions / segments seen (transitions never cross a segment boundary).
   int64_t segments = 0;
   /// True when k came from the data (bag, CSV k column); false: consecutive records.
@@ -112,6 +132,7 @@ class AgeTally {
  private:
   void addSlow(int64_t k, int64_t age, int64_t record);
   RecordLocation location_;
+  KRange range_;
   bool has_previous_ = false;
   int64_t previous_k_ = 0, previous_age_ = 0;
   int64_t samples_ = 0;
@@ -134,6 +155,8 @@ struct TransitionStatistics {
   int64_t n_gaps = 0;                          ///< scored pairs with g > 1
   int64_t n_missing = 0;                       ///< samples inside the gaps, sum (g - 1)
   int64_t n_no_packet = 0;
+  int64_t n_outside_k_range = 0;  ///< samples skipped by --k-range
+  KRange k_range;
   int64_t n_segments = 0;
   Eigen::MatrixXd oneStepCounts() const;       ///< C_1 (zeros if there is none)
   Eigen::VectorXd outgoing() const;            ///< transitions leaving each state, all g

@@ -212,7 +212,8 @@ std::string chooseTopic(const std::string& path, const std::string& requested,
 
 }  // namespace
 
-BagAges readAgeBag(const std::string& path, const std::string& topic, const ProgressCallback& progress) {
+BagAges readAgeBag(const std::string& path, const std::string& topic, const KRange& k_range,
+                   const ProgressCallback& progress) {
   requireReadableFile(path);
   RecordScanner scanner(path);
   if (!scanner.magicOk()) {
@@ -244,6 +245,7 @@ BagAges readAgeBag(const std::string& path, const std::string& topic, const Prog
 
   BagAges out{AgeTally(RecordLocation{path + ": " + chosen, false}), chosen};
   out.tally.k_marks_gaps = true;
+  out.tally.setKRange(k_range);
   int64_t index = 0;
   uint64_t session = 0;
   try {

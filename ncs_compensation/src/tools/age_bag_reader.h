@@ -24,6 +24,7 @@ constexpr const char* kDefaultAppliedTopicSuffix = "compensated/actuator/applied
  * @throws AgeInputError kMissingFile, kNotABag, kUnindexedBag, kTruncatedBag (with the number of
  *         complete messages found before the cut), kWrongType, kNoTopic, kNegativeAge, kMalformed
  */
-BagAges readAgeBag(const std::string& path, const std::string& topic, const ProgressCallback& progress);
+BagAges readAgeBag(const std::string& path, const std::string& topic, const KRange& k_range,
+                   const ProgressCallback& progress);
 
 }  // namespace ncs
