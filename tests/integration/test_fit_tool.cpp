@@ -2,6 +2,8 @@
 // fit.yaml read back by the chain reader, and every class of bad input refused before the fit
 // with its message and its own exit code.
 #include <gtest/gtest.h>
+
+#include "tool_runner.h"
 #include <ncs_compensation/AppliedControl.h>
 #include <rosbag/bag.h>
 #include <std_msgs/String.h>
@@ -58,24 +60,12 @@ struct Serializer<OldAppliedControl> {
 
 namespace {
 
+using ncs_test::Outcome;
+using ncs_test::slurp;
+
 const std::string kApplied = "/ncs/compensated/actuator/applied";
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;
-};
-
-Outcome runTool(const std::string& args) {
-  const std::string command = std::string(NCS_BIN_DIR) + "/fit_delay_chain " + args + " 2>&1";
-  Outcome out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return out;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) out.output += buffer.data();
-  const int status = pclose(pipe);
-  out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
+Outcome runTool(const std::string& args) { return ncs_test::runBinary("fit_delay_chain", args); }
 
 std::string dir() {
   static const std::string d = [] {
@@ -90,13 +80,6 @@ std::string write(const std::string& name, const std::string& text) {
   const std::string path = dir() + "/" + name;
   std::ofstream(path, std::ios::binary) << text;
   return path;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 std::vector<int> paperAges(int64_t n, uint64_t seed) {

@@ -1,6 +1,8 @@
 // The offline `ncs run` path: simulate_scenario writes the results contract, refuses bad input
 // with a message naming key, value and rule, and exits with the documented codes.
 #include <gtest/gtest.h>
+
+#include "tool_runner.h"
 #include <sys/wait.h>
 
 #include <array>
@@ -11,29 +13,10 @@
 
 namespace {
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;
-};
+using ncs_test::Outcome;
+using ncs_test::slurp;
 
-Outcome runTool(const std::string& args) {
-  const std::string command = std::string(NCS_BIN_DIR) + "/simulate_scenario " + args + " 2>&1";
-  Outcome out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return out;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) out.output += buffer.data();
-  const int status = pclose(pipe);
-  out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+Outcome runTool(const std::string& args) { return ncs_test::runBinary("simulate_scenario", args); }
 
 int lineCount(const std::string& text) {
   int n = 0;

@@ -2,6 +2,8 @@
 // certificate check, --chain, --require-stable, bad input, and the CSDP isolation (a stray
 // param.csdp in the working directory, a solver that does not finish) with the documented codes.
 #include <gtest/gtest.h>
+
+#include "tool_runner.h"
 #include <sys/wait.h>
 
 #include <array>
@@ -13,29 +15,11 @@
 
 namespace {
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;
-};
+using ncs_test::Outcome;
+using ncs_test::slurp;
 
 Outcome runTool(const std::string& args, const std::string& cwd = "") {
-  std::string command = std::string(NCS_BIN_DIR) + "/check_stability " + args + " 2>&1";
-  if (!cwd.empty()) command = "cd '" + cwd + "' && " + command;
-  Outcome out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return out;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) out.output += buffer.data();
-  const int status = pclose(pipe);
-  out.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return ncs_test::runBinary("check_stability", args, cwd);
 }
 
 std::string lineWith(const std::string& text, const std::string& key) {

@@ -3,7 +3,6 @@
 // model realizes exactly the age sequence the offline simulator draws for the scenario's seed.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
-#include <std_msgs/String.h>
 
 #include <fstream>
 #include <sstream>
@@ -11,6 +10,7 @@
 #include "ncs_compensation/replay.h"
 #include "ncs_compensation/ros/param_yaml.h"
 #include "ncs_compensation/scenario.h"
+#include "wait_for_logger.h"
 
 namespace ncs {
 namespace {
@@ -81,18 +81,9 @@ TEST_F(PaperLoop, TheAgeModelRealizesTheOfflineAgeSequence) {
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_paper_loop");
-  ros::NodeHandle nh, pnh("~");
+  ros::NodeHandle pnh("~");
   pnh.param<std::string>("results_dir", ncs::g_results_dir, "/tmp/ncs_rostest_paper_loop");
-  // Wait for the run logger to announce that the results are written.
-  bool done = false;
-  ros::Subscriber sub = nh.subscribe<std_msgs::String>("/run_logger/done", 1,
-                                                       [&done](const std_msgs::String::ConstPtr&) { done = true; });
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(90.0);
-  while (ros::ok() && !done && ros::WallTime::now() < deadline) {
-    ros::spinOnce();
-    ros::WallDuration(0.05).sleep();
-  }
-  if (!done) {
+  if (!ncs_test::waitForRunLogger(90.0)) {
     ADD_FAILURE() << "the run logger did not finish within 90 s";
   }
   return RUN_ALL_TESTS();

@@ -3,7 +3,6 @@
 // equal exactly what the proxies' release order implies: every packet accounted for.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
-#include <std_msgs/String.h>
 
 #include <fstream>
 #include <map>
@@ -14,6 +13,7 @@
 #include "ncs_compensation/network_emulator.h"
 #include "ncs_compensation/ros/param_yaml.h"
 #include "ncs_compensation/scenario.h"
+#include "wait_for_logger.h"
 
 namespace ncs {
 namespace {
@@ -210,16 +210,10 @@ TEST_F(ProxyModels, ControllerCountersFollowFromTheMeasurementReleases) {
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_proxy_models");
-  ros::NodeHandle nh, pnh("~");
+  ros::NodeHandle pnh("~");
   pnh.param<std::string>("results_dir", ncs::g_dir, "/tmp/ncs_rostest_proxy_models");
-  bool done = false;
-  ros::Subscriber sub = nh.subscribe<std_msgs::String>("/run_logger/done", 1,
-                                                       [&done](const std_msgs::String::ConstPtr&) { done = true; });
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(120.0);
-  while (ros::ok() && !done && ros::WallTime::now() < deadline) {
-    ros::spinOnce();
-    ros::WallDuration(0.05).sleep();
+  if (!ncs_test::waitForRunLogger(120.0)) {
+    ADD_FAILURE() << "the run logger did not finish within 120 s";
   }
-  if (!done) ADD_FAILURE() << "the run logger did not finish within 120 s";
   return RUN_ALL_TESTS();
 }
