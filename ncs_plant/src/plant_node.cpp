@@ -83,6 +83,7 @@ bool PlantNode::waitForConnections() {
 
 void PlantNode::run() {
   if (!waitForConnections()) return;
+  promoteToRealtime("plant step");
   const double T = scenario_.sampling_period_s;
   const int64_t first_k = -scenario_.warmup_steps;
   // t_0 is chosen so that the first sample, k = -W, is start_delay_s from now.
@@ -143,14 +144,13 @@ void PlantNode::publishCounters() {
 }
 
 void PlantNode::spin() {
-  loop_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &loop_queue_);
-  loop_spinner_->start();
+  loop_spinner_ = std::make_unique<LoopQueueThread>(&loop_queue_);
   ros::AsyncSpinner main_spinner(1);
   main_spinner.start();
   run_thread_ = std::thread([this] { run(); });
   waitForStop();
   run_thread_.join();
-  loop_spinner_->stop();
+  loop_spinner_->join();
   publishCounters();
 }
 

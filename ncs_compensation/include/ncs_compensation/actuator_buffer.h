@@ -92,6 +92,8 @@ class ActuatorBuffer {
   AppliedControl apply(int64_t k);
 
   bool hasPacket() const { return has_packet_; }
+  /// The value applied last (zero before the first apply()).
+  const Eigen::VectorXd& lastApplied() const { return last_applied_; }
   const ControlPacket& packet() const { return packet_; }
   const ActuatorCounters& counters() const { return counters_; }
   int horizon() const { return horizon_; }

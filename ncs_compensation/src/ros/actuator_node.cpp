@@ -77,6 +77,7 @@ void ActuatorNode::onControl(const ncs_compensation::ControlPacket::ConstPtr& ms
 }
 
 void ActuatorNode::tickLoop() {
+  promoteToRealtime("actuator tick");
   while (!stopRequested()) {
     int64_t k;
     ros::Time target;
@@ -101,12 +102,20 @@ void ActuatorNode::tickLoop() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (k != next_k_) continue;  // the grid was re-anchored meanwhile (plant restart)
     const ros::Time now = ros::Time::now();
-    // Too late when the plant has already stepped past instant k.
-    const bool late = now >= gridInstant(t0_, period_s_, k + 1);
-    if (late) ++ticks_late_;
-    const AppliedControl applied = buffer_.apply(k);
-    applied_pub_.publish(toMsg(applied, plant_session_, controller_session_, late, now));
     next_k_ = k + 1;
+    // Too late when the plant has already stepped past instant k: it held its input (a deadline
+    // miss it counts). Applying k now would pick from a buffer that may hold a packet newer than
+    // k, so the instant is only reported, flagged, with the value the plant kept.
+    if (now >= gridInstant(t0_, period_s_, k + 1)) {
+      ++ticks_late_;
+      AppliedControl missed;
+      missed.k = k;
+      missed.u = buffer_.lastApplied();
+      missed.held = true;
+      applied_pub_.publish(toMsg(missed, plant_session_, controller_session_, true, now));
+      continue;
+    }
+    applied_pub_.publish(toMsg(buffer_.apply(k), plant_session_, controller_session_, false, now));
   }
 }
 
@@ -125,14 +134,13 @@ void ActuatorNode::publishCounters() {
 }
 
 void ActuatorNode::spin() {
-  loop_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &loop_queue_);
-  loop_spinner_->start();
+  loop_spinner_ = std::make_unique<LoopQueueThread>(&loop_queue_);
   ros::AsyncSpinner main_spinner(1);
   main_spinner.start();
   tick_thread_ = std::thread([this] { tickLoop(); });
   waitForStop();
   tick_thread_.join();
-  loop_spinner_->stop();
+  loop_spinner_->join();
   publishCounters();
 }
 

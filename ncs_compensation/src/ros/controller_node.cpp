@@ -67,12 +67,11 @@ void ControllerNode::publishCounters() {
 }
 
 void ControllerNode::spin() {
-  loop_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &loop_queue_);
-  loop_spinner_->start();
+  loop_spinner_ = std::make_unique<LoopQueueThread>(&loop_queue_);
   ros::AsyncSpinner main_spinner(1);  // counters timer
   main_spinner.start();
   waitForStop();
-  loop_spinner_->stop();
+  loop_spinner_->join();
   publishCounters();
 }
 

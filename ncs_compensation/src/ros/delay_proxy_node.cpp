@@ -110,6 +110,7 @@ void DelayProxyNode::onMessage(const boost::shared_ptr<const Msg>& msg) {
 }
 
 void DelayProxyNode::releaseLoop() {
+  promoteToRealtime("proxy release");
   while (!stopRequested()) {
     std::vector<EmulatorEvent> due;
     double wait_s = 0.001;
@@ -176,14 +177,13 @@ void DelayProxyNode::publishCounters() {
 }
 
 void DelayProxyNode::spin() {
-  loop_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &loop_queue_);
-  loop_spinner_->start();
+  loop_spinner_ = std::make_unique<LoopQueueThread>(&loop_queue_);
   ros::AsyncSpinner main_spinner(1);
   main_spinner.start();
   release_thread_ = std::thread([this] { releaseLoop(); });
   waitForStop();
   release_thread_.join();
-  loop_spinner_->stop();
+  loop_spinner_->join();
   publishCounters();
 }
 

@@ -12,6 +12,8 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include "ncs_compensation/ros/loop_subscribe.h"
+
 #include <map>
 #include <memory>
 #include <mutex>
@@ -61,7 +63,7 @@ class PlantNode {
   int64_t last_stepped_k_;
 
   ros::CallbackQueue loop_queue_;
-  std::unique_ptr<ros::AsyncSpinner> loop_spinner_;
+  std::unique_ptr<LoopQueueThread> loop_spinner_;
   ros::Subscriber applied_sub_;
   ros::Publisher measurement_pub_, counters_pub_;
   ros::WallTimer counters_timer_;

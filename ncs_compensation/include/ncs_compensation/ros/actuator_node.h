@@ -11,6 +11,8 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include "ncs_compensation/ros/loop_subscribe.h"
+
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -59,7 +61,7 @@ class ActuatorNode {
   uint64_t controller_session_ = 0;
 
   ros::CallbackQueue loop_queue_;
-  std::unique_ptr<ros::AsyncSpinner> loop_spinner_;
+  std::unique_ptr<LoopQueueThread> loop_spinner_;
   ros::Subscriber control_sub_, measurement_sub_;
   ros::Publisher applied_pub_, counters_pub_;
   ros::WallTimer counters_timer_;

@@ -11,6 +11,8 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include "ncs_compensation/ros/loop_subscribe.h"
+
 #include <memory>
 
 #include "ncs_compensation/Measurement.h"
@@ -38,7 +40,7 @@ class ControllerNode {
   uint64_t sequence_ = 0;
   uint64_t published_ = 0;
   ros::CallbackQueue loop_queue_;  // the time-critical path, served by its own spinner
-  std::unique_ptr<ros::AsyncSpinner> loop_spinner_;
+  std::unique_ptr<LoopQueueThread> loop_spinner_;
   ros::Subscriber measurement_sub_;
   ros::Publisher control_pub_;
   ros::Publisher counters_pub_;

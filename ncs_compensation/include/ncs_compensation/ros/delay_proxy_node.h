@@ -13,6 +13,8 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include "ncs_compensation/ros/loop_subscribe.h"
+
 #include <map>
 #include <memory>
 #include <mutex>
@@ -54,7 +56,7 @@ class DelayProxyNode {
   std::function<void(const boost::shared_ptr<const void>&)> publish_out_;
 
   ros::CallbackQueue loop_queue_;
-  std::unique_ptr<ros::AsyncSpinner> loop_spinner_;
+  std::unique_ptr<LoopQueueThread> loop_spinner_;
   ros::Subscriber in_sub_;
   ros::Publisher out_pub_, events_pub_, counters_pub_;
   ros::WallTimer counters_timer_;

@@ -9,6 +9,9 @@
 #include <ros/ros.h>
 
 #include <string>
+#include <thread>
+
+#include "ncs_compensation/ros/node_runner.h"
 
 namespace ncs {
 
@@ -22,5 +25,23 @@ ros::Subscriber subscribeLoop(ros::NodeHandle& nh, const std::string& topic,
   o.transport_hints = ros::TransportHints().tcpNoDelay();
   return nh.subscribe(o);
 }
+
+/// Serves a loop callback queue on a thread of its own (real-time priority when permitted) until
+/// the node is asked to stop.
+class LoopQueueThread {
+ public:
+  explicit LoopQueueThread(ros::CallbackQueue* queue)
+      : thread_([queue] {
+          promoteToRealtime("loop queue");
+          while (!stopRequested()) queue->callAvailable(ros::WallDuration(0.005));
+        }) {}
+  ~LoopQueueThread() { join(); }
+  void join() {
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  std::thread thread_;
+};
 
 }  // namespace ncs

@@ -23,4 +23,13 @@ bool stopRequested();
 /// Blocks until stopRequested(); the caller then publishes what it must and returns.
 void waitForStop();
 
+/**
+ * @brief Gives the calling thread SCHED_FIFO priority `/ncs/realtime_priority` (default 50;
+ *        0 turns it off) so that a loaded machine does not delay plant steps, actuator ticks,
+ *        proxy releases and the loop's callbacks. Without the privilege (not root, no
+ *        RLIMIT_RTPRIO) it says so once and the thread keeps its normal priority.
+ * @return true when the thread now runs with real-time priority
+ */
+bool promoteToRealtime(const char* what);
+
 }  // namespace ncs
