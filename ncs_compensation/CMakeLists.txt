@@ -96,7 +96,8 @@ add_library(ncs_ros
   src/ros/msg_conversions.cpp
   src/ros/node_runner.cpp
   src/ros/param_yaml.cpp
-  src/ros/run_logger_node.cpp)
+  src/ros/run_logger_node.cpp
+  src/ros/run_recorder.cpp)
 target_include_directories(ncs_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(ncs_ros PUBLIC ncs_core ncs_proxy_ros ${catkin_LIBRARIES})
 add_dependencies(ncs_ros ${PROJECT_NAME}_generate_messages_cpp)
@@ -104,6 +105,12 @@ foreach(node controller actuator delay_proxy run_logger)
   add_executable(${node}_node src/nodes/${node}_node_main.cpp)
   target_link_libraries(${node}_node ncs_ros)
 endforeach()
+
+# Reports (README "Reports and plots"): a bag of a run into the results contract, via RunRecorder.
+add_executable(bag_to_results src/tools/bag_to_results_main.cpp)
+target_link_libraries(bag_to_results ncs_ros)
+target_compile_definitions(bag_to_results PRIVATE NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config")
+install(TARGETS bag_to_results RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ncs_core ncs_ros simulate_scenario replay_check controller_node actuator_node
                 delay_proxy_node run_logger_node

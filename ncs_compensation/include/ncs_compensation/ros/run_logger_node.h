@@ -6,6 +6,7 @@
  * the nodes' `counters` and the proxies' `events`, and writes, once every instant k = −W..N has
  * been seen (or at shutdown / timeout, with the gaps counted and reported):
  * summary.csv, summary.md, `<variant>/{trajectory,steps,ages,counters,proxy_events}.csv`.
+ * The files are written by RunRecorder (run_recorder.h), which bag_to_results shares.
  * Fed by `rosbag play` of a recorded run, it reproduces the same files. Parameters:
  * config/run_logger.yaml.
  */
@@ -13,17 +14,12 @@
 
 #include <ros/ros.h>
 
-#include <map>
 #include <mutex>
 #include <string>
 #include <vector>
 
-#include "ncs_compensation/AppliedControl.h"
-#include "ncs_compensation/Counters.h"
-#include "ncs_compensation/Measurement.h"
-#include "ncs_compensation/ProxyEvent.h"
 #include "ncs_compensation/loop_simulator.h"
-#include "ncs_compensation/scenario.h"
+#include "ncs_compensation/ros/run_recorder.h"
 
 namespace ncs {
 
@@ -43,25 +39,13 @@ class RunLoggerNode {
   void spin();
 
  private:
-  struct VariantLog {
-    uint64_t plant_session = 0;  // the first session seen; later ones are counted, not mixed in
-    std::map<int64_t, ncs_compensation::Measurement> measurements;
-    std::map<int64_t, ncs_compensation::AppliedControl> applied;
-    std::map<std::string, ncs_compensation::Counters> counters;  // latest per node
-    std::vector<ncs_compensation::ProxyEvent> events;
-    uint64_t other_session_messages = 0;
-  };
-
-  void onMeasurement(Variant v, const ncs_compensation::Measurement::ConstPtr& msg);
-  void onApplied(Variant v, const ncs_compensation::AppliedControl::ConstPtr& msg);
-  bool complete() const;
+  bool complete();
   /// Writes the contract; returns the number of instants missing from the logs.
   size_t write();
 
-  Scenario scenario_;
   RunLoggerOptions options_;
-  std::mutex mutex_;
-  std::map<Variant, VariantLog> logs_;
+  std::mutex mutex_;  // the subscriber callbacks run on two spinner threads
+  RunRecorder recorder_;
   std::vector<ros::Subscriber> subscribers_;
   ros::Publisher done_pub_;
 };
