@@ -28,6 +28,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target("bag" "replay" "bag-replay.xml"
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bag_replay.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/bag-replay.xml"
     DEPENDENCIES run_logger_node plant_node controller_node actuator_node)
+  # ncs report (bag -> byte-identical CSVs, summary.md, PNGs) and ncs watch on a played bag.
+  catkin_run_tests_target("report" "bag" "report.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_report.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/report.xml"
+    DEPENDENCIES run_logger_node plant_node controller_node actuator_node bag_to_results fit_delay_chain)
 
   # check_stability (README "Stability analysis").
   catkin_add_gtest(test_stability_tool integration/test_stability_tool.cpp)

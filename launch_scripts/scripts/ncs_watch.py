@@ -1,0 +1,125 @@
+#!/usr/bin/python3
+"""ncs_watch: a live view of the loops without rviz (README "Reports and plots").
+
+One compact line per variant, refreshed REFRESH times a second, from the topics of a run (live or
+`rosbag play`): /<variant>/plant/measurement (k, y = C x, deadline misses),
+/<variant>/actuator/applied (age, held) and /<variant>/*/counters (drops: the sum of every
+counter named dropped_* or lost_*). On a terminal the lines are redrawn in place; otherwise
+(a pipe, a log) each refresh is printed as plain lines. Ends on Ctrl-C, or after --count refreshes.
+"""
+import argparse
+import sys
+import threading
+
+import rospy
+import yaml
+from ncs_compensation.msg import AppliedControl, Counters, Measurement
+
+VARIANTS = ["delay_free", "uncompensated", "compensated"]
+COUNTER_NODES = ["plant", "controller", "actuator", "proxy_measurement", "proxy_control"]
+
+
+class VariantView:
+    def __init__(self, name):
+        self.name = name
+        self.k = None
+        self.y = None
+        self.deadline_misses = 0
+        self.age = None
+        self.held = 0
+        self.drops = {}  # node -> sum of its dropped_*/lost_* counters
+        self.messages = 0
+
+    def line(self):
+        if self.messages == 0:
+            return f"{self.name:<14} waiting for /{self.name}/plant/measurement"
+        y = " ".join(f"{v:+.4f}" for v in self.y) if self.y is not None else "?"
+        age = "-" if self.age is None else str(self.age)
+        return (f"{self.name:<14} k={self.k:<5} y={y:<9} age={age:<3} held={self.held:<4} "
+                f"drops={sum(self.drops.values()):<4} deadline_misses={self.deadline_misses}")
+
+
+def output_matrix():
+    """C from the scenario on the parameter server (loaded at /scenario by the launch files)."""
+    try:
+        plant = rospy.get_param("/scenario/plant")
+        return plant["C"]
+    except (KeyError, rospy.ROSException):
+        return None
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated (default: all three)")
+    p.add_argument("--refresh", type=float, default=4.0, help="refreshes per second (default 4)")
+    p.add_argument("--count", type=int, default=0, help="stop after this many refreshes (0: until Ctrl-C)")
+    p.add_argument("--plain", action="store_true", help="plain lines even on a terminal")
+    p.add_argument("--scenario", help="scenario YAML for C (default: the /scenario parameter)")
+    a = p.parse_args(rospy.myargv()[1:])
+    variants = [v for v in a.variants.split(",") if v]
+    bad = [v for v in variants if v not in VARIANTS]
+    if bad:
+        sys.exit(f"ncs_watch: --variants: {bad[0]!r} is not one of {VARIANTS}")
+    if not a.refresh > 0:
+        sys.exit(f"ncs_watch: --refresh: {a.refresh} must be > 0")
+    rospy.init_node("ncs_watch", anonymous=True, disable_signals=False)
+    C = None
+    if a.scenario:
+        with open(a.scenario) as f:
+            C = yaml.safe_load(f)["plant"]["C"]
+    else:
+        C = output_matrix()
+    lock = threading.Lock()
+    views = {v: VariantView(v) for v in variants}
+
+    def on_measurement(msg, view):
+        with lock:
+            view.messages += 1
+            view.k = msg.k
+            view.deadline_misses = msg.deadline_misses
+            if C is not None:
+                view.y = [sum(c * x for c, x in zip(row, msg.x)) for row in C]
+
+    def on_applied(msg, view):
+        with lock:
+            view.age = msg.age
+            view.held += 1 if msg.held else 0
+
+    def on_counters(msg, args):
+        view, node = args
+        with lock:
+            view.drops[node] = sum(val for name, val in zip(msg.names, msg.values)
+                                   if name.startswith("dropped_") or name.startswith("lost_"))
+
+    subs = []
+    for v, view in views.items():
+        subs.append(rospy.Subscriber(f"/{v}/plant/measurement", Measurement, on_measurement, view, queue_size=100))
+        subs.append(rospy.Subscriber(f"/{v}/actuator/applied", AppliedControl, on_applied, view, queue_size=100))
+        for node in COUNTER_NODES:
+            subs.append(rospy.Subscriber(f"/{v}/{node}/counters", Counters, on_counters, (view, node),
+                                         queue_size=10))
+    tty = sys.stdout.isatty() and not a.plain
+    rate = rospy.Rate(a.refresh)
+    refreshes = 0
+    while not rospy.is_shutdown():
+        with lock:
+            lines = [views[v].line() for v in variants]
+        if tty:
+            if refreshes:
+                sys.stdout.write(f"\x1b[{len(lines)}F")
+            sys.stdout.write("".join(f"\x1b[2K{line}\n" for line in lines))
+        else:
+            sys.stdout.write("\n".join(lines) + "\n")
+        sys.stdout.flush()
+        refreshes += 1
+        if a.count and refreshes >= a.count:
+            break
+        try:
+            rate.sleep()
+        except rospy.ROSInterruptException:
+            break
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

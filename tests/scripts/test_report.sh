@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# ncs report and ncs watch on a recorded run of the paper scenario: `ncs report` turns the bag
+# into the same CSV files as the live run, byte for byte (bag_to_results shares RunRecorder with
+# run_logger_node), writes summary.md and the PNG plots; `ncs watch` prints one line per variant
+# while the bag is played. Usage: test_report.sh JUNIT_XML (catkin_run_tests_target; needs the
+# workspace environment). One JUnit test case per check.
+set -u
+xml="$1"
+root="$(cd -P "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"  # -P: catkin_ws/src/tests is a symlink
+work="$(mktemp -d /tmp/ncs_report.XXXXXX)"
+core_pid=""
+trap '[ -n "$core_pid" ] && kill "$core_pid" 2>/dev/null; wait 2>/dev/null; rm -rf "$work"' EXIT
+scenario="$(rospack find ncs_compensation)/config/paper_scenario.yaml"
+cases=()
+check() {  # name, command...
+  local name="$1"; shift
+  local out
+  if out="$("$@" 2>&1)"; then
+    cases+=("<testcase classname=\"report\" name=\"$name\"/>")
+    echo "PASS $name"
+  else
+    out="$(echo "$out" | tail -5 | sed 's/&/\&amp;/g; s/</\&lt;/g; s/>/\&gt;/g; s/"/\&quot;/g')"
+    cases+=("<testcase classname=\"report\" name=\"$name\"><failure message=\"$name failed\">$out</failure></testcase>")
+    echo "FAIL $name: $out"
+  fi
+}
+# Its own master port, so a master of the user (or another test) is left alone.
+port=11412
+export ROS_MASTER_URI=http://localhost:$port
+mkdir -p "$work/live"
+check live_run_records_a_bag bash -c "timeout 180 roslaunch -p $port ncs_launch paper.launch output_dir:='$work/live' \
+  sampling_period_s:=0.02 > '$work/live.log' 2>&1 && test -f '$work/live/ncs.bag'"
+cp "$scenario" "$work/live/scenario.yaml"
+check report_runs bash -c "'$root/launch_scripts/ncs' report --no-build '$work/live' > '$work/report.log' 2>&1"
+check bag_to_results_shows_progress grep -q "bag_to_results: .* messages (100 %)" "$work/report.log"
+files=(summary.csv)
+for v in delay_free uncompensated compensated; do
+  files+=("$v/trajectory.csv" "$v/steps.csv" "$v/ages.csv" "$v/proxy_events.csv")
+done
+for f in "${files[@]}"; do
+  check "identical_${f//\//_}" cmp "$work/live/$f" "$work/live/report/$f"
+done
+for png in x1 x2 y1 ages proxy_delays transition_matrix; do
+  check "plot_${png}_is_png" bash -c "head -c 4 '$work/live/report/$png.png' | grep -qa PNG"
+  check "summary_md_embeds_${png}" grep -q "]($png.png)" "$work/live/report/summary.md"
+done
+check summary_md_has_metrics grep -q "^| compensated |" "$work/live/report/summary.md"
+check summary_md_has_fit grep -q "^| 1 | 2 |" "$work/live/report/summary.md"
+# A second report of the same bag gives the same files again.
+check report_is_repeatable bash -c "'$root/launch_scripts/ncs' report --no-build '$work/live/ncs.bag' \
+  --out '$work/again' > /dev/null 2>&1 && for f in ${files[*]}; do cmp '$work/live/report/'\$f '$work/again/'\$f || exit 1; done"
+check missing_path_is_an_error bash -c "out=\$('$root/launch_scripts/ncs' report --no-build '$work/nothing' 2>&1); \
+  test \$? -ne 0 && echo \"\$out\" | grep -q 'neither a results directory nor a bag'"
+echo no > "$work/not.bag"
+check bag_to_results_rejects_a_non_bag bash -c "'$root/catkin_ws/devel/lib/ncs_compensation/bag_to_results' \
+  --bag '$work/not.bag' --output '$work/x' > '$work/not_bag.log' 2>&1; test \$? -eq 4 && grep -q 'not.bag' '$work/not_bag.log'"
+
+# ncs watch while the bag is played: the last line of each variant shows the final instant.
+roscore -p $port > "$work/roscore.log" 2>&1 &
+core_pid=$!
+for _ in $(seq 50); do rosparam list >/dev/null 2>&1 && break; sleep 0.2; done
+# --count bounds it (60 s) should the interrupt below be lost.
+"$root/launch_scripts/ncs" watch --plain --refresh 5 --count 300 --scenario "$scenario" > "$work/watch.log" 2>&1 &
+watch_pid=$!
+sleep 2
+rosbag play --quiet "$work/live/ncs.bag" > /dev/null 2>&1
+sleep 1
+kill -INT "$watch_pid" 2>/dev/null
+wait "$watch_pid"
+check watch_prints_a_line_per_variant bash -c "for v in delay_free uncompensated compensated; do \
+  grep -q \"^\$v \" '$work/watch.log' || exit 1; done"
+check watch_sees_the_final_instant bash -c "tail -3 '$work/watch.log' | grep -c 'k=200 .*deadline_misses=0' | grep -qx 3"
+check watch_shows_the_compensated_age bash -c "tail -3 '$work/watch.log' | grep '^compensated ' | grep -Eq 'age=[0-9]+ '"
+kill "$core_pid" 2>/dev/null; wait "$core_pid" 2>/dev/null; core_pid=""
+
+failures=0
+for c in "${cases[@]}"; do [[ "$c" == *"<failure"* ]] && failures=$((failures + 1)); done
+mkdir -p "$(dirname "$xml")"
+{
+  echo "<?xml version=\"1.0\" encoding=\"UTF-8\"?>"
+  echo "<testsuite name=\"report\" tests=\"${#cases[@]}\" failures=\"$failures\" errors=\"0\">"
+  printf '%s\n' "${cases[@]}"
+  echo "</testsuite>"
+} > "$xml"
+[ "$failures" -eq 0 ]
