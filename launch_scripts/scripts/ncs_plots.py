@@ -182,9 +182,11 @@ def markdown_table(header, rows):
     return "\n".join(lines)
 
 
-def fit_section(fit, path, scenario):
+def fit_section(fit, path, scenario, results):
     if not fit:
-        return [f"No fit: `{path}` does not exist (`ncs fit --input ncs.bag --structure age --output {path}`)."]
+        source = os.path.join(results, "compensated", "trajectory.csv")
+        return [f"No fit: `{path}` does not exist "
+                f"(`ncs fit --input {source} --structure age --output {path}`)."]
     states = fit["states"]
     conf = (scenario or {}).get("delay", {})
     rows = []
@@ -232,7 +234,15 @@ def main():
     if unknown:
         raise InputError(f"{summary_path}: variant {unknown[0]!r} is not one of {VARIANTS}")
     trajectories = {v: read_csv(os.path.join(a.results, v, "trajectory.csv")) for v in variants}
-    ages = {v: read_csv(os.path.join(a.results, v, "ages.csv")) for v in variants}
+    # ages.csv (k = -W..N-1) is written by the ROS loop; the offline simulator's results have the
+    # ages of k = 0..N-1 in trajectory.csv only, which is then what the age plot shows (and says).
+    ages, ages_source = {}, "ages.csv"
+    for v in variants:
+        path = os.path.join(a.results, v, "ages.csv")
+        if os.path.exists(path):
+            ages[v] = read_csv(path)
+        else:
+            ages[v], ages_source = trajectories[v], "trajectory.csv (no ages.csv: k = 0..N-1 only)"
     scenario = read_yaml(a.scenario) if a.scenario else None
     fit = read_yaml(a.fit) if a.fit and os.path.exists(a.fit) else None
 
@@ -247,7 +257,7 @@ def main():
           "## Metrics", "", markdown_table(list(summary[0].keys()), [list(r.values()) for r in summary]), "",
           "## Trajectories (the paper's Figs. 3-5)", ""]
     md += [f"![{n}]({n})" for n in plots[:-1]]
-    md += ["", "## Ages", "", f"![ages]({plots[-1]})", "", "## Proxies' realized delays", ""]
+    md += ["", "## Ages", "", f"From {ages_source}.", "", f"![ages]({plots[-1]})", "", "## Proxies' realized delays", ""]
     if delay_plot:
         rows = [[f"{v}/{s}", len(d), f"{min(d):.3f}", f"{sum(d) / len(d):.3f}", f"{max(d):.3f}"]
                 for (v, s), d in sorted(delays.items())]
@@ -255,7 +265,7 @@ def main():
                f"![proxy delays]({delay_plot})"]
     else:
         md += ["No proxy_events.csv with released packets."]
-    md += ["", "## Delay chain: fitted and configured", ""] + fit_section(fit, a.fit, scenario)
+    md += ["", "## Delay chain: fitted and configured", ""] + fit_section(fit, a.fit, scenario, a.results)
     if chain_plot:
         md += ["", f"![transition matrix]({chain_plot})"]
     md += ["", "## Stability verdicts", ""]

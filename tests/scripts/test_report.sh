@@ -49,6 +49,13 @@ check summary_md_has_fit grep -q "^| 1 | 2 |" "$work/live/report/summary.md"
 # A second report of the same bag gives the same files again.
 check report_is_repeatable bash -c "'$root/launch_scripts/ncs' report --no-build '$work/live/ncs.bag' \
   --out '$work/again' > /dev/null 2>&1 && for f in ${files[*]}; do cmp '$work/live/report/'\$f '$work/again/'\$f || exit 1; done"
+# A results directory without a bag (e.g. the offline simulator's, which has no ages.csv).
+mkdir -p "$work/csv_only"
+cp -r "$work/live/summary.csv" "$work/live/delay_free" "$work/live/uncompensated" "$work/live/compensated" "$work/csv_only/"
+rm -f "$work/csv_only"/*/ages.csv
+check report_of_csvs_without_bag bash -c "'$root/launch_scripts/ncs' report --no-build '$work/csv_only' > /dev/null 2>&1 && \
+  grep -q '^From trajectory.csv' '$work/csv_only/report/summary.md' && grep -q '^No fit' '$work/csv_only/report/summary.md' && \
+  head -c 4 '$work/csv_only/report/y1.png' | grep -qa PNG"
 check missing_path_is_an_error bash -c "out=\$('$root/launch_scripts/ncs' report --no-build '$work/nothing' 2>&1); \
   test \$? -ne 0 && echo \"\$out\" | grep -q 'neither a results directory nor a bag'"
 echo no > "$work/not.bag"
@@ -69,7 +76,11 @@ kill -INT "$watch_pid" 2>/dev/null
 wait "$watch_pid"
 check watch_prints_a_line_per_variant bash -c "for v in delay_free uncompensated compensated; do \
   grep -q \"^\$v \" '$work/watch.log' || exit 1; done"
-check watch_sees_the_final_instant bash -c "tail -3 '$work/watch.log' | grep -c 'k=200 .*deadline_misses=0' | grep -qx 3"
+# The final instant k = N, with the deadline misses the run logger counted (summary.csv, last column).
+check watch_sees_the_final_instant bash -c "for v in delay_free uncompensated compensated; do \
+  misses=\$(grep \"^\$v,\" '$work/live/summary.csv' | awk -F, '{print \$NF}'); \
+  tail -3 '$work/watch.log' | grep \"^\$v \" | grep -q \"k=200 .*deadline_misses=\$misses\\\$\" || \
+    { tail -3 '$work/watch.log'; exit 1; }; done"
 check watch_shows_the_compensated_age bash -c "tail -3 '$work/watch.log' | grep '^compensated ' | grep -Eq 'age=[0-9]+ '"
 kill "$core_pid" 2>/dev/null; wait "$core_pid" 2>/dev/null; core_pid=""
 
