@@ -133,14 +133,18 @@ void PlantNode::run() {
 }
 
 void PlantNode::publishCounters() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  counters_pub_.publish(countersMsg(ros::this_node::getName(), session_,
+  std::unique_lock<std::mutex> lock(mutex_);
+  const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), session_,
                                     {{"samples", samples_published_},
                                      {"deadline_misses", sim_->deadlineMisses()},
                                      {"rejected_inputs", sim_->rejectedInputs()},
                                      {"applied_received", applied_received_},
                                      {"applied_stale", applied_stale_},
-                                     {"applied_duplicate", applied_duplicate_}}));
+                                     {"applied_duplicate", applied_duplicate_}});
+  // Published outside the lock: this normal-priority thread must not hold what the real-time
+  // loop threads wait for (priority inversion under load).
+  lock.unlock();
+  counters_pub_.publish(msg);
 }
 
 void PlantNode::spin() {

@@ -5,5 +5,5 @@ int main(int argc, char** argv) {
   return ncs::runNode(argc, argv, "run_logger", [] {
     ncs::RunLoggerNode node(ros::NodeHandle(), ros::NodeHandle("~"));
     node.spin();
-  });
+  }, ncs::Priority::kNormal);
 }

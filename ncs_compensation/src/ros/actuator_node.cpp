@@ -120,7 +120,7 @@ void ActuatorNode::tickLoop() {
 }
 
 void ActuatorNode::publishCounters() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_);
   const ActuatorCounters& c = buffer_.counters();
   std::vector<std::pair<std::string, uint64_t>> out = {{"accepted", c.accepted}};
   for (int r = 0; r < static_cast<int>(DropReason::kCount); ++r) {
@@ -130,7 +130,11 @@ void ActuatorNode::publishCounters() {
   out.emplace_back("held", c.held);
   out.emplace_back("ticks_late", ticks_late_);
   out.emplace_back("plant_sessions", plant_sessions_);
-  counters_pub_.publish(countersMsg(ros::this_node::getName(), plant_session_, out));
+  const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), plant_session_, out);
+  // Published outside the lock: this normal-priority thread must not hold what the real-time
+  // loop threads wait for (priority inversion under load).
+  lock.unlock();
+  counters_pub_.publish(msg);
 }
 
 void ActuatorNode::spin() {

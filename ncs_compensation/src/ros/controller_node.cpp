@@ -56,14 +56,18 @@ void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr
 }
 
 void ControllerNode::publishCounters() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_);
   std::vector<std::pair<std::string, uint64_t>> c;
   for (int v = 0; v < static_cast<int>(MeasurementVerdict::kCount); ++v) {
     const auto verdict = static_cast<MeasurementVerdict>(v);
     c.emplace_back(std::string("measurement_") + toString(verdict), filter_.count(verdict));
   }
   c.emplace_back("packets_published", published_);
-  counters_pub_.publish(countersMsg(ros::this_node::getName(), session_, c));
+  const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), session_, c);
+  // Published outside the lock: this normal-priority thread must not hold what the real-time
+  // loop threads wait for (priority inversion under load).
+  lock.unlock();
+  counters_pub_.publish(msg);
 }
 
 void ControllerNode::spin() {

@@ -156,9 +156,9 @@ void DelayProxyNode::publishEvent(const EmulatorEvent& e, const ros::Time& t_out
 }
 
 void DelayProxyNode::publishCounters() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_);
   const EmulatorCounters& c = emulator_->counters();
-  counters_pub_.publish(countersMsg(ros::this_node::getName(), 0,
+  const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), 0,
                                     {{"arrived", c.arrived},
                                      {"forwarded", c.forwarded},
                                      {"duplicated", c.duplicated},
@@ -173,7 +173,11 @@ void DelayProxyNode::publishCounters() {
                                      {"superseded", c.superseded},
                                      {"late", c.late},
                                      {"released", c.released},
-                                     {"in_flight", c.inFlight()}}));
+                                     {"in_flight", c.inFlight()}});
+  // Published outside the lock: this normal-priority thread must not hold what the real-time
+  // loop threads wait for (priority inversion under load).
+  lock.unlock();
+  counters_pub_.publish(msg);
 }
 
 void DelayProxyNode::spin() {

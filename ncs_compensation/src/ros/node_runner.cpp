@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <pthread.h>
 #include <sched.h>
@@ -15,8 +16,20 @@ namespace ncs {
 namespace {
 
 std::atomic<bool> g_stop{false};
-int g_realtime_priority = 50;
 std::atomic<bool> g_realtime_warned{false};
+std::string g_realtime_note;  // said once ROS logging works
+
+int realtimePriority() {
+  const char* text = std::getenv("NCS_REALTIME_PRIORITY");
+  if (!text) return 50;
+  char* end = nullptr;
+  const long value = std::strtol(text, &end, 10);
+  if (*text == '\0' || *end != '\0' || value < 0 || value > 99) {
+    throw ConfigError("environment NCS_REALTIME_PRIORITY", std::string("'") + text + "'",
+                      "must be 0 (off) or a SCHED_FIFO priority in 1..99");
+  }
+  return static_cast<int>(value);
+}
 
 void onSignal(int) { g_stop = true; }
 
@@ -29,21 +42,24 @@ void waitForStop() {
 }
 
 bool promoteToRealtime(const char* what) {
-  if (g_realtime_priority == 0) return false;
+  const int priority = realtimePriority();
+  if (priority == 0) return false;
   sched_param param{};
-  param.sched_priority = g_realtime_priority;
+  param.sched_priority = priority;
   const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
   if (error != 0) {
     if (!g_realtime_warned.exchange(true)) {
-      ROS_INFO("%s: no real-time priority for the %s thread (%s); running at normal priority",
-               ros::this_node::getName().c_str(), what, std::strerror(error));
+      g_realtime_note = std::string("no real-time priority for the ") + what + " thread (" +
+                        std::strerror(error) + "); running at normal priority";
+      if (ros::isInitialized()) ROS_INFO("%s: %s", ros::this_node::getName().c_str(), g_realtime_note.c_str());
     }
     return false;
   }
   return true;
 }
 
-int runNode(int argc, char** argv, const std::string& name, const std::function<void()>& body) {
+int runNode(int argc, char** argv, const std::string& name, const std::function<void()>& body,
+            Priority priority) {
   // roscpp's own handler shuts the node down at once; ours lets the node publish its final
   // counters first, so that a stopped run still accounts for every packet.
   ros::init(argc, argv, name, ros::init_options::NoSigintHandler);
@@ -51,12 +67,8 @@ int runNode(int argc, char** argv, const std::string& name, const std::function<
   std::signal(SIGTERM, onSignal);
   int code = kExitOk;
   try {
-    // One setting for every node of the loop (documented in README, "The ROS loop").
-    if (ros::param::get("/ncs/realtime_priority", g_realtime_priority) &&
-        (g_realtime_priority < 0 || g_realtime_priority > 99)) {
-      throw ConfigError("param /ncs/realtime_priority", std::to_string(g_realtime_priority),
-                        "must be 0 (off) or a SCHED_FIFO priority in 1..99");
-    }
+    // Before the first NodeHandle starts roscpp's threads, so that they inherit the priority.
+    if (priority == Priority::kRealtime) promoteToRealtime("main");
     body();
   } catch (const ConfigError& e) {
     ROS_FATAL("%s: invalid configuration: %s", ros::this_node::getName().c_str(), e.what());

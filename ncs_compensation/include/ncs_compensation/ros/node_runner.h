@@ -10,12 +10,18 @@
 
 namespace ncs {
 
+/// Whether a node's threads run with real-time priority (see promoteToRealtime()).
+enum class Priority { kRealtime, kNormal };
+
 /**
  * @brief ros::init (without roscpp's SIGINT handler), then @p body; a ConfigError is reported with
  *        ROS_FATAL and exit code kExitConfig (3), any other exception with kExitFailure (1).
+ *        With Priority::kRealtime the main thread is promoted first, so every thread of the node,
+ *        roscpp's own (socket writes, timers) included, inherits the priority.
  * Every node main is `return ncs::runNode(argc, argv, "name", [] { Node n(...); n.spin(); });`.
  */
-int runNode(int argc, char** argv, const std::string& name, const std::function<void()>& body);
+int runNode(int argc, char** argv, const std::string& name, const std::function<void()>& body,
+            Priority priority = Priority::kRealtime);
 
 /// True once SIGINT or SIGTERM arrived or ROS is shutting down.
 bool stopRequested();
@@ -24,11 +30,12 @@ bool stopRequested();
 void waitForStop();
 
 /**
- * @brief Gives the calling thread SCHED_FIFO priority `/ncs/realtime_priority` (default 50;
- *        0 turns it off) so that a loaded machine does not delay plant steps, actuator ticks,
+ * @brief Gives the calling thread SCHED_FIFO priority NCS_REALTIME_PRIORITY (environment, default
+ *        50; 0 turns it off) so that a loaded machine does not delay plant steps, actuator ticks,
  *        proxy releases and the loop's callbacks. Without the privilege (not root, no
  *        RLIMIT_RTPRIO) it says so once and the thread keeps its normal priority.
  * @return true when the thread now runs with real-time priority
+ * @throws ConfigError when NCS_REALTIME_PRIORITY is not an integer in 0..99
  */
 bool promoteToRealtime(const char* what);
 
