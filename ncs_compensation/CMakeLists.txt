@@ -16,6 +16,10 @@ endif()
 find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs rosbag)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+# Cyclone DDS between hosts (README "Cyclone DDS between hosts"): idlc generates the C types of
+# idl/ncs_loop.idl at build time; only src/ros/dds_channel.cpp includes them and <dds/dds.h>.
+find_package(CycloneDDS REQUIRED)
+idlc_generate(TARGET ncs_loop_idl FILES idl/ncs_loop.idl DEFAULT_EXTENSIBILITY final)
 
 add_message_files(FILES Measurement.msg ControlPacket.msg AppliedControl.msg ProxyEvent.msg Counters.msg)
 generate_messages(DEPENDENCIES std_msgs)
@@ -92,13 +96,15 @@ install(TARGETS ncs_stability check_stability
 add_library(ncs_ros
   src/ros/actuator_node.cpp
   src/ros/controller_node.cpp
+  src/ros/dds_channel.cpp
   src/ros/delay_proxy_node.cpp
+  src/ros/loop_channel.cpp
   src/ros/msg_conversions.cpp
   src/ros/node_runner.cpp
   src/ros/param_yaml.cpp
   src/ros/run_logger_node.cpp)
 target_include_directories(ncs_ros PUBLIC include ${catkin_INCLUDE_DIRS})
-target_link_libraries(ncs_ros PUBLIC ncs_core ncs_proxy_ros ${catkin_LIBRARIES})
+target_link_libraries(ncs_ros PUBLIC ncs_core ncs_proxy_ros ${catkin_LIBRARIES} PRIVATE ncs_loop_idl CycloneDDS::ddsc)
 add_dependencies(ncs_ros ${PROJECT_NAME}_generate_messages_cpp)
 foreach(node controller actuator delay_proxy run_logger)
   add_executable(${node}_node src/nodes/${node}_node_main.cpp)

@@ -29,6 +29,12 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bag_replay.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/bag-replay.xml"
     DEPENDENCIES run_logger_node plant_node controller_node actuator_node)
 
+  # Two hosts over Cyclone DDS in network namespaces (README "Cyclone DDS between hosts"); as
+  # root only, otherwise reported as skipped.
+  catkin_run_tests_target("multihost" "dds" "multihost-dds.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_multihost_dds.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/multihost-dds.xml"
+    DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node replay_check)
+
   # check_stability (README "Stability analysis").
   catkin_add_gtest(test_stability_tool integration/test_stability_tool.cpp)
   target_include_directories(test_stability_tool PRIVATE ${catkin_INCLUDE_DIRS})

@@ -11,23 +11,32 @@
   <arg name="proxy_control_config" default="$(find ncs_compensation)/config/proxy_paper_age.yaml"/>
   <arg name="output" default="log"/>
   <arg name="start_delay_s" default="1.0"/>                <!-- plant: wait before the first sample -->
+  <arg name="transport" default="ros"/>                    <!-- channel: ros (TCPROS) | dds (Cyclone DDS) -->
+  <arg name="dds_domain_id" default="0"/>                  <!-- DDS domain of the channel, 0..230 -->
+  <arg name="plant_side" default="true"/>                  <!-- false: no plant, no actuator (they run on another host) -->
 
   <group ns="$(arg variant)">
-    <node pkg="ncs_plant" type="plant_node" name="plant" output="$(arg output)">
+    <node if="$(arg plant_side)" pkg="ncs_plant" type="plant_node" name="plant" output="$(arg output)">
       <rosparam file="$(find ncs_plant)/config/plant.yaml" command="load"/>
+      <param name="transport" value="$(arg transport)"/>
+      <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
       <param name="start_delay_s" value="$(arg start_delay_s)" type="double"/>
       <remap from="measurement" to="plant/measurement"/>
       <remap from="applied" to="actuator/applied"/>
     </node>
 
     <node pkg="ncs_compensation" type="controller_node" name="controller" output="$(arg output)">
+      <param name="transport" value="$(arg transport)"/>
+      <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
       <remap from="measurement" to="controller/measurement" if="$(arg proxy)"/>
       <remap from="measurement" to="plant/measurement" unless="$(arg proxy)"/>
       <remap from="control" to="controller/control"/>
     </node>
 
-    <node pkg="ncs_compensation" type="actuator_node" name="actuator" output="$(arg output)">
+    <node if="$(arg plant_side)" pkg="ncs_compensation" type="actuator_node" name="actuator" output="$(arg output)">
       <rosparam file="$(find ncs_compensation)/config/actuator.yaml" command="load"/>
+      <param name="transport" value="$(arg transport)"/>
+      <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
       <param name="mode" value="$(arg mode)"/>
       <remap from="control" to="actuator/control" if="$(arg proxy)"/>
       <remap from="control" to="controller/control" unless="$(arg proxy)"/>
@@ -38,12 +47,16 @@
     <group if="$(arg proxy)">
       <node pkg="ncs_compensation" type="delay_proxy_node" name="proxy_measurement" output="$(arg output)">
         <rosparam file="$(arg proxy_measurement_config)" command="load"/>
+        <param name="transport" value="$(arg transport)"/>
+        <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
         <param name="stream" value="measurement"/>
         <remap from="in" to="plant/measurement"/>
         <remap from="out" to="controller/measurement"/>
       </node>
       <node pkg="ncs_compensation" type="delay_proxy_node" name="proxy_control" output="$(arg output)">
         <rosparam file="$(arg proxy_control_config)" command="load"/>
+        <param name="transport" value="$(arg transport)"/>
+        <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
         <param name="stream" value="control"/>
         <remap from="in" to="controller/control"/>
         <remap from="out" to="actuator/control"/>

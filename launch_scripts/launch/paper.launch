@@ -13,6 +13,9 @@
   <arg name="proxy_control_config" default="$(find ncs_compensation)/config/proxy_paper_age.yaml"/>
   <arg name="output" default="log"/>
   <arg name="logger_exit" default="true"/>
+  <arg name="transport" default="ros"/>  <!-- the loops' channels: ros (TCPROS) | dds (Cyclone DDS) -->
+  <!-- DDS: the unicast Cyclone config shipped in launch_scripts/cyclonedds unless CYCLONEDDS_URI is set -->
+  <env name="CYCLONEDDS_URI" value="$(eval optenv('CYCLONEDDS_URI', 'file://' + find('ncs_launch') + '/cyclonedds/unicast.xml'))"/>
   <!-- rosbag record looks for new topics once a second: give it time before the first sample. -->
   <arg name="start_delay_s" default="3.0" if="$(arg record)"/>
   <arg name="start_delay_s" default="1.0" unless="$(arg record)"/>  <!-- the logger ends the launch once it has written -->
@@ -26,6 +29,7 @@
     <arg name="proxy" value="false"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="start_delay_s" value="$(arg start_delay_s)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include file="$(find ncs_launch)/launch/loop.launch">
     <arg name="variant" value="uncompensated"/>
@@ -33,12 +37,14 @@
     <arg name="proxy_control_config" value="$(arg proxy_control_config)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="start_delay_s" value="$(arg start_delay_s)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
   <include file="$(find ncs_launch)/launch/loop.launch">
     <arg name="variant" value="compensated"/>
     <arg name="proxy_control_config" value="$(arg proxy_control_config)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="start_delay_s" value="$(arg start_delay_s)"/>
+    <arg name="transport" value="$(arg transport)"/>
   </include>
 
   <node pkg="ncs_compensation" type="run_logger_node" name="run_logger" output="screen" required="true">

@@ -12,3 +12,14 @@ mode: compensated
 # Stop ticking when no plant sample arrived for this many periods (>= 1, default 5): the plant
 # stopped; ticking resumes, re-anchored, when a plant (session) publishes again.
 plant_silence_periods: 5
+
+# The loop channel (README "Cyclone DDS between hosts"; set by loop.launch's arg `transport`):
+#   transport: ros | dds (default ros). ros: TCPROS with tcpNoDelay, one machine or a shared
+#     master. dds: Cyclone DDS, best-effort UDP between hosts, no shared master needed; the ROS
+#     topic is still published locally (rosbag on each host captures the run), and the DDS
+#     topic is `ncs` + the resolved ROS topic name. Cyclone reads its XML from CYCLONEDDS_URI
+#     (launch_scripts/cyclonedds/unicast.xml: unicast peers, no multicast).
+#   dds/domain_id: DDS domain of the channel (integer 0..230, default 0); both ends must agree.
+#   dds/history_depth: keep-last depth of the DDS writer and reader (samples, 1..1000, default 16).
+# transport: ros
+# dds: {domain_id: 0, history_depth: 16}

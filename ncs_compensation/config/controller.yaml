@@ -1,8 +1,18 @@
-# controller_node has no private parameters (an unknown ~key is refused). It reads the plant's
+# controller_node has no private parameters but the loop channel's below (an unknown ~key is refused). It reads the plant's
 # nominal model A, B, the gain K, the feed-forward N, the horizon H and the set-point schedule from
 # the scenario under `scenario` (searched upwards from the node's namespace; see
 # paper_scenario.yaml). Topics: subscribes `measurement` (Measurement, tcpNoDelay), publishes
 # `control` (ControlPacket: U(s..s+H|s) with the measurement's s, plant session and sample stamp)
 # and `~counters` (measurements accepted / new_session / older / duplicate / malformed /
 # stale_session, packets published).
+# The loop channel (README "Cyclone DDS between hosts"; set by loop.launch's arg `transport`):
+#   transport: ros | dds (default ros). ros: TCPROS with tcpNoDelay, one machine or a shared
+#     master. dds: Cyclone DDS, best-effort UDP between hosts, no shared master needed; the ROS
+#     topic is still published locally (rosbag on each host captures the run), and the DDS
+#     topic is `ncs` + the resolved ROS topic name. Cyclone reads its XML from CYCLONEDDS_URI
+#     (launch_scripts/cyclonedds/unicast.xml: unicast peers, no multicast).
+#   dds/domain_id: DDS domain of the channel (integer 0..230, default 0); both ends must agree.
+#   dds/history_depth: keep-last depth of the DDS writer and reader (samples, 1..1000, default 16).
+# transport: ros
+# dds: {domain_id: 0, history_depth: 16}
 {}

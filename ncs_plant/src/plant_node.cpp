@@ -3,7 +3,7 @@
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/config_error.h"
 #include "ncs_compensation/ros/loop_clock.h"
-#include "ncs_compensation/ros/loop_subscribe.h"
+#include "ncs_compensation/ros/loop_channel.h"
 #include "ncs_compensation/ros/msg_conversions.h"
 #include "ncs_compensation/ros/node_runner.h"
 #include "ncs_compensation/ros/param_yaml.h"
@@ -11,7 +11,7 @@
 namespace ncs {
 
 PlantNodeOptions parsePlantOptions(const YamlReader& r) {
-  r.rejectUnknownKeys({"start_delay_s", "connection_timeout_s", "expected_subscribers"});
+  r.rejectUnknownKeys(withChannelKeys({"start_delay_s", "connection_timeout_s", "expected_subscribers"}));
   PlantNodeOptions o;
   o.start_delay_s = r.getDouble("start_delay_s", o.start_delay_s);
   if (!(o.start_delay_s >= 0)) throw ConfigError(r.where("start_delay_s"), std::to_string(o.start_delay_s), "must be >= 0 s");
@@ -34,7 +34,8 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       session_(newSessionId()),
       sim_(std::make_unique<PlantSimulator>(scenario_.plantModel(), -scenario_.warmup_steps)),
       last_stepped_k_(-scenario_.warmup_steps - 1) {
-  measurement_pub_ = nh_.advertise<ncs_compensation::Measurement>("measurement", 100);
+  measurement_out_ = std::make_unique<ChannelSender<ncs_compensation::Measurement>>(
+      nh_, "measurement", parseChannelOptions(privateParams(private_nh)));
   counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
   applied_sub_ = subscribeLoop<ncs_compensation::AppliedControl>(
       nh_, "applied", &loop_queue_, [this](const auto& m) { onApplied(m); });
@@ -65,14 +66,14 @@ void PlantNode::onApplied(const ncs_compensation::AppliedControl::ConstPtr& msg)
 bool PlantNode::waitForConnections() {
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(options_.connection_timeout_s);
   while (!stopRequested()) {
-    const bool ready = measurement_pub_.getNumSubscribers() >= static_cast<uint32_t>(options_.expected_subscribers) &&
+    const bool ready = measurement_out_->subscribers() >= static_cast<uint32_t>(options_.expected_subscribers) &&
                        applied_sub_.getNumPublishers() >= 1;
     if (ready) return true;
     if (ros::WallTime::now() > deadline) {
       ROS_WARN("%s: after %.1f s only %u of %d subscribers of %s and %u publishers of %s; starting anyway",
                ros::this_node::getName().c_str(), options_.connection_timeout_s,
-               measurement_pub_.getNumSubscribers(), options_.expected_subscribers,
-               measurement_pub_.getTopic().c_str(), applied_sub_.getNumPublishers(),
+               measurement_out_->subscribers(), options_.expected_subscribers,
+               measurement_out_->describe().c_str(), applied_sub_.getNumPublishers(),
                applied_sub_.getTopic().c_str());
       return true;
     }
@@ -121,7 +122,7 @@ void PlantNode::run() {
     msg.sample_stamp = t_k;
     msg.header.stamp = t_k;
     msg.send_stamp = ros::Time::now();
-    measurement_pub_.publish(msg);
+    measurement_out_->send(msg);
     std::lock_guard<std::mutex> lock(mutex_);
     ++samples_published_;
   }
@@ -139,7 +140,8 @@ void PlantNode::publishCounters() {
                                      {"rejected_inputs", sim_->rejectedInputs()},
                                      {"applied_received", applied_received_},
                                      {"applied_stale", applied_stale_},
-                                     {"applied_duplicate", applied_duplicate_}}));
+                                     {"applied_duplicate", applied_duplicate_},
+                                     {"dds_write_failures", measurement_out_->writeFailures()}}));
 }
 
 void PlantNode::spin() {

@@ -100,6 +100,8 @@ class ProxyModels : public ::testing::Test {
   EmulatorOptions proxyOptions(ros::NodeHandle& nh, const std::string& ns) {
     YamlReader r = paramsAsYaml(nh, ns, true);
     YAML::Node node = YAML::Clone(r.node());
+    node.remove("transport");  // the loop channel's keys (loop_channel.h), not the emulator's
+    node.remove("dds");
     node["sampling_period_s"] = std::to_string(scenario_.sampling_period_s);
     return parseEmulatorOptions(YamlReader(node, r.location()));
   }

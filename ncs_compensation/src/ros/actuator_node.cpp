@@ -10,7 +10,7 @@
 namespace ncs {
 
 ActuatorNodeOptions parseActuatorOptions(const YamlReader& r) {
-  r.rejectUnknownKeys({"mode", "plant_silence_periods"});
+  r.rejectUnknownKeys(withChannelKeys({"mode", "plant_silence_periods"}));
   ActuatorNodeOptions o;
   const std::string mode = r.getString("mode", "compensated");
   if (mode == "compensated") {
@@ -36,8 +36,9 @@ ActuatorNode::ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       buffer_(scenario_.plant.inputSize(), scenario_.horizon, options_.mode) {
   applied_pub_ = nh_.advertise<ncs_compensation::AppliedControl>("applied", 100);
   counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
-  control_sub_ = subscribeLoop<ncs_compensation::ControlPacket>(
-      nh_, "control", &loop_queue_, [this](const auto& m) { onControl(m); });
+  control_in_ = std::make_unique<ChannelReceiver<ncs_compensation::ControlPacket>>(
+      nh_, "control", &loop_queue_, [this](const auto& m) { onControl(m); },
+      parseChannelOptions(privateParams(private_nh)));
   measurement_sub_ = subscribeLoop<ncs_compensation::Measurement>(
       nh_, "measurement", &loop_queue_, [this](const auto& m) { onMeasurement(m); });
   counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
@@ -121,6 +122,7 @@ void ActuatorNode::publishCounters() {
   out.emplace_back("held", c.held);
   out.emplace_back("ticks_late", ticks_late_);
   out.emplace_back("plant_sessions", plant_sessions_);
+  out.emplace_back("dds_samples_lost", control_in_->samplesLost());
   counters_pub_.publish(countersMsg(ros::this_node::getName(), plant_session_, out));
 }
 

@@ -1,7 +1,7 @@
 #include "ncs_compensation/ros/controller_node.h"
 
 #include "ncs_compensation/ControlPacket.h"
-#include "ncs_compensation/ros/loop_subscribe.h"
+#include "ncs_compensation/ros/loop_channel.h"
 #include "ncs_compensation/ros/msg_conversions.h"
 #include "ncs_compensation/ros/node_runner.h"
 #include "ncs_compensation/ros/param_yaml.h"
@@ -15,17 +15,19 @@ ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       predictor_(scenario_.predictor()),
       filter_(scenario_.plant.stateSize()),
       session_(newSessionId()) {
-  privateParams(private_nh_).rejectUnknownKeys({});
-  control_pub_ = nh_.advertise<ncs_compensation::ControlPacket>("control", 100);
+  const YamlReader params = privateParams(private_nh_);
+  params.rejectUnknownKeys(withChannelKeys({}));
+  const ChannelOptions channel = parseChannelOptions(params);
+  control_out_ = std::make_unique<ChannelSender<ncs_compensation::ControlPacket>>(nh_, "control", channel);
   counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
-  measurement_sub_ = subscribeLoop<ncs_compensation::Measurement>(
-      nh_, "measurement", &loop_queue_, [this](const auto& m) { onMeasurement(m); });
+  measurement_in_ = std::make_unique<ChannelReceiver<ncs_compensation::Measurement>>(
+      nh_, "measurement", &loop_queue_, [this](const auto& m) { onMeasurement(m); }, channel);
   counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
     publishCounters();
   });
-  ROS_INFO("%s: session %lu, H = %d, predicting from %s", ros::this_node::getName().c_str(),
-           static_cast<unsigned long>(session_), predictor_.horizon(),
-           measurement_sub_.getTopic().c_str());
+  ROS_INFO("%s: session %lu, H = %d, predicting from %s to %s", ros::this_node::getName().c_str(),
+           static_cast<unsigned long>(session_), predictor_.horizon(), measurement_in_->describe().c_str(),
+           control_out_->describe().c_str());
 }
 
 void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
@@ -51,7 +53,7 @@ void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr
   out.sample_stamp = msg->sample_stamp;  // carried, never rewritten
   out.send_stamp = ros::Time::now();
   out.header.stamp = out.send_stamp;
-  control_pub_.publish(out);
+  control_out_->send(out);
   ++published_;
 }
 
@@ -63,6 +65,8 @@ void ControllerNode::publishCounters() {
     c.emplace_back(std::string("measurement_") + toString(verdict), filter_.count(verdict));
   }
   c.emplace_back("packets_published", published_);
+  c.emplace_back("dds_write_failures", control_out_->writeFailures());
+  c.emplace_back("dds_samples_lost", measurement_in_->samplesLost());
   counters_pub_.publish(countersMsg(ros::this_node::getName(), session_, c));
 }
 

@@ -5,7 +5,7 @@
 #include "ncs_compensation/ProxyEvent.h"
 #include "ncs_compensation/config_error.h"
 #include "ncs_compensation/matrix_format.h"
-#include "ncs_compensation/ros/loop_subscribe.h"
+#include "ncs_compensation/ros/loop_channel.h"
 #include "ncs_compensation/ros/msg_conversions.h"
 #include "ncs_compensation/ros/node_runner.h"
 #include "ncs_compensation/ros/param_yaml.h"
@@ -33,7 +33,7 @@ int64_t sourceOf(const ncs_compensation::ControlPacket& m) { return m.source_k; 
 }  // namespace
 
 EmulatorOptions proxyOptionsFromParams(const YamlReader& params, const Scenario& scenario) {
-  YAML::Node node = YAML::Clone(params.node());
+  YAML::Node node = YAML::Clone(withoutChannelKeys(params).node());  // the channel is not the emulator's
   const std::string where = params.location();
   completeFromScenario(node, "sampling_period_s", formatDouble(scenario.sampling_period_s), where,
                        "sampling_period_s");
@@ -66,7 +66,9 @@ EmulatorOptions proxyOptionsFromParams(const YamlReader& params, const Scenario&
 
 DelayProxyNode::DelayProxyNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : nh_(nh), private_nh_(private_nh), scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))) {
-  const EmulatorOptions options = proxyOptionsFromParams(privateParams(private_nh_), scenario_);
+  const YamlReader params = privateParams(private_nh_);
+  const ChannelOptions channel = parseChannelOptions(params);
+  const EmulatorOptions options = proxyOptionsFromParams(params, scenario_);
   std::vector<TraceRecord> trace;
   if (options.delay.model == DelayModelKind::kTrace) trace = loadDelayTrace(options.delay);
   emulator_ = std::make_unique<NetworkEmulator>(options, std::move(trace));
@@ -74,21 +76,25 @@ DelayProxyNode::DelayProxyNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
   if (options.stream == Stream::kMeasurement) {
     using Msg = ncs_compensation::Measurement;
-    out_pub_ = nh_.advertise<Msg>("out", 100);
-    in_sub_ = subscribeLoop<Msg>(nh_, "in", &loop_queue_, [this](const auto& m) { onMessage<Msg>(m); });
-    publish_out_ = [this](const boost::shared_ptr<const void>& m) { out_pub_.publish(*boost::static_pointer_cast<const Msg>(m)); };
+    out_measurement_ = std::make_unique<ChannelSender<Msg>>(nh_, "out", channel);
+    in_measurement_ = std::make_unique<ChannelReceiver<Msg>>(
+        nh_, "in", &loop_queue_, [this](const auto& m) { onMessage<Msg>(m); }, channel);
+    publish_out_ = [this](const boost::shared_ptr<const void>& m) { out_measurement_->send(*boost::static_pointer_cast<const Msg>(m)); };
+    describe_ = in_measurement_->describe() + " -> " + out_measurement_->describe();
   } else {
     using Msg = ncs_compensation::ControlPacket;
-    out_pub_ = nh_.advertise<Msg>("out", 100);
-    in_sub_ = subscribeLoop<Msg>(nh_, "in", &loop_queue_, [this](const auto& m) { onMessage<Msg>(m); });
-    publish_out_ = [this](const boost::shared_ptr<const void>& m) { out_pub_.publish(*boost::static_pointer_cast<const Msg>(m)); };
+    out_control_ = std::make_unique<ChannelSender<Msg>>(nh_, "out", channel);
+    in_control_ = std::make_unique<ChannelReceiver<Msg>>(
+        nh_, "in", &loop_queue_, [this](const auto& m) { onMessage<Msg>(m); }, channel);
+    publish_out_ = [this](const boost::shared_ptr<const void>& m) { out_control_->send(*boost::static_pointer_cast<const Msg>(m)); };
+    describe_ = in_control_->describe() + " -> " + out_control_->describe();
   }
   counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
     publishCounters();
   });
-  ROS_INFO("%s: %s stream, delay model %s, loss %s, %s -> %s", ros::this_node::getName().c_str(),
+  ROS_INFO("%s: %s stream, delay model %s, loss %s, %s", ros::this_node::getName().c_str(),
            toString(options.stream).c_str(), toString(options.delay.model).c_str(),
-           toString(options.loss.model).c_str(), in_sub_.getTopic().c_str(), out_pub_.getTopic().c_str());
+           toString(options.loss.model).c_str(), describe_.c_str());
 }
 
 template <class Msg>
@@ -172,7 +178,11 @@ void DelayProxyNode::publishCounters() {
                                      {"superseded", c.superseded},
                                      {"late", c.late},
                                      {"released", c.released},
-                                     {"in_flight", c.inFlight()}}));
+                                     {"in_flight", c.inFlight()},
+                                     {"dds_write_failures", out_measurement_ ? out_measurement_->writeFailures()
+                                                                             : out_control_->writeFailures()},
+                                     {"dds_samples_lost", in_measurement_ ? in_measurement_->samplesLost()
+                                                                          : in_control_->samplesLost()}}));
 }
 
 void DelayProxyNode::spin() {

@@ -18,6 +18,8 @@
 #include <thread>
 
 #include "ncs_compensation/AppliedControl.h"
+#include "ncs_compensation/Measurement.h"
+#include "ncs_compensation/ros/loop_channel.h"
 #include "ncs_compensation/scenario.h"
 #include "ncs_plant/plant_simulator.h"
 
@@ -63,7 +65,8 @@ class PlantNode {
   ros::CallbackQueue loop_queue_;
   std::unique_ptr<ros::AsyncSpinner> loop_spinner_;
   ros::Subscriber applied_sub_;
-  ros::Publisher measurement_pub_, counters_pub_;
+  std::unique_ptr<ChannelSender<ncs_compensation::Measurement>> measurement_out_;  // ROS, + DDS if set
+  ros::Publisher counters_pub_;
   ros::WallTimer counters_timer_;
   std::thread run_thread_;
 };

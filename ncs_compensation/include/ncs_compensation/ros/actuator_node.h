@@ -18,6 +18,7 @@
 #include "ncs_compensation/ControlPacket.h"
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/actuator_buffer.h"
+#include "ncs_compensation/ros/loop_channel.h"
 #include "ncs_compensation/scenario.h"
 
 namespace ncs {
@@ -60,10 +61,12 @@ class ActuatorNode {
 
   ros::CallbackQueue loop_queue_;
   std::unique_ptr<ros::AsyncSpinner> loop_spinner_;
-  ros::Subscriber control_sub_, measurement_sub_;
+  ros::Subscriber measurement_sub_;  // local (plant host): always TCPROS
   ros::Publisher applied_pub_, counters_pub_;
   ros::WallTimer counters_timer_;
   std::thread tick_thread_;
+  // Last, so destroyed first: the DDS reader thread is joined before what its callback uses goes.
+  std::unique_ptr<ChannelReceiver<ncs_compensation::ControlPacket>> control_in_;  // TCPROS or DDS
 };
 
 }  // namespace ncs

@@ -2,7 +2,7 @@
  * @file controller_node.h
  * @brief controller_node: event-driven m-step prediction (eq. 7, 8) on each new measurement.
  *
- * Subscribes `measurement` (ncs_compensation/Measurement, tcpNoDelay), publishes `control`
+ * Subscribes `measurement` (ncs_compensation/Measurement, tcpNoDelay or DDS: loop_channel.h), publishes `control`
  * (ncs_compensation/ControlPacket) and `~counters`. Parameters: the scenario under `scenario`
  * (searched upwards from the node's namespace); see config/controller.yaml.
  */
@@ -13,8 +13,10 @@
 
 #include <memory>
 
+#include "ncs_compensation/ControlPacket.h"
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/measurement_filter.h"
+#include "ncs_compensation/ros/loop_channel.h"
 #include "ncs_compensation/scenario.h"
 
 namespace ncs {
@@ -39,11 +41,12 @@ class ControllerNode {
   uint64_t published_ = 0;
   ros::CallbackQueue loop_queue_;  // the time-critical path, served by its own spinner
   std::unique_ptr<ros::AsyncSpinner> loop_spinner_;
-  ros::Subscriber measurement_sub_;
-  ros::Publisher control_pub_;
   ros::Publisher counters_pub_;
   ros::WallTimer counters_timer_;
   std::mutex mutex_;
+  // Last, so destroyed first: the DDS reader thread is joined before what its callback uses goes.
+  std::unique_ptr<ChannelSender<ncs_compensation::ControlPacket>> control_out_;
+  std::unique_ptr<ChannelReceiver<ncs_compensation::Measurement>> measurement_in_;  // TCPROS or DDS
 };
 
 }  // namespace ncs

@@ -18,7 +18,10 @@
 #include <mutex>
 #include <thread>
 
+#include "ncs_compensation/ControlPacket.h"
+#include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/network_emulator.h"
+#include "ncs_compensation/ros/loop_channel.h"
 #include "ncs_compensation/scenario.h"
 
 namespace ncs {
@@ -28,7 +31,8 @@ class YamlReader;
 /**
  * @brief The emulator options of a proxy: its private parameters, completed from the scenario
  *        (sampling_period_s, actuator_phase; seed and the age chain for the age model). A value
- *        given in both places must agree with the scenario's.
+ *        given in both places must agree with the scenario's. The channel keys (`transport`,
+ *        `dds`: loop_channel.h) are not the emulator's and are ignored here.
  * @throws ConfigError naming the parameter, value and rule
  */
 EmulatorOptions proxyOptionsFromParams(const YamlReader& params, const Scenario& scenario);
@@ -55,10 +59,16 @@ class DelayProxyNode {
 
   ros::CallbackQueue loop_queue_;
   std::unique_ptr<ros::AsyncSpinner> loop_spinner_;
-  ros::Subscriber in_sub_;
-  ros::Publisher out_pub_, events_pub_, counters_pub_;
+  ros::Publisher events_pub_, counters_pub_;
   ros::WallTimer counters_timer_;
   std::thread release_thread_;
+  std::string describe_;
+  // The channel, TCPROS or DDS (loop_channel.h): one pair, of the stream's message type. Last, so
+  // destroyed first: the DDS reader thread is joined before what its callback uses goes.
+  std::unique_ptr<ChannelSender<ncs_compensation::Measurement>> out_measurement_;
+  std::unique_ptr<ChannelSender<ncs_compensation::ControlPacket>> out_control_;
+  std::unique_ptr<ChannelReceiver<ncs_compensation::Measurement>> in_measurement_;
+  std::unique_ptr<ChannelReceiver<ncs_compensation::ControlPacket>> in_control_;
 };
 
 }  // namespace ncs

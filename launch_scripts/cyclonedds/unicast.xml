@@ -1,0 +1,30 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Cyclone DDS configuration of the loop's channel (README "Cyclone DDS between hosts"): unicast
+     discovery to a fixed list of peers, no multicast at all (this machine's loopback has none, and
+     lab networks often block it). Select it with
+       export CYCLONEDDS_URI=file://$PWD/launch_scripts/cyclonedds/unicast.xml
+     Edit through the environment (Cyclone expands ${VAR:-default}):
+       NCS_DDS_INTERFACE  the network interface (or its address) to use     default: lo
+       NCS_DDS_SELF       this host's address, for the other processes here  default: 127.0.0.1
+       NCS_DDS_PEER       the other host's address                           default: 127.0.0.1
+     Each process is one participant; unicast discovery probes participant indices
+     0..MaxAutoParticipantIndex on every peer, so that bounds the processes per host and domain
+     (the paper run has 15 loop processes on one host). -->
+<CycloneDDS xmlns="https://cdds.io/config">
+  <Domain Id="any">
+    <General>
+      <Interfaces>
+        <NetworkInterface name="${NCS_DDS_INTERFACE:-lo}"/>
+      </Interfaces>
+      <AllowMulticast>false</AllowMulticast>
+    </General>
+    <Discovery>
+      <ParticipantIndex>auto</ParticipantIndex>
+      <MaxAutoParticipantIndex>31</MaxAutoParticipantIndex>
+      <Peers>
+        <Peer address="${NCS_DDS_SELF:-127.0.0.1}"/>
+        <Peer address="${NCS_DDS_PEER:-127.0.0.1}"/>
+      </Peers>
+    </Discovery>
+  </Domain>
+</CycloneDDS>
