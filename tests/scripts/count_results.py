@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Counts the JUnit XML results of a catkin test run and prints 'N passed, N failed'.
 
-Usage: count_results.py RESULTS_DIR [TEST_LOG]
+Usage: count_results.py RESULTS_DIR [TEST_LOG [RUN_TESTS_STATUS]]
 Exit status 1 when any test failed or errored, when a test binary left no result (catkin writes a
 MISSING-RESULT failure for it), or when no test ran at all.
 """
@@ -13,6 +13,9 @@ import xml.etree.ElementTree as ET
 def main():
     results_dir = sys.argv[1]
     log = sys.argv[2] if len(sys.argv) > 2 else None
+    # `catkin_make run_tests` stops early when a test target cannot run: the results on disk are
+    # then incomplete, and that must not read as green.
+    run_status = int(sys.argv[3]) if len(sys.argv) > 3 else 0
     passed = failed = skipped = 0
     failures = []
     files = 0
@@ -42,6 +45,9 @@ def main():
                     skipped += 1
                 else:
                     passed += 1
+    if run_status != 0:
+        failed += 1
+        failures.append("catkin_make run_tests exited with status %d (see %s)" % (run_status, log))
     for line in failures:
         print("FAILED: " + line)
     if files == 0 or passed + failed == 0:
