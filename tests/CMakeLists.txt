@@ -61,3 +61,23 @@ endif()
 add_executable(generate_ages bench/generate_ages.cpp)
 target_include_directories(generate_ages PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(generate_ages ${catkin_LIBRARIES})
+
+# Benchmarks (tests/bench, README "Benchmarks"; run by `ncs bench`, not by `ncs test`).
+find_package(benchmark REQUIRED)
+add_executable(bench_compute bench/bench_compute.cpp)
+target_include_directories(bench_compute PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(bench_compute ${catkin_LIBRARIES} benchmark::benchmark)
+add_executable(bench_bare_pair bench/bare_pair.cpp)
+target_include_directories(bench_bare_pair PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(bench_bare_pair ${catkin_LIBRARIES})
+add_dependencies(bench_bare_pair ncs_compensation_generate_messages_cpp)
+add_executable(bench_loop_probe bench/loop_probe.cpp)
+target_include_directories(bench_loop_probe PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(bench_loop_probe ${catkin_LIBRARIES})
+add_dependencies(bench_loop_probe ncs_compensation_generate_messages_cpp)
+if(CATKIN_ENABLE_TESTING)
+  # The benchmark binaries start and print their header (measures nothing).
+  catkin_run_tests_target("bench" "smoke" "bench-smoke.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bench_smoke.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/bench-smoke.xml ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}"
+    DEPENDENCIES bench_compute bench_bare_pair bench_loop_probe)
+endif()

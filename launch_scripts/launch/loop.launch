@@ -12,7 +12,10 @@
   <arg name="output" default="log"/>
   <arg name="start_delay_s" default="1.0"/>                <!-- plant: wait before the first sample -->
 
+  <arg name="tcp_nodelay" default="true"/>                 <!-- false only for the benchmark -->
+
   <group ns="$(arg variant)">
+    <param name="tcp_nodelay" value="$(arg tcp_nodelay)" type="bool"/>
     <node pkg="ncs_plant" type="plant_node" name="plant" output="$(arg output)">
       <rosparam file="$(find ncs_plant)/config/plant.yaml" command="load"/>
       <param name="start_delay_s" value="$(arg start_delay_s)" type="double"/>

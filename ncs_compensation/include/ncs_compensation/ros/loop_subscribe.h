@@ -2,6 +2,10 @@
  * @file loop_subscribe.h
  * @brief The one way the loop subscribes: tcpNoDelay (Nagle adds ~40 ms otherwise) and a callback
  *        queue of the caller's, served by its own spinner (DESIGN.md §4).
+ *
+ * Only for the benchmark (tests/bench/bench_loop.sh): a `tcp_nodelay: false` parameter found by
+ * searching upwards from @p nh's namespace (loop.launch arg `tcp_nodelay`) subscribes without
+ * tcpNoDelay, to measure what Nagle costs. Default and every other use: tcpNoDelay on.
  */
 #pragma once
 
@@ -19,7 +23,10 @@ ros::Subscriber subscribeLoop(ros::NodeHandle& nh, const std::string& topic,
   ros::SubscribeOptions o = ros::SubscribeOptions::create<Msg>(
       topic, queue_size, boost::function<void(const boost::shared_ptr<const Msg>&)>(callback),
       ros::VoidPtr(), queue);
-  o.transport_hints = ros::TransportHints().tcpNoDelay();
+  bool no_delay = true;
+  std::string key;
+  if (nh.searchParam("tcp_nodelay", key)) nh.getParam(key, no_delay);
+  o.transport_hints = ros::TransportHints().tcpNoDelay(no_delay);
   return nh.subscribe(o);
 }
 

@@ -1,0 +1,69 @@
+// Google Benchmark (prints, asserts nothing): controller compute per measurement
+// (Predictor::predict, eq. 7/8) and actuator work per tick (ActuatorBuffer::accept + apply, eq. 9)
+// vs the state size n ∈ {2, 8, 20} and the horizon H = m ∈ {3, 10, 50}; q = p = 1 as in the paper.
+//   bench_compute [--benchmark_repetitions=5 --benchmark_report_aggregates_only=true]
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Dense>
+
+#include "ncs_compensation/actuator_buffer.h"
+#include "ncs_compensation/predictor.h"
+#include "ncs_compensation/setpoint_schedule.h"
+
+namespace {
+
+// A stable random plant: A scaled to spectral radius < 1 so the prediction stays finite.
+ncs::Predictor makePredictor(int n, int m) {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Random(n, n);
+  A *= 0.9 / std::max(1.0, A.eigenvalues().cwiseAbs().maxCoeff());
+  ncs::PredictorOptions o;
+  o.A = A;
+  o.B = Eigen::MatrixXd::Random(n, 1);
+  o.K = Eigen::MatrixXd::Random(1, n) * 0.1;
+  o.N = Eigen::MatrixXd::Ones(1, 1);
+  o.horizon = m;
+  return ncs::Predictor(o, "bench_compute");
+}
+
+void predict(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int m = static_cast<int>(state.range(1));
+  const ncs::Predictor predictor = makePredictor(n, m);
+  const ncs::SetpointSchedule h = ncs::SetpointSchedule::squareWave(1.0, 1000000);
+  const Eigen::VectorXd x = Eigen::VectorXd::Random(n);
+  int64_t s = 0;
+  for (auto _ : state) {
+    ncs::Prediction p = predictor.predict(s++, x, h);
+    benchmark::DoNotOptimize(p.u.data());
+  }
+}
+
+void actuatorTick(benchmark::State& state) {
+  const int m = static_cast<int>(state.range(1));
+  ncs::ActuatorBuffer buffer(1, m, ncs::ActuatorMode::kCompensated);
+  ncs::ControlPacket packet;
+  packet.u = Eigen::MatrixXd::Random(1, m + 1);
+  int64_t k = 1;
+  for (auto _ : state) {
+    // One packet per tick, one sample old: the steady state of the loop.
+    packet.source_k = k - 1;
+    packet.sequence = static_cast<uint64_t>(k);
+    ncs::AcceptResult r = buffer.accept(packet, k);
+    ncs::AppliedControl a = buffer.apply(k++);
+    benchmark::DoNotOptimize(r);
+    benchmark::DoNotOptimize(a.u.data());
+  }
+}
+
+void sizes(benchmark::internal::Benchmark* b) {
+  for (int n : {2, 8, 20}) {
+    for (int m : {3, 10, 50}) b->Args({n, m});
+  }
+  b->ArgNames({"n", "m"})->Unit(benchmark::kMicrosecond);
+}
+
+}  // namespace
+
+BENCHMARK(predict)->Apply(sizes);
+BENCHMARK(actuatorTick)->Apply(sizes);
+BENCHMARK_MAIN();
