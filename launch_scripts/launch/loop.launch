@@ -15,7 +15,10 @@
   <arg name="dds_domain_id" default="0"/>                  <!-- DDS domain of the channel, 0..230 -->
   <arg name="plant_side" default="true"/>                  <!-- false: no plant, no actuator (they run on another host) -->
 
+  <arg name="tcp_nodelay" default="true"/>                 <!-- false only for the benchmark -->
+
   <group ns="$(arg variant)">
+    <param name="tcp_nodelay" value="$(arg tcp_nodelay)" type="bool"/>
     <node if="$(arg plant_side)" pkg="ncs_plant" type="plant_node" name="plant" output="$(arg output)">
       <rosparam file="$(find ncs_plant)/config/plant.yaml" command="load"/>
       <param name="transport" value="$(arg transport)"/>
