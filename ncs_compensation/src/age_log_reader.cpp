@@ -117,7 +117,11 @@ class CsvAgeParser {
       if (field == age_column_ || field == k_column_) {
         const char* start = p;
         int64_t v = 0;
-        while (p < end && static_cast<unsigned>(*p - '0') < 10u) v = v * 10 + (*p++ - '0');
+        // Digits past the 18th are only counted (the line goes to the careful path): accumulating
+        // them would overflow int64 (found by fuzz_csv under UBSan).
+        for (; p < end && static_cast<unsigned>(*p - '0') < 10u; ++p) {
+          if (p - start < 18) v = v * 10 + (*p - '0');
+        }
         if (p == start || p - start > 18 || (p < end && *p != ',')) return false;
         if (field == age_column_) age = v;
         if (field == k_column_) k = v;

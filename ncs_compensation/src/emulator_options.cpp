@@ -22,7 +22,8 @@ std::string join(const std::vector<std::string>& items) {
 void rejectKeysOfOtherModels(const YamlReader& r, const std::string& what, const std::string& model,
                              const std::vector<std::string>& own, const std::vector<std::string>& all) {
   for (const auto& entry : r.node()) {
-    const std::string key = entry.first.as<std::string>();
+    if (!entry.first.IsScalar()) throw ConfigError(r.location(), "(complex key)", "keys must be plain names");
+    const std::string key = entry.first.Scalar();
     if (std::find(own.begin(), own.end(), key) != own.end()) continue;
     const bool of_other_model = std::find(all.begin(), all.end(), key) != all.end();
     const std::string takes = what + " model '" + model + "' takes: " + join(own);

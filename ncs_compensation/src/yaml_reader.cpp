@@ -97,7 +97,10 @@ YamlReader YamlReader::child(const std::string& key) const {
 void YamlReader::rejectUnknownKeys(const std::vector<std::string>& known) const {
   const std::set<std::string> allowed(known.begin(), known.end());
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    // A complex key ("? [a, b]") has no string form: refuse it rather than let yaml-cpp throw
+    // an exception without a location (found by fuzz_scenario).
+    if (!entry.first.IsScalar()) throw ConfigError(location_, describe(entry.first), "keys must be plain names");
+    const std::string key = entry.first.Scalar();
     if (!allowed.count(key)) {
       std::string list;
       for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
