@@ -61,3 +61,16 @@ endif()
 add_executable(generate_ages bench/generate_ages.cpp)
 target_include_directories(generate_ages PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(generate_ages ${catkin_LIBRARIES})
+
+if(CATKIN_ENABLE_TESTING)
+  # README "Reliability": every node and tool refuses bad configuration (exit 3, parameter, value,
+  # rule); nodes wait for /clock under /use_sim_time.
+  catkin_run_tests_target("param" "refusal" "param-refusal.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_param_refusal.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/param-refusal.xml"
+    DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node
+                 simulate_scenario check_stability replay_check)
+  # libFuzzer harnesses (tests/fuzz) built with clang, each run for a fixed number of inputs.
+  catkin_run_tests_target("fuzz" "harnesses" "fuzz.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fuzz.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz.xml ${CMAKE_CURRENT_BINARY_DIR}/fuzz ${CATKIN_DEVEL_PREFIX}/include 20000"
+    DEPENDENCIES ncs_compensation_generate_messages_cpp)
+endif()

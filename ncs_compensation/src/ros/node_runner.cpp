@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdio>
 
 #include "ncs_compensation/cli_args.h"
 #include "ncs_compensation/config_error.h"
@@ -14,6 +15,26 @@ namespace {
 std::atomic<bool> g_stop{false};
 
 void onSignal(int) { g_stop = true; }
+
+// Debian's log4cxx rosconsole backend prints nothing without a config file: a refusal must reach
+// the person who started the node, so it also goes to stderr.
+void reportFatal(const std::string& text) {
+  ROS_FATAL("%s", text.c_str());
+  std::fprintf(stderr, "[FATAL] %s\n", text.c_str());
+}
+
+// With /use_sim_time and no /clock yet, ros::Time::now() is 0: wait, so that nothing the node
+// publishes is stamped 0 and no grid is anchored at t0 = 0.
+void waitForValidTime() {
+  ros::start();  // subscribes /clock; started explicitly, so no NodeHandle lifetime ends the node
+  if (!ros::Time::isSimTime()) return;
+  bool said = false;
+  while (!ros::Time::isValid() && !stopRequested()) {
+    if (!said) ROS_INFO("%s: /use_sim_time is set, waiting for /clock", ros::this_node::getName().c_str());
+    said = true;
+    ros::Time::waitForValid(ros::WallDuration(0.1));
+  }
+}
 
 }  // namespace
 
@@ -31,12 +52,13 @@ int runNode(int argc, char** argv, const std::string& name, const std::function<
   std::signal(SIGTERM, onSignal);
   int code = kExitOk;
   try {
-    body();
+    waitForValidTime();
+    if (!stopRequested()) body();
   } catch (const ConfigError& e) {
-    ROS_FATAL("%s: invalid configuration: %s", ros::this_node::getName().c_str(), e.what());
+    reportFatal(ros::this_node::getName() + ": invalid configuration: " + e.what());
     code = kExitConfig;
   } catch (const std::exception& e) {
-    ROS_FATAL("%s: %s", ros::this_node::getName().c_str(), e.what());
+    reportFatal(ros::this_node::getName() + ": " + e.what());
     code = kExitFailure;
   }
   // Give the last messages (final counters) a moment on the wire before the sockets close.

@@ -11,8 +11,9 @@
 namespace ncs {
 
 /**
- * @brief ros::init (without roscpp's SIGINT handler), then @p body; a ConfigError is reported with
- *        ROS_FATAL and exit code kExitConfig (3), any other exception with kExitFailure (1).
+ * @brief ros::init (without roscpp's SIGINT handler); under /use_sim_time a wait until /clock gave
+ *        a valid time (so nothing is stamped 0); then @p body. A ConfigError is reported with
+ *        ROS_FATAL and on stderr, exit code kExitConfig (3); any other exception: kExitFailure (1).
  * Every node main is `return ncs::runNode(argc, argv, "name", [] { Node n(...); n.spin(); });`.
  */
 int runNode(int argc, char** argv, const std::string& name, const std::function<void()>& body);
