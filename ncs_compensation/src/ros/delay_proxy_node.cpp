@@ -113,21 +113,23 @@ void DelayProxyNode::onMessage(const boost::shared_ptr<const Msg>& msg) {
       stored_[e.handle] = msg;
     }
   }
+  wake_.notify_one();
 }
 
 void DelayProxyNode::releaseLoop() {
   promoteToRealtime("proxy release");
   while (!stopRequested()) {
     std::vector<EmulatorEvent> due;
-    double wait_s = 0.001;
     {
-      std::lock_guard<std::mutex> lock(mutex_);
-      const double now = ros::Time::now().toSec();
-      due = emulator_->popDue(now);
+      std::unique_lock<std::mutex> lock(mutex_);
+      due = emulator_->popDue(ros::Time::now().toSec());
       if (due.empty()) {
+        // Sleep to the next planned release, and wake at once when an arrival schedules an
+        // earlier one (a zero-delay packet must not wait for a polling period).
         const std::optional<double> next = emulator_->nextDue();
-        // Wake for the next release, but at least every 2 ms to see new arrivals.
-        wait_s = next ? std::clamp(*next - now, 0.0, 0.002) : 0.002;
+        const double wait_s = next ? std::clamp(*next - ros::Time::now().toSec(), 0.0, 0.05) : 0.05;
+        wake_.wait_for(lock, std::chrono::duration<double>(wait_s));
+        continue;
       }
     }
     for (const EmulatorEvent& e : due) {
@@ -142,7 +144,6 @@ void DelayProxyNode::releaseLoop() {
       publish_out_(msg);
       publishEvent(e, ros::Time::now());
     }
-    if (due.empty() && wait_s > 0) ros::WallDuration(wait_s).sleep();
   }
 }
 

@@ -15,6 +15,7 @@
 
 #include "ncs_compensation/ros/loop_subscribe.h"
 
+#include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -55,6 +56,7 @@ class DelayProxyNode {
   ros::NodeHandle private_nh_;
   Scenario scenario_;
   std::mutex mutex_;  // guards the emulator and the stored messages
+  std::condition_variable wake_;  // an arrival may have scheduled an earlier release
   std::unique_ptr<NetworkEmulator> emulator_;
   std::map<uint64_t, boost::shared_ptr<const void>> stored_;  // message per handle, as received
   std::function<void(const boost::shared_ptr<const void>&)> publish_out_;
