@@ -8,19 +8,9 @@ xml="$1"
 work="$(mktemp -d /tmp/ncs_bag_replay.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 scenario="$(rospack find ncs_compensation)/config/paper_scenario.yaml"
-cases=()
-check() {  # name, command...
-  local name="$1"; shift
-  local out
-  if out="$("$@" 2>&1)"; then
-    cases+=("<testcase classname=\"bag_replay\" name=\"$name\"/>")
-    echo "PASS $name"
-  else
-    out="$(echo "$out" | tail -5 | sed 's/&/\&amp;/g; s/</\&lt;/g; s/>/\&gt;/g; s/"/\&quot;/g')"
-    cases+=("<testcase classname=\"bag_replay\" name=\"$name\"><failure message=\"$name failed\">$out</failure></testcase>")
-    echo "FAIL $name: $out"
-  fi
-}
+JUNIT_SUITE=bag_replay
+# shellcheck source=junit_checks.sh
+source "$(dirname "${BASH_SOURCE[0]}")/junit_checks.sh"
 # Its own master port, so a master of the user (or another test) is left alone.
 export ROS_MASTER_URI=http://localhost:11411
 mkdir -p "$work/live"  # rosbag record does not create directories
@@ -34,13 +24,4 @@ for v in delay_free uncompensated compensated; do
   check "${v}_trajectory_identical" cmp "$work/live/$v/trajectory.csv" "$work/replayed/$v/trajectory.csv"
   check "${v}_ages_identical" cmp "$work/live/$v/ages.csv" "$work/replayed/$v/ages.csv"
 done
-failures=0
-for c in "${cases[@]}"; do [[ "$c" == *"<failure"* ]] && failures=$((failures + 1)); done
-mkdir -p "$(dirname "$xml")"
-{
-  echo "<?xml version=\"1.0\" encoding=\"UTF-8\"?>"
-  echo "<testsuite name=\"bag_replay\" tests=\"${#cases[@]}\" failures=\"$failures\" errors=\"0\">"
-  printf '%s\n' "${cases[@]}"
-  echo "</testsuite>"
-} > "$xml"
-[ "$failures" -eq 0 ]
+write_junit "$xml" bag_replay

@@ -6,19 +6,9 @@ set -uo pipefail
 xml="$1"
 bin="$2"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cases=()
-check() {  # name, command...
-  local name="$1"; shift
-  local out
-  if out="$("$@" 2>&1)"; then
-    cases+=("<testcase classname=\"bench_smoke\" name=\"$name\"/>")
-    echo "PASS $name"
-  else
-    out="$(echo "$out" | tail -5 | sed 's/&/\&amp;/g; s/</\&lt;/g; s/>/\&gt;/g; s/"/\&quot;/g')"
-    cases+=("<testcase classname=\"bench_smoke\" name=\"$name\"><failure message=\"$name failed\">$out</failure></testcase>")
-    echo "FAIL $name: $out"
-  fi
-}
+JUNIT_SUITE=bench_smoke
+# shellcheck source=junit_checks.sh
+source "$(dirname "${BASH_SOURCE[0]}")/junit_checks.sh"
 # One short Google Benchmark case: the header and the case's row must be printed.
 check compute_prints_rows bash -c "'$bin/bench_compute' --benchmark_filter='predict/n:2/m:3' \
   --benchmark_min_time=0.01 2>&1 | grep -q 'predict/n:2/m:3'"
@@ -27,13 +17,4 @@ check compute_lists_all_sizes bash -c "test \$('$bin/bench_compute' --benchmark_
 check bare_pair_prints_header bash -c "ROS_MASTER_URI=http://localhost:1 timeout 3 '$bin/bench_bare_pair' | grep -q 'bare_pair: ready'"
 check loop_probe_prints_header bash -c "ROS_MASTER_URI=http://localhost:1 timeout 3 '$bin/bench_loop_probe' | grep -q 'loop_probe: ready'"
 check bench_loop_help bash -c "'$here/bench/bench_loop.sh' --help | grep -q 'bench_loop.sh'"
-failures=0
-for c in "${cases[@]}"; do [[ "$c" == *"<failure"* ]] && failures=$((failures + 1)); done
-mkdir -p "$(dirname "$xml")"
-{
-  echo "<?xml version=\"1.0\" encoding=\"UTF-8\"?>"
-  echo "<testsuite name=\"bench_smoke\" tests=\"${#cases[@]}\" failures=\"$failures\" errors=\"0\">"
-  printf '%s\n' "${cases[@]}"
-  echo "</testsuite>"
-} > "$xml"
-[ "$failures" -eq 0 ]
+write_junit "$xml" bench_smoke

@@ -11,19 +11,9 @@ work="$(mktemp -d /tmp/ncs_report.XXXXXX)"
 core_pid=""
 trap '[ -n "$core_pid" ] && kill "$core_pid" 2>/dev/null; wait 2>/dev/null; rm -rf "$work"' EXIT
 scenario="$(rospack find ncs_compensation)/config/paper_scenario.yaml"
-cases=()
-check() {  # name, command...
-  local name="$1"; shift
-  local out
-  if out="$("$@" 2>&1)"; then
-    cases+=("<testcase classname=\"report\" name=\"$name\"/>")
-    echo "PASS $name"
-  else
-    out="$(echo "$out" | tail -5 | sed 's/&/\&amp;/g; s/</\&lt;/g; s/>/\&gt;/g; s/"/\&quot;/g')"
-    cases+=("<testcase classname=\"report\" name=\"$name\"><failure message=\"$name failed\">$out</failure></testcase>")
-    echo "FAIL $name: $out"
-  fi
-}
+JUNIT_SUITE=report
+# shellcheck source=junit_checks.sh
+source "$(dirname "${BASH_SOURCE[0]}")/junit_checks.sh"
 # Its own master port, so a master of the user (or another test) is left alone.
 port=11412
 export ROS_MASTER_URI=http://localhost:$port
@@ -84,13 +74,4 @@ check watch_sees_the_final_instant bash -c "for v in delay_free uncompensated co
 check watch_shows_the_compensated_age bash -c "tail -3 '$work/watch.log' | grep '^compensated ' | grep -Eq 'age=[0-9]+ '"
 kill "$core_pid" 2>/dev/null; wait "$core_pid" 2>/dev/null; core_pid=""
 
-failures=0
-for c in "${cases[@]}"; do [[ "$c" == *"<failure"* ]] && failures=$((failures + 1)); done
-mkdir -p "$(dirname "$xml")"
-{
-  echo "<?xml version=\"1.0\" encoding=\"UTF-8\"?>"
-  echo "<testsuite name=\"report\" tests=\"${#cases[@]}\" failures=\"$failures\" errors=\"0\">"
-  printf '%s\n' "${cases[@]}"
-  echo "</testsuite>"
-} > "$xml"
-[ "$failures" -eq 0 ]
+write_junit "$xml" report
