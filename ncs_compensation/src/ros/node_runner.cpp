@@ -88,8 +88,10 @@ int runNode(int argc, char** argv, const std::string& name, const std::function<
   std::signal(SIGTERM, onSignal);
   int code = kExitOk;
   try {
-    // Before roscpp starts its threads (ros::start, first NodeHandle), so that they inherit it.
-    if (priority == Priority::kRealtime) promoteToRealtime("main");
+    // Only the loop's own time-critical threads are promoted (plant steps, actuator ticks, proxy
+    // releases, loop queues); roscpp's internal threads keep normal, time-sliced scheduling: a
+    // whole process at SCHED_FIFO measured more deadline misses (README "Benchmarks").
+    if (priority == Priority::kNormal) setenv("NCS_REALTIME_PRIORITY", "0", 1);
     waitForValidTime();
     if (!stopRequested()) body();
   } catch (const ConfigError& e) {

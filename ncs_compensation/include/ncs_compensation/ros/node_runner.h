@@ -10,15 +10,14 @@
 
 namespace ncs {
 
-/// Whether a node's threads run with real-time priority (see promoteToRealtime()).
+/// Whether a node's time-critical threads may run with real-time priority (promoteToRealtime()).
 enum class Priority { kRealtime, kNormal };
 
 /**
  * @brief ros::init (without roscpp's SIGINT handler); under /use_sim_time a wait until /clock gave
  *        a valid time (so nothing is stamped 0); then @p body. A ConfigError is reported with
  *        ROS_FATAL and on stderr, exit code kExitConfig (3); any other exception: kExitFailure (1).
- *        With Priority::kRealtime the main thread is promoted first, so every thread of the node,
- *        roscpp's own (socket writes, timers) included, inherits the priority.
+ *        With Priority::kNormal promoteToRealtime() does nothing in this process.
  * Every node main is `return ncs::runNode(argc, argv, "name", [] { Node n(...); n.spin(); });`.
  */
 int runNode(int argc, char** argv, const std::string& name, const std::function<void()>& body,
