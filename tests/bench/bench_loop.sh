@@ -5,8 +5,9 @@
 # Rows: loop at 100 Hz and 1 kHz with tcpNoDelay and without (zero injected delay: passthrough
 # proxies), DDS when the nodes accept transport:=dds, the loop at 1 kHz with the paper's Markov
 # age on the control proxy (proxy release accuracy); bare roscpp pairs (same message, same rates);
-# Cyclone ddsperf ping-pong at 1 kHz. Every figure comes from tests/bench/loop_probe.cpp or
-# bare_pair.cpp "ROW" lines (kept in --raw FILE).
+# Cyclone ddsperf ping-pong at 1 kHz; the loop with NCS_REALTIME_PRIORITY=0 (all time-shared);
+# the machine baseline (timer_probe.cpp) and the vCPU steal time. Every figure comes from the
+# "ROW" lines of tests/bench/{loop_probe,bare_pair,timer_probe}.cpp (kept in --raw FILE).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 WS="$ROOT/catkin_ws"
@@ -43,6 +44,15 @@ for _ in $(seq 50); do rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
 DDS=0
 grep -q 'name="transport"' "$ROOT/launch_scripts/launch/loop.launch" && DDS=1
 
+# The probe and the bare pairs run at the priority of the nodes' roscpp threads (runNode: SCHED_FIFO
+# NCS_REALTIME_PRIORITY − 10), so that they measure what the loop's subscribers see; with
+# NCS_REALTIME_PRIORITY=0 (the "time-shared" rows) everything is time-shared.
+# (A prefix, not a wrapper function: "$!" of a backgrounded command must be the binary's pid.)
+rt_prefix() {
+  local rt=${NCS_REALTIME_PRIORITY:-50}
+  [ "$rt" -gt 0 ] && echo "chrt -f $((rt > 10 ? rt - 10 : 1))"
+  return 0
+}
 # loop LABEL PERIOD STEPS NODELAY PROXY_CONFIG [EXTRA roslaunch args]
 loop() {
   local label=$1 period=$2 steps=$3 nodelay=$4 proxy=$5; shift 5
@@ -50,7 +60,7 @@ loop() {
     tcp_nodelay:="$nodelay" proxy_control_config:="$proxy" "$@" >"$WORK/$label.log" 2>&1 &
   local lp=$!
   PIDS+=("$lp")
-  "$BIN/bench_loop_probe" _label:="$label" _launch_pid:="$lp" _variant:=bench _sampling_period_s:="$period" \
+  $(rt_prefix) "$BIN/bench_loop_probe" _label:="$label" _launch_pid:="$lp" _variant:=bench _sampling_period_s:="$period" \
     _actuator_phase:="$(sed -n 's/^actuator_phase: *//p' "$ROOT/ncs_compensation/config/paper_scenario.yaml")" \
     _steps:="$steps" _tcp_nodelay:="$nodelay" \
     _timeout_s:="$(awk -v s="$steps" -v t="$period" 'BEGIN{print s*t+60}')" >>"$RAW" 2>>"$WORK/probe.err" || true
@@ -60,14 +70,21 @@ loop() {
 # bare LABEL RATE COUNT NODELAY
 bare() {
   local label=$1 rate=$2 count=$3 nodelay=$4
-  "$BIN/bench_bare_pair" _mode:=pub _rate_hz:="$rate" _u_size:=4 _tcp_nodelay:="$nodelay" >/dev/null 2>&1 &
+  $(rt_prefix) "$BIN/bench_bare_pair" _mode:=pub _rate_hz:="$rate" _u_size:=4 _tcp_nodelay:="$nodelay" >/dev/null 2>&1 &
   local pp=$!
   PIDS+=("$pp")
-  "$BIN/bench_bare_pair" _mode:=sub _count:="$count" _label:="$label" _tcp_nodelay:="$nodelay" \
+  $(rt_prefix) "$BIN/bench_bare_pair" _mode:=sub _count:="$count" _label:="$label" _tcp_nodelay:="$nodelay" \
     _timeout_s:=120 | grep '^ROW' >>"$RAW" || true
   kill -INT "$pp" 2>/dev/null || true
   wait "$pp" 2>/dev/null || true
 }
+
+# Machine baseline (tests/bench/timer_probe.cpp): a bare real-time thread's wake-up lateness, idle
+# and while the 100 Hz loop runs, and the vCPU steal time over the whole benchmark.
+TIMER_S=30; [ "$QUICK" = 1 ] && TIMER_S=3
+steal_ms() { awk -v hz="$(getconf CLK_TCK)" '/^cpu[0-9]/{s+=$9} END{printf "%.0f", 1000*s/hz}' /proc/stat; }
+STEAL0=$(steal_ms); T0=$(date +%s)
+"$BIN/bench_timer_probe" idle_1kHz 1000 "$TIMER_S" >>"$RAW" || true
 
 PASS="$ROOT/ncs_compensation/config/proxy_passthrough.yaml"
 AGE="$ROOT/ncs_compensation/config/proxy_paper_age.yaml"
@@ -76,7 +93,10 @@ bare tcpros_100Hz_nodelay 100 $((BARE / 10)) true
 bare tcpros_100Hz_nagle 100 $((BARE / 10)) false
 bare tcpros_1kHz_nodelay 1000 "$BARE" true
 bare tcpros_1kHz_nagle 1000 "$BARE" false
+"$BIN/bench_timer_probe" during_loop_1kHz 1000 "$(awk -v s="$S100" 'BEGIN{print s*0.01}')" >>"$RAW" &
+TP=$!
 loop tcpros_100Hz_nodelay 0.01 "$S100" true "$PASS"
+wait "$TP" || true
 loop tcpros_100Hz_nagle 0.01 "$S100" false "$PASS"
 loop tcpros_1kHz_nodelay 0.001 "$S1K" true "$PASS"
 loop tcpros_1kHz_nagle 0.001 "$S1K" false "$PASS"
@@ -85,6 +105,10 @@ if [ "$DDS" = 1 ]; then
   loop dds_1kHz 0.001 "$S1K" true "$PASS" transport:=dds
 fi
 loop markov_1kHz 0.001 "$S1K" true "$AGE"
+NCS_REALTIME_PRIORITY=0 loop timeshared_100Hz_nodelay 0.01 "$S100" true "$PASS"
+NCS_REALTIME_PRIORITY=0 loop timeshared_1kHz_nodelay 0.001 "$S1K" true "$PASS"
+
+STEAL1=$(steal_ms); T1=$(date +%s)
 
 # Cyclone DDS ping-pong, 1 kHz, 128-byte samples (the ControlPacket is ~110 bytes): round trip.
 DDSPERF=""
@@ -114,15 +138,18 @@ echo "stamp − (t_k + θT). Bare: one hop, a roscpp pair with the same ControlP
 echo
 echo "| transport | rate | loop latency | bare pair one hop | loop − 4 × bare p50 | jitter | misses / 10^4 | CPU per node (% of one core) |"
 echo "|---|---|---|---|---|---|---|---|"
-for row in tcpros_100Hz_nodelay tcpros_100Hz_nagle tcpros_1kHz_nodelay tcpros_1kHz_nagle dds_100Hz dds_1kHz; do
+for row in tcpros_100Hz_nodelay tcpros_100Hz_nagle tcpros_1kHz_nodelay tcpros_1kHz_nagle dds_100Hz dds_1kHz \
+  timeshared_100Hz_nodelay timeshared_1kHz_nodelay; do
   rate=100Hz; [[ $row == *1kHz* ]] && rate=1kHz
   tr="${row%%_*}"; [[ $row == *nagle ]] && tr="TCPROS, no tcpNoDelay"; [[ $row == *nodelay ]] && tr="TCPROS, tcpNoDelay"
+  [[ $row == timeshared* ]] && tr="TCPROS, tcpNoDelay, no real-time priority"
   if [[ $row == dds* ]]; then
     tr="DDS"
     if [ "$DDS" = 0 ]; then echo "| DDS | $rate | not available in this build | — | — | — | — | — |"; continue; fi
   fi
-  lat=$(trip latency "$row"); b=$(trip bare "$row")
-  lp=$(field latency "$row" p50); bp=$(field bare "$row" p50)
+  bare_row=${row/timeshared/tcpros}
+  lat=$(trip latency "$row"); b=$(trip bare "$bare_row")
+  lp=$(field latency "$row" p50); bp=$(field bare "$bare_row" p50)
   add="n/a"; [ -n "$lp" ] && [ -n "$bp" ] && add=$(awk -v l="$lp" -v b="$bp" 'BEGIN{printf "%.3f", l-4*b}')
   mis=$(sed -n "s/^ROW misses $row .*per1e4=\([^ ]*\).*/\1/p" "$RAW" | head -1)
   st=$(sed -n "s/^ROW misses $row .*steps=\([^ ]*\).*/\1/p" "$RAW" | head -1)
@@ -131,6 +158,16 @@ for row in tcpros_100Hz_nodelay tcpros_100Hz_nagle tcpros_1kHz_nodelay tcpros_1k
 done
 echo
 echo "Cyclone DDS bare pair (ddsperf ping/pong, 1 kHz, 128 B, round trip, ms; median over seconds): ${DDSPERF:-ddsperf not installed}"
+echo
+timer() { local r; r=$(sed -n "s/^ROW timer $1 //p" "$RAW" | head -1); [ -n "$r" ] && echo "$r" || echo "n/a"; }
+echo "### Machine baseline (no ROS): wake-up lateness of a bare real-time thread, ms"
+echo
+echo "tests/bench/timer_probe.cpp: clock_nanosleep to absolute instants at 1 kHz, SCHED_FIFO at the"
+echo "loop threads' priority; over1ms / over5ms count wake-ups later than 1 / 5 ms."
+echo
+echo "- idle, ${TIMER_S} s: $(timer idle_1kHz)"
+echo "- while the 100 Hz TCPROS loop runs: $(timer during_loop_1kHz)"
+echo "- vCPU steal time (/proc/stat, both vCPUs) over the loop benchmark: $((STEAL1 - STEAL0)) ms in $((T1 - T0)) s"
 echo
 echo "### Delay proxy release accuracy (1 kHz, paper Markov age on the control channel)"
 echo

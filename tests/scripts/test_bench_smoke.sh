@@ -16,5 +16,8 @@ check compute_lists_all_sizes bash -c "test \$('$bin/bench_compute' --benchmark_
 # The ROS binaries without a master: they print their header before waiting for one.
 check bare_pair_prints_header bash -c "ROS_MASTER_URI=http://localhost:1 timeout 3 '$bin/bench_bare_pair' | grep -q 'bare_pair: ready'"
 check loop_probe_prints_header bash -c "ROS_MASTER_URI=http://localhost:1 timeout 3 '$bin/bench_loop_probe' | grep -q 'loop_probe: ready'"
+# The machine baseline: 100 wake-ups at 1 kHz are all counted; a bad rate is refused.
+check timer_probe_counts_wakeups bash -c "'$bin/bench_timer_probe' smoke 1000 0.1 | grep -q '^ROW timer smoke n=100 '"
+check timer_probe_refuses_bad_rate bash -c "'$bin/bench_timer_probe' smoke 0 1; test \$? -eq 2"
 check bench_loop_help bash -c "'$here/bench/bench_loop.sh' --help | grep -q 'bench_loop.sh'"
 write_junit "$xml" bench_smoke

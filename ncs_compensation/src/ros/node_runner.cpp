@@ -2,7 +2,9 @@
 
 #include <ros/ros.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -33,6 +35,24 @@ int realtimePriority() {
 }
 
 void onSignal(int) { g_stop = true; }
+
+// roscpp's own threads (the network poll thread that reads every loop message, XML-RPC, the
+// publication queues) carry the loop's traffic; time-shared, they wait behind any other work on
+// the machine: under load 6 the loop's p99 latency was 5.4 ms and 9 % of the 1 kHz steps missed,
+// with every thread at SCHED_FIFO 0.69 ms and none (README "Benchmarks"). So the whole process
+// runs at SCHED_FIFO ten levels below the loop threads, which promoteToRealtime() lifts above it.
+// Set before ros::start() so that every thread roscpp creates inherits it.
+void promoteProcess() {
+  const int priority = realtimePriority();
+  if (priority == 0) return;
+  sched_param param{};
+  param.sched_priority = std::max(1, priority - 10);
+  if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+    g_realtime_warned = true;
+    g_realtime_note = std::string("no real-time priority for this node's threads (") + std::strerror(errno) +
+                      "); running at normal priority";
+  }
+}
 
 // Debian's log4cxx rosconsole backend prints nothing without a config file: a refusal must reach
 // the person who started the node, so it also goes to stderr.
@@ -88,11 +108,11 @@ int runNode(int argc, char** argv, const std::string& name, const std::function<
   std::signal(SIGTERM, onSignal);
   int code = kExitOk;
   try {
-    // Only the loop's own time-critical threads are promoted (plant steps, actuator ticks, proxy
-    // releases, loop queues); roscpp's internal threads keep normal, time-sliced scheduling: a
-    // whole process at SCHED_FIFO measured more deadline misses (README "Benchmarks").
+    // The run logger only writes files: it must not take CPU from the loop.
     if (priority == Priority::kNormal) setenv("NCS_REALTIME_PRIORITY", "0", 1);
+    promoteProcess();  // before ros::start() creates roscpp's threads
     waitForValidTime();
+    if (!g_realtime_note.empty()) ROS_INFO("%s: %s", ros::this_node::getName().c_str(), g_realtime_note.c_str());
     if (!stopRequested()) body();
   } catch (const ConfigError& e) {
     reportFatal(ros::this_node::getName() + ": invalid configuration: " + e.what());

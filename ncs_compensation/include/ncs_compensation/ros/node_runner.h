@@ -17,7 +17,9 @@ enum class Priority { kRealtime, kNormal };
  * @brief ros::init (without roscpp's SIGINT handler); under /use_sim_time a wait until /clock gave
  *        a valid time (so nothing is stamped 0); then @p body. A ConfigError is reported with
  *        ROS_FATAL and on stderr, exit code kExitConfig (3); any other exception: kExitFailure (1).
- *        With Priority::kNormal promoteToRealtime() does nothing in this process.
+ *        With Priority::kRealtime the whole process (every roscpp thread) runs at SCHED_FIFO
+ *        NCS_REALTIME_PRIORITY − 10 (at least 1), below the threads promoteToRealtime() lifts;
+ *        with Priority::kNormal neither happens in this process.
  * Every node main is `return ncs::runNode(argc, argv, "name", [] { Node n(...); n.spin(); });`.
  */
 int runNode(int argc, char** argv, const std::string& name, const std::function<void()>& body,
