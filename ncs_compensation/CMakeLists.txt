@@ -131,7 +131,7 @@ install(DIRECTORY config/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config
 
 if(CATKIN_ENABLE_TESTING)
   foreach(name actuator_buffer loop_simulator markov_chain measurement_filter metrics plant_model predictor
-               results_writer scenario)
+               replay results_writer scenario)
     catkin_add_gtest(test_${name} test/test_${name}.cpp
                      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(test_${name} ncs_core gtest_main)

@@ -52,7 +52,16 @@ std::vector<AgeRecord> readAges(const std::string& path) {
 std::vector<int64_t> agesForReplay(const std::vector<AgeRecord>& ages, int64_t warmup_steps,
                                    int64_t steps, const std::string& where) {
   std::map<int64_t, int64_t> by_k;
-  for (const auto& a : ages) by_k[a.k] = a.age;
+  for (const auto& a : ages) {
+    // A miss means the plant held its input without the actuator applying one, which the loop
+    // simulator has no input for: say so instead of failing later on the age rule.
+    if (a.deadline_miss && a.k >= -warmup_steps && a.k < steps) {
+      throw ConfigError(where, "k = " + std::to_string(a.k),
+                        "it was a deadline miss (the plant held its previous input); an exact replay "
+                        "needs a run without deadline misses (see the plant's deadline_misses counter)");
+    }
+    by_k[a.k] = a.age;
+  }
   std::vector<int64_t> out;
   for (int64_t k = -warmup_steps; k < steps; ++k) {
     const auto it = by_k.find(k);

@@ -10,14 +10,12 @@
 set -u
 xml="$1"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-mkdir -p "$(dirname "$xml")"
-junit() {  # body of the suite, tests, failures, skipped
-  printf '<?xml version="1.0" encoding="UTF-8"?>\n<testsuite name="multihost_dds" tests="%s" failures="%s" errors="0" skipped="%s">\n%s\n</testsuite>\n' \
-    "$2" "$3" "$4" "$1" >"$xml"
-}
+JUNIT_SUITE=multihost_dds
+# shellcheck source=junit_checks.sh
+source "$here/junit_checks.sh"
 if [ "$(id -u)" -ne 0 ]; then
-  echo "SKIP multihost_dds: needs root to create network namespaces (ip netns); not run"
-  junit '<testcase classname="multihost_dds" name="two_namespaces_over_dds"><skipped message="not root: network namespaces need root"/></testcase>' 1 0 1
+  skip two_namespaces_over_dds "not root: network namespaces need root (ip netns); not run"
+  write_junit "$xml" multihost_dds
   exit 0
 fi
 P=ncs_plant_host C=ncs_ctrl_host
@@ -38,25 +36,7 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 1' INT TERM
 
-cases=()
-check() {  # name, command...
-  local name="$1"; shift
-  local out
-  if out="$("$@" 2>&1)"; then
-    cases+=("<testcase classname=\"multihost_dds\" name=\"$name\"/>")
-    echo "PASS $name"
-  else
-    out="$(echo "$out" | tail -8 | sed 's/&/\&amp;/g; s/</\&lt;/g; s/>/\&gt;/g; s/"/\&quot;/g')"
-    cases+=("<testcase classname=\"multihost_dds\" name=\"$name\"><failure message=\"$name failed\">$out</failure></testcase>")
-    echo "FAIL $name: $out"
-  fi
-}
-finish() {
-  local failures=0 c body=""
-  for c in "${cases[@]}"; do [[ "$c" == *"<failure"* ]] && failures=$((failures + 1)); body+="$c"$'\n'; done
-  junit "$body" "${#cases[@]}" "$failures" 0
-  exit 0
-}
+finish() { write_junit "$xml" multihost_dds; exit; }
 
 setup_hosts() {
   ip netns del "$P" 2>/dev/null; ip netns del "$C" 2>/dev/null  # left over from a killed run
@@ -68,7 +48,7 @@ setup_hosts() {
     ip -n "$P" -o addr show ncs_veth_p | grep -q "$PA/30" && ip -n "$C" -o addr show ncs_veth_c | grep -q "$CA/30"
 }
 check namespaces_joined_by_veth setup_hosts
-[[ "${cases[-1]}" == *"<failure"* ]] && finish
+last_failed && finish
 
 # Cyclone: the shipped unicast config; the plant host's copy also drops 5 % of its transmissions.
 cfg="$(rospack find ncs_launch)/cyclonedds/unicast.xml"
@@ -94,8 +74,9 @@ wait_master() {  # netns, env
   done
   return 1
 }
-check roscore_on_each_host bash -c "true" && wait_master "$P" "$penv" && wait_master "$C" "$cenv" ||
-  { cases[-1]='<testcase classname="multihost_dds" name="roscore_on_each_host"><failure message="a roscore did not come up"/></testcase>'; finish; }
+wait_masters() { wait_master "$P" "$penv" || { echo "no roscore in $P"; return 1; }; wait_master "$C" "$cenv" || { echo "no roscore in $C"; return 1; }; }
+check roscore_on_each_host wait_masters
+last_failed && finish
 
 mkdir -p "$work/plant"
 # shellcheck disable=SC2086

@@ -32,7 +32,7 @@ std::vector<AgeRecord> readAges(const std::string& path);
  * @brief The age sequence r_k for k = −W..N−1 that simulateLoop() takes. Start-up instants
  *        without any packet (age −1) become the age of a packet older than the run, k + W + 1,
  *        which the simulator treats like the ROS actuator (rest state, zero input).
- * @throws ConfigError when an instant is missing from the log
+ * @throws ConfigError when an instant is missing from the log or was a deadline miss
  */
 std::vector<int64_t> agesForReplay(const std::vector<AgeRecord>& ages, int64_t warmup_steps,
                                    int64_t steps, const std::string& where);
