@@ -21,7 +21,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CycloneDDS REQUIRED)
 idlc_generate(TARGET ncs_loop_idl FILES idl/ncs_loop.idl DEFAULT_EXTENSIBILITY final)
 
-add_message_files(FILES Measurement.msg ControlPacket.msg AppliedControl.msg ProxyEvent.msg Counters.msg)
+add_message_files(FILES Measurement.msg ControlPacket.msg AppliedControl.msg ProxyEvent.msg Counters.msg
+                  PacketReceipt.msg)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
@@ -38,6 +39,7 @@ add_library(ncs_core
   src/markov_chain.cpp
   src/matrix_format.cpp
   src/measurement_filter.cpp
+  src/stamp_check.cpp
   src/metrics.cpp
   src/plant_model.cpp
   src/predictor.cpp
@@ -160,6 +162,12 @@ if(CATKIN_ENABLE_TESTING)
                              ${CATKIN_DEVEL_PREFIX}/include)
   target_link_libraries(test_delay_trace_bag ncs_proxy_ros ${catkin_LIBRARIES} gtest_main)
   add_dependencies(test_delay_trace_bag ${PROJECT_NAME}_generate_messages_cpp)
+  # The layout check before deserialization (README "Reliability", F1); no roscore.
+  catkin_add_gtest(test_serialized_layout test/test_serialized_layout.cpp)
+  target_include_directories(test_serialized_layout PRIVATE include ${catkin_INCLUDE_DIRS}
+                             ${CATKIN_DEVEL_PREFIX}/include)
+  target_link_libraries(test_serialized_layout ${catkin_LIBRARIES} gtest_main)
+  add_dependencies(test_serialized_layout ${PROJECT_NAME}_generate_messages_cpp)
 endif()
 
 # Delay-chain fit (README, "Fitting the delay chain"): ROS-free library ncs_fit (Ceres), and the

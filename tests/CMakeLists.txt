@@ -23,6 +23,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_proxy_models rostest/proxy_models.test rostest/test_proxy_models.cpp)
   target_include_directories(test_proxy_models PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_proxy_models ${catkin_LIBRARIES})
+  # Hostile messages and crafted raw bytes against the running nodes (README "Reliability").
+  add_rostest_gtest(test_hostile_input rostest/hostile_input.test rostest/test_hostile_input.cpp)
+  target_include_directories(test_hostile_input PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_hostile_input ${catkin_LIBRARIES})
 
   # rosbag round trip of a whole run (shell-driven: two launches in sequence).
   catkin_run_tests_target("bag" "replay" "bag-replay.xml"

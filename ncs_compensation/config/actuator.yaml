@@ -2,7 +2,9 @@
 # the scenario under `scenario` (searched upwards from the node's namespace, see
 # paper_scenario.yaml). Topics: subscribes `control` (ControlPacket) and `measurement` (the local
 # plant's samples: grid and plant session), publishes `applied` (AppliedControl, one per instant)
-# and `~counters` (Counters, 1 Hz and at shutdown). Unknown keys are refused.
+# `~counters` (Counters, 1 Hz and at shutdown: accepted, dropped_<reason> of the control packets,
+# measurement_rejected_<reason> of the local samples, rejected_bad_layout, ...) and `~receipts`
+# (PacketReceipt per control packet received, with its verdict). Unknown keys are refused.
 
 # compensated: apply U(k|s) from the buffer, hold the last value when the age exceeds H
 # (paper eq. 9, Sec. 3.3). uncompensated: apply U(s|s) whatever the age (eq. 5).

@@ -3,8 +3,10 @@
 # the scenario under `scenario` (searched upwards from the node's namespace; see
 # paper_scenario.yaml). Topics: subscribes `measurement` (Measurement, tcpNoDelay), publishes
 # `control` (ControlPacket: U(s..s+H|s) with the measurement's s, plant session and sample stamp)
-# and `~counters` (measurements accepted / new_session / older / duplicate / malformed /
-# stale_session, packets published).
+# `~counters` (measurements accepted / new_session / older / duplicate / malformed (x or u_prev) /
+# stale_session / zero_stamp / future_stamp / past_stamp (stamp_check.h), packets published,
+# rejected_bad_layout: crafted bytes refused before deserialization) and `~receipts`
+# (PacketReceipt per measurement received, with its verdict; README "Results contract").
 # The loop channel (README "Cyclone DDS between hosts"; set by loop.launch's arg `transport`):
 #   transport: ros | dds (default ros). ros: TCPROS with tcpNoDelay, one machine or a shared
 #     master. dds: Cyclone DDS, best-effort UDP between hosts, no shared master needed; the ROS

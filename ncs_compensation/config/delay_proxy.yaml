@@ -122,7 +122,8 @@ reordering:
 #   r_eff applied at the target tick; iid: table index; trace: record index; none/constant: the
 #   Gilbert-Elliott state 0 good / 1 bad; else -1); decision: forward | reordered | duplicate |
 #   superseded | late | lost_bernoulli | lost_burst | lost_trace | trace_exhausted | rejected
-#   (rejected: unusable packet, e.g. non-finite stamps); intended_delay_s: the delay of this copy
+#   (rejected: unusable packet, e.g. non-finite stamps; age model: a sample stamp more than 1 s
+#   ahead of the arrival, stamp_check.h); intended_delay_s: the delay of this copy
 #   from arrival to release as drawn (model delay + reordering hold + duplication extra), i.e.
 #   t_out - t_in, NaN when dropped; t_out: planned release.
 # Counters (reported by the node): arrived, forwarded, duplicated, reordered, lost_bernoulli,

@@ -9,6 +9,9 @@ const char* toString(DropReason reason) {
     case DropReason::kMalformed: return "malformed";
     case DropReason::kFuture: return "future";
     case DropReason::kStaleSession: return "stale_session";
+    case DropReason::kZeroStamp: return "zero_stamp";
+    case DropReason::kFutureStamp: return "future_stamp";
+    case DropReason::kPastStamp: return "past_stamp";
     case DropReason::kCount: break;
   }
   return "unknown";
@@ -40,6 +43,9 @@ AcceptResult ActuatorBuffer::accept(const ControlPacket& packet, int64_t current
   if (packet.u.rows() != inputs_ || packet.u.cols() != horizon_ + 1 || !packet.u.allFinite()) {
     return drop(DropReason::kMalformed);
   }
+  if (packet.stamp == StampVerdict::kZero) return drop(DropReason::kZeroStamp);
+  if (packet.stamp == StampVerdict::kFuture) return drop(DropReason::kFutureStamp);
+  if (packet.stamp == StampVerdict::kPast) return drop(DropReason::kPastStamp);
   if (plant_session_ != 0 && packet.plant_session != plant_session_) {
     return drop(DropReason::kStaleSession);
   }

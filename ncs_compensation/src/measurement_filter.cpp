@@ -10,16 +10,25 @@ const char* toString(MeasurementVerdict verdict) {
     case MeasurementVerdict::kDuplicate: return "duplicate";
     case MeasurementVerdict::kMalformed: return "malformed";
     case MeasurementVerdict::kStaleSession: return "stale_session";
+    case MeasurementVerdict::kZeroStamp: return "zero_stamp";
+    case MeasurementVerdict::kFutureStamp: return "future_stamp";
+    case MeasurementVerdict::kPastStamp: return "past_stamp";
     case MeasurementVerdict::kCount: break;
   }
   return "unknown";
 }
 
 MeasurementVerdict MeasurementFilter::offer(uint64_t plant_session, int64_t k,
-                                            const Eigen::VectorXd& x) {
+                                            const Eigen::VectorXd& x, StampVerdict stamp) {
   MeasurementVerdict v;
   if (x.size() != states_ || !x.allFinite()) {
     v = MeasurementVerdict::kMalformed;
+  } else if (stamp == StampVerdict::kZero) {
+    v = MeasurementVerdict::kZeroStamp;
+  } else if (stamp == StampVerdict::kFuture) {
+    v = MeasurementVerdict::kFutureStamp;
+  } else if (stamp == StampVerdict::kPast) {
+    v = MeasurementVerdict::kPastStamp;
   } else if (has_session_ && plant_session == session_) {
     v = k > newest_k_ ? MeasurementVerdict::kAccepted
         : k == newest_k_ ? MeasurementVerdict::kDuplicate : MeasurementVerdict::kOlder;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "ncs_compensation/config_error.h"
+#include "ncs_compensation/stamp_check.h"
 
 namespace ncs {
 namespace {
@@ -187,6 +188,9 @@ std::vector<EmulatorEvent> NetworkEmulator::onArrival(const ArrivingPacket& pack
 std::vector<EmulatorEvent> NetworkEmulator::arriveAgeModel(const ArrivingPacket& packet, EmulatorEvent event,
                                                            double u_duplicate) {
   if (!std::isfinite(packet.sample_stamp_s)) return {drop(event, decision::kRejected)};
+  // t_s sets the release: a stamp ahead of the arrival by more than the hosts' clocks can
+  // disagree (stamp_check.h) would hold the packet for ever.
+  if (packet.sample_stamp_s > packet.t_in_s + StampLimits().max_lead_s) return {drop(event, decision::kRejected)};
   // The schedule draws one age per sample up to s: an index far ahead (a corrupt or foreign
   // packet) would make it draw for ever.
   const int64_t reference = largest_source_ ? *largest_source_ : options_.delay.first_k;

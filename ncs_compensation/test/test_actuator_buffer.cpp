@@ -120,5 +120,26 @@ TEST(ActuatorBuffer, APlantRestartForgetsThePacketButKeepsCounting) {
   EXPECT_EQ(buffer.counters().applied, 2u);
 }
 
+TEST(ActuatorBuffer, ImplausibleStampsAreRefusedByReasonWhateverElseThePacketIs) {
+  ActuatorBuffer buffer(1, 3, ActuatorMode::kCompensated);
+  ASSERT_TRUE(buffer.accept(packet(5, 3, 0.0), 6).accepted);
+  const StampVerdict bad[] = {StampVerdict::kZero, StampVerdict::kFuture, StampVerdict::kPast};
+  for (StampVerdict s : bad) {
+    ControlPacket p = packet(6, 3, 1.0);  // newer, well formed: only its stamp is wrong
+    p.stamp = s;
+    EXPECT_FALSE(buffer.accept(p, 6).accepted) << toString(s);
+  }
+  ControlPacket nan_and_zero = packet(6, 3, 1.0);
+  nan_and_zero.u(0, 0) = std::nan("");
+  nan_and_zero.stamp = StampVerdict::kZero;
+  EXPECT_EQ(buffer.accept(nan_and_zero, 6).reason, DropReason::kMalformed);  // malformed first
+  const ActuatorCounters& c = buffer.counters();
+  EXPECT_EQ(c.dropped[idx(DropReason::kZeroStamp)], 1u);
+  EXPECT_EQ(c.dropped[idx(DropReason::kFutureStamp)], 1u);
+  EXPECT_EQ(c.dropped[idx(DropReason::kPastStamp)], 1u);
+  EXPECT_EQ(buffer.packet().source_k, 5);  // the loop state is untouched
+  EXPECT_TRUE(buffer.accept(packet(6, 3, 1.0), 6).accepted);
+  EXPECT_STREQ(toString(DropReason::kPastStamp), "past_stamp");
+}
 }  // namespace
 }  // namespace ncs

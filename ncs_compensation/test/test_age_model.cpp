@@ -264,5 +264,22 @@ TEST(AgeModel, RejectsNonFiniteStampsAndAbsurdIndexJumps) {
   EXPECT_EQ(emulator.popDue(1.0).size(), 1u);
 }
 
+TEST(AgeModel, RejectsASampleStampFarAheadOfTheArrival) {
+  // t_s sets the release: a stamp 1 h ahead would keep the packet in flight for an hour.
+  const Scenario s = paper();
+  NetworkEmulator emulator(ageOptions(s, 1, 0.5));
+  ArrivingPacket p;
+  p.source_k = -4;
+  p.t_in_s = 100.0;
+  p.sample_stamp_s = 100.0 + 3600.0;
+  EXPECT_EQ(emulator.onArrival(p).at(0).decision, decision::kRejected);
+  p.sample_stamp_s = 100.0 + 1.001;
+  EXPECT_EQ(emulator.onArrival(p).at(0).decision, decision::kRejected);
+  p.sample_stamp_s = 100.0 + 0.5;  // within the clocks' tolerance: scheduled
+  EXPECT_NE(emulator.onArrival(p).at(0).decision, decision::kRejected);
+  EXPECT_EQ(emulator.counters().rejected, 2u);
+  EXPECT_EQ(emulator.counters().inFlight(), 1u);
+}
+
 }  // namespace
 }  // namespace ncs

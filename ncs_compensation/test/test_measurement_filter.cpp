@@ -34,5 +34,37 @@ TEST(MeasurementFilter, APlantRestartStartsOverAndRetiresTheOldSession) {
   EXPECT_EQ(f.offer(2, -3, x), MeasurementVerdict::kAccepted);
 }
 
+TEST(MeasurementFilter, ImplausibleStampsAreRefusedBeforeTheSessionLogic) {
+  MeasurementFilter f(1);
+  const Eigen::VectorXd x = Eigen::VectorXd::Zero(1);
+  EXPECT_EQ(f.offer(1, 0, x), MeasurementVerdict::kNewSession);
+  // A foreign session with a bad stamp neither starts a session nor retires the running one.
+  EXPECT_EQ(f.offer(9, 1, x, StampVerdict::kZero), MeasurementVerdict::kZeroStamp);
+  EXPECT_EQ(f.offer(9, 1, x, StampVerdict::kFuture), MeasurementVerdict::kFutureStamp);
+  EXPECT_EQ(f.offer(9, 1, x, StampVerdict::kPast), MeasurementVerdict::kPastStamp);
+  EXPECT_EQ(f.offer(1, 1, x, StampVerdict::kPast), MeasurementVerdict::kPastStamp);
+  EXPECT_EQ(f.currentSession(), 1u);
+  EXPECT_EQ(f.offer(1, 1, x), MeasurementVerdict::kAccepted);  // k = 1 was not taken by the refused ones
+  Eigen::VectorXd bad = x;
+  bad(0) = INFINITY;
+  EXPECT_EQ(f.offer(9, 2, bad, StampVerdict::kZero), MeasurementVerdict::kMalformed);  // malformed first
+  EXPECT_EQ(f.count(MeasurementVerdict::kZeroStamp), 1u);
+  EXPECT_EQ(f.count(MeasurementVerdict::kFutureStamp), 1u);
+  EXPECT_EQ(f.count(MeasurementVerdict::kPastStamp), 2u);
+  EXPECT_STREQ(toString(MeasurementVerdict::kFutureStamp), "future_stamp");
+}
+
+TEST(StampCheck, ZeroFarFutureFarPastAndNaNAreImplausible) {
+  const double now = 1.7e9;
+  EXPECT_EQ(checkStamp(now, now), StampVerdict::kPlausible);
+  EXPECT_EQ(checkStamp(now + 0.999, now), StampVerdict::kPlausible);
+  EXPECT_EQ(checkStamp(now - 59.0, now), StampVerdict::kPlausible);
+  EXPECT_EQ(checkStamp(0.0, now), StampVerdict::kZero);
+  EXPECT_EQ(checkStamp(now + 1.001, now), StampVerdict::kFuture);
+  EXPECT_EQ(checkStamp(now - 60.001, now), StampVerdict::kPast);
+  EXPECT_NE(checkStamp(std::nan(""), now), StampVerdict::kPlausible);
+  EXPECT_EQ(checkStamp(now + 5.0, now, StampLimits{10.0, 60.0}), StampVerdict::kPlausible);
+  EXPECT_STREQ(toString(StampVerdict::kZero), "zero_stamp");
+}
 }  // namespace
 }  // namespace ncs

@@ -1,7 +1,9 @@
 # plant_node private parameters (~). The plant itself (A, B, C, D, E1, E2, F(k)), T, the warm-up
 # W and the run length N come from the scenario under `scenario` (searched upwards from the node's
 # namespace; see ncs_compensation/config/paper_scenario.yaml). Topics: publishes `measurement`
-# (Measurement at t_k), subscribes `applied` (AppliedControl), publishes `~counters`.
+# (Measurement at t_k), subscribes `applied` (AppliedControl), publishes `~counters` (samples,
+# deadline misses, applied values received / stale / duplicate / malformed / future, and
+# rejected_bad_layout: crafted bytes refused before deserialization).
 
 # Seconds to wait, once the local connections are up, before the first sample k = -W (>= 0,
 # default 1.0): lets the rest of the loop (proxies, controller) connect.

@@ -1,5 +1,7 @@
 #include "ncs_plant/plant_node.h"
 
+#include <cmath>
+
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/config_error.h"
 #include "ncs_compensation/ros/loop_clock.h"
@@ -55,12 +57,25 @@ void PlantNode::onApplied(const ncs_compensation::AppliedControl::ConstPtr& msg)
     ++applied_stale_;
     return;
   }
+  // The actuator's value for k comes at t_k + θT: an instant whose t_k is more than a period
+  // ahead of the plant's clock is not its (measured against the clock, not the last sample
+  // published, since the sampling thread may wake late under load while the actuator is on time).
+  const double periods = t0_.isZero() ? -1e18 : (ros::Time::now() - t0_).toSec() / scenario_.sampling_period_s;
+  if (static_cast<double>(msg->k) > std::floor(periods) + 1.0) {
+    ++applied_future_;
+    return;
+  }
+  const Eigen::VectorXd u = toVector(msg->u, scenario_.plant.inputSize());
+  if (u.size() != scenario_.plant.inputSize() || !u.allFinite()) {
+    ++applied_malformed_;
+    return;
+  }
   if (applied_.count(msg->k)) {
     ++applied_duplicate_;
     return;
   }
-  // Stored as sent; PlantSimulator::step rejects (and counts) a wrong size or non-finite value.
-  applied_[msg->k] = Eigen::Map<const Eigen::VectorXd>(msg->u.data(), static_cast<Eigen::Index>(msg->u.size()));
+  // PlantSimulator::step checks again (and counts) for callers of the core.
+  applied_[msg->k] = u;
 }
 
 bool PlantNode::waitForConnections() {
@@ -89,6 +104,10 @@ void PlantNode::run() {
   const int64_t first_k = -scenario_.warmup_steps;
   // t_0 is chosen so that the first sample, k = -W, is start_delay_s from now.
   const ros::Time t0 = ros::Time::now() + ros::Duration(options_.start_delay_s - static_cast<double>(first_k) * T);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    t0_ = t0;
+  }
   ROS_INFO("%s: session %lu, T = %g s, k = %ld..%ld", ros::this_node::getName().c_str(),
            static_cast<unsigned long>(session_), T, static_cast<long>(first_k),
            static_cast<long>(scenario_.steps));
@@ -142,6 +161,9 @@ void PlantNode::publishCounters() {
                                      {"applied_received", applied_received_},
                                      {"applied_stale", applied_stale_},
                                      {"applied_duplicate", applied_duplicate_},
+                                     {"applied_malformed", applied_malformed_},
+                                     {"applied_future", applied_future_},
+                                     {"rejected_bad_layout", rejectedBadLayout()},
                                      {"dds_write_failures", measurement_out_->writeFailures()}});
   // Published outside the lock: this normal-priority thread must not hold what the real-time
   // loop threads wait for (priority inversion under load).

@@ -14,7 +14,7 @@ mkdir -p "$OUT/obj"
 FLAGS=(-std=c++17 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
        -I"$INC" -I"$DEVEL_INC" -I/usr/include/eigen3)
 CORE=(actuator_buffer age_log_reader delay_trace scenario yaml_reader markov_chain plant_model
-      setpoint_schedule matrix_format markov_fit predictor transition_statistics cli_args)
+      setpoint_schedule matrix_format markov_fit predictor transition_statistics cli_args stamp_check)
 compile() {  # compile SRC_FILE -> obj, only when the source or a header changed
   local src="$1" obj="$OUT/obj/$(basename "${1%.cpp}").o"
   if [ ! -f "$obj" ] || [ -n "$(find "$src" "$INC" "$HERE" -newer "$obj" -name '*.[ch]*' -print -quit)" ]; then

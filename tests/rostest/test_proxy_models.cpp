@@ -1,6 +1,9 @@
 // Each proxy model, end to end: chi-square on the realized Markov transitions and on the i.i.d.
-// table from the ground-truth log; loss rates; and the receivers' counters (actuator, controller)
-// equal exactly what the proxies' release order implies: every packet accounted for.
+// table from the ground-truth log; loss rates; the receivers' counters (actuator, controller)
+// equal exactly what the proxies' release order implies; and the conservation join: per stream,
+// every packet the sender numbered is delivered (each copy received once), dropped by the proxy
+// by reason, or in flight, joined by (session, sequence) over the sender's count, the proxy's
+// ground truth and the receiver's receipts.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
@@ -9,10 +12,13 @@
 #include <set>
 #include <sstream>
 
+#include "ncs_compensation/actuator_buffer.h"
 #include "ncs_compensation/chi_square.h"
+#include "ncs_compensation/measurement_filter.h"
 #include "ncs_compensation/network_emulator.h"
 #include "ncs_compensation/ros/param_yaml.h"
 #include "ncs_compensation/scenario.h"
+#include "results_csv.h"
 #include "wait_for_logger.h"
 
 namespace ncs {
@@ -28,13 +34,8 @@ struct Event {
   double t_out = 0.0;
 };
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) cells.push_back(cell);
-  return cells;
-}
+using ncs_test::Receipt;
+using ncs_test::split;
 
 std::vector<Event> readEvents() {
   std::ifstream in(g_dir + "/compensated/proxy_events.csv");
@@ -56,19 +57,9 @@ std::vector<Event> readEvents() {
   return events;
 }
 
-std::map<std::string, uint64_t> readCounters() {
-  std::ifstream in(g_dir + "/compensated/counters.csv");
-  std::string line;
-  std::getline(in, line);
-  std::map<std::string, uint64_t> out;
-  while (std::getline(in, line)) {
-    const auto c = split(line);
-    out[c.at(0) + "." + c.at(1)] = std::stoull(c.at(2));
-  }
-  return out;
-}
-
 bool isLost(const Event& e) { return e.decision.rfind("lost", 0) == 0; }
+/// Every decision of the ground truth that drops the packet (network_emulator.h).
+bool isDropped(const Event& e) { return isLost(e) || e.decision == "rejected" || e.decision == "trace_exhausted"; }
 
 /// One event per arrival (originals and losses), in the sender's order.
 std::vector<Event> arrivals(const std::vector<Event>& events, const std::string& stream) {
@@ -95,7 +86,8 @@ class ProxyModels : public ::testing::Test {
     control_ = proxyOptions(nh, "/compensated/proxy_control");
     measurement_ = proxyOptions(nh, "/compensated/proxy_measurement");
     events_ = readEvents();
-    counters_ = readCounters();
+    counters_ = ncs_test::readCounters(g_dir + "/compensated");
+    receipts_ = ncs_test::readReceipts(g_dir + "/compensated");
   }
   EmulatorOptions proxyOptions(ros::NodeHandle& nh, const std::string& ns) {
     YamlReader r = paramsAsYaml(nh, ns, true);
@@ -109,6 +101,7 @@ class ProxyModels : public ::testing::Test {
   EmulatorOptions control_, measurement_;
   std::vector<Event> events_;
   std::map<std::string, uint64_t> counters_;
+  std::vector<Receipt> receipts_;
 };
 
 // Significance 0.001 per test: a correct proxy fails one run in a thousand; the seeds are fixed.
@@ -204,6 +197,114 @@ TEST_F(ProxyModels, ControllerCountersFollowFromTheMeasurementReleases) {
   EXPECT_EQ(counters_["controller.measurement_older"] + counters_["controller.measurement_duplicate"], stale);
   EXPECT_EQ(counters_["controller.packets_published"], fresh);
   EXPECT_EQ(counters_["proxy_control.arrived"], fresh);
+}
+
+/// The conservation join of one stream (README "Reliability"): sender -> proxy -> receiver.
+void checkConservation(const std::vector<Event>& events, const std::vector<Receipt>& receipts,
+                       std::map<std::string, uint64_t>& counters, const std::string& stream,
+                       const std::string& proxy, const std::string& receiver, const std::string& prefix,
+                       uint64_t sent, const std::vector<std::string>& verdict_counters) {
+  using Key = std::pair<uint64_t, uint64_t>;  // (session, sequence)
+  std::set<uint64_t> sessions;
+  std::map<Key, const Event*> arrival;        // the one non-duplicate event per packet
+  std::map<Key, uint64_t> released, received;  // copies released by the proxy / received
+  for (const auto& e : events) {
+    if (e.stream != stream) continue;
+    sessions.insert(e.session);
+    const Key key{e.session, e.sequence};
+    if (e.decision != "duplicate") {
+      EXPECT_EQ(arrival.count(key), 0u) << stream << ": two arrivals of sequence " << e.sequence;
+      arrival[key] = &e;
+    }
+    if (!isDropped(e)) {
+      EXPECT_NE(e.t_out, 0.0) << stream << ": released copy without release time";
+      ++released[key];
+    }
+  }
+  ASSERT_EQ(sessions.size(), 1u) << stream << ": one sender session in this run";
+  const uint64_t session = *sessions.begin();
+  std::map<std::string, uint64_t> verdicts;
+  for (const auto& r : receipts) {
+    if (r.stream != stream) continue;
+    ++received[{r.session, r.sequence}];
+    ++verdicts[r.verdict];
+  }
+  // Every sent packet is exactly one of: delivered (all its copies received), dropped by the
+  // proxy (by reason), in flight.
+  uint64_t delivered = 0, copies = 0, in_flight = 0;
+  std::map<std::string, uint64_t> dropped;
+  for (uint64_t seq = 0; seq < sent; ++seq) {
+    const Key key{session, seq};
+    const auto a = arrival.find(key);
+    if (a == arrival.end()) {
+      ++in_flight;
+      EXPECT_EQ(received.count(key), 0u) << stream << " " << seq << ": received but never released";
+      continue;
+    }
+    if (isDropped(*a->second)) {
+      ++dropped[a->second->decision];
+      EXPECT_EQ(released.count(key), 0u) << stream << " " << seq << ": dropped and released";
+      EXPECT_EQ(received.count(key), 0u) << stream << " " << seq << ": dropped by the proxy but received";
+      continue;
+    }
+    ++delivered;
+    copies += released[key];
+    EXPECT_EQ(received[key], released[key]) << stream << " " << seq << ": copies released vs received";
+  }
+  uint64_t dropped_total = 0;
+  for (const auto& d : dropped) dropped_total += d.second;
+  EXPECT_EQ(sent, delivered + dropped_total + in_flight) << stream;
+  EXPECT_GT(delivered, 0u) << stream;
+  EXPECT_GT(dropped_total, 0u) << stream << ": the scenario loses packets";
+  // Nothing outside the sender's numbering, and every receipt matches a proxy release.
+  for (const auto& a : arrival) EXPECT_LT(a.first.second, sent) << stream << ": unknown sequence";
+  for (const auto& r : received) {
+    EXPECT_EQ(released.count(r.first), 1u) << stream << " " << r.first.second << ": receipt without release";
+  }
+  // Counts per reason equal the nodes' counters.
+  const std::string p = proxy + ".";
+  EXPECT_EQ(in_flight, counters[p + "in_flight"]) << stream;
+  EXPECT_EQ(sent, counters[p + "arrived"]) << stream;
+  EXPECT_EQ(copies, counters[p + "released"]) << stream;
+  for (const char* reason : {"lost_bernoulli", "lost_burst", "lost_trace", "rejected"}) {
+    EXPECT_EQ(dropped[reason], counters[p + reason]) << stream << " " << reason;
+  }
+  EXPECT_EQ(dropped_total, counters[p + "lost_bernoulli"] + counters[p + "lost_burst"] + counters[p + "lost_trace"] +
+                               counters[p + "lost_trace_end"] + counters[p + "rejected"])
+      << stream << ": every drop of the proxy has its ground-truth event";
+  uint64_t receipts_total = 0;
+  for (const auto& v : verdicts) {
+    receipts_total += v.second;
+    const std::string name = receiver + "." + prefix + v.first;
+    EXPECT_EQ(counters.count(name), 1u) << "receipt verdict without counter: " << name;
+    EXPECT_EQ(v.second, counters[name]) << name;
+  }
+  EXPECT_EQ(receipts_total, copies) << stream << ": one receipt per released copy";
+  uint64_t counted = 0;  // and the receiver counted nothing it has no receipt for
+  for (const auto& name : verdict_counters) counted += counters[receiver + "." + name];
+  EXPECT_EQ(counted, receipts_total) << receiver;
+}
+
+TEST_F(ProxyModels, ControlStreamConservationJoin) {
+  // The actuator's counters name its verdicts accepted and dropped_<reason>.
+  std::vector<Receipt> renamed = receipts_;
+  for (auto& r : renamed)
+    if (r.stream == "control" && r.verdict != "accepted") r.verdict = "dropped_" + r.verdict;
+  std::vector<std::string> names = {"accepted"};
+  for (int r = 0; r < static_cast<int>(DropReason::kCount); ++r) {
+    names.push_back(std::string("dropped_") + toString(static_cast<DropReason>(r)));
+  }
+  checkConservation(events_, renamed, counters_, "control", "proxy_control", "actuator", "",
+                    counters_["controller.packets_published"], names);
+}
+
+TEST_F(ProxyModels, MeasurementStreamConservationJoin) {
+  std::vector<std::string> names;
+  for (int v = 0; v < static_cast<int>(MeasurementVerdict::kCount); ++v) {
+    names.push_back(std::string("measurement_") + toString(static_cast<MeasurementVerdict>(v)));
+  }
+  checkConservation(events_, receipts_, counters_, "measurement", "proxy_measurement", "controller",
+                    "measurement_", counters_["plant.samples"], names);
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ check report_runs bash -c "'$root/launch_scripts/ncs' report --no-build '$work/l
 check bag_to_results_shows_progress grep -q "bag_to_results: .* messages (100 %)" "$work/report.log"
 files=(summary.csv)
 for v in delay_free uncompensated compensated; do
-  files+=("$v/trajectory.csv" "$v/steps.csv" "$v/ages.csv" "$v/proxy_events.csv")
+  files+=("$v/trajectory.csv" "$v/steps.csv" "$v/ages.csv" "$v/proxy_events.csv" "$v/receipts.csv")
 done
 for f in "${files[@]}"; do
   check "identical_${f//\//_}" cmp "$work/live/$f" "$work/live/report/$f"

@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <string>
 
+#include "ncs_compensation/stamp_check.h"
+
 namespace ncs {
 
 /// One control packet as the actuator receives it: U(s..s+H|s) plus identification.
@@ -23,6 +25,7 @@ struct ControlPacket {
   uint64_t controller_session = 0; ///< session of the controller process that sent it
   uint64_t sequence = 0;           ///< sender's own sequence number (roscpp overwrites header.seq)
   Eigen::MatrixXd u;               ///< q×(H+1); column j is U(s+j|s)
+  StampVerdict stamp = StampVerdict::kPlausible;  ///< the receiver's check of t_s (stamp_check.h)
 };
 
 /// What the actuator does with the packets.
@@ -38,6 +41,9 @@ enum class DropReason {
   kMalformed,     ///< wrong size or non-finite values
   kFuture,        ///< s newer than the current sample index: impossible for a real measurement
   kStaleSession,  ///< from another plant session (e.g. measured before a plant restart)
+  kZeroStamp,     ///< sample stamp t_s zero (stamp_check.h)
+  kFutureStamp,   ///< t_s too far ahead of the receiver's clock
+  kPastStamp,     ///< t_s too far behind the receiver's clock
   kCount
 };
 const char* toString(DropReason reason);
@@ -84,7 +90,8 @@ class ActuatorBuffer {
 
   /**
    * @brief Offers a packet received while the current sample index is @p current_k.
-   * Rejects (and counts) older, duplicate, malformed, future and stale-session packets.
+   * Rejects (and counts) malformed packets, implausible stamps (ControlPacket::stamp), stale
+   * sessions, future, older and duplicate packets, checked in this order.
    */
   AcceptResult accept(const ControlPacket& packet, int64_t current_k);
 

@@ -13,6 +13,8 @@
 #include <cstdint>
 #include <set>
 
+#include "ncs_compensation/stamp_check.h"
+
 namespace ncs {
 
 enum class MeasurementVerdict {
@@ -22,6 +24,9 @@ enum class MeasurementVerdict {
   kDuplicate,       ///< same k as the newest seen
   kMalformed,       ///< wrong size or non-finite state
   kStaleSession,    ///< from a plant session that has been replaced
+  kZeroStamp,       ///< sample stamp zero (stamp_check.h)
+  kFutureStamp,     ///< sample stamp too far ahead of the receiver's clock
+  kPastStamp,       ///< sample stamp too far behind the receiver's clock
   kCount
 };
 const char* toString(MeasurementVerdict verdict);
@@ -34,8 +39,13 @@ class MeasurementFilter {
   /// @param states n, the expected size of X(k)
   explicit MeasurementFilter(int states) : states_(states) {}
 
-  /// Classifies (and counts) one measurement.
-  MeasurementVerdict offer(uint64_t plant_session, int64_t k, const Eigen::VectorXd& x);
+  /**
+   * @brief Classifies (and counts) one measurement. A malformed state or an implausible stamp
+   *        (@p stamp, the receiver's checkStamp of t_k) is refused before the session logic, so
+   *        it can neither start nor retire a plant session.
+   */
+  MeasurementVerdict offer(uint64_t plant_session, int64_t k, const Eigen::VectorXd& x,
+                           StampVerdict stamp = StampVerdict::kPlausible);
 
   /// Count of each verdict so far.
   uint64_t count(MeasurementVerdict v) const { return counts_[static_cast<size_t>(v)]; }

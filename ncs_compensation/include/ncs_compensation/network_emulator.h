@@ -53,7 +53,7 @@ constexpr const char* kLostBernoulli = "lost_bernoulli";   ///< lost by loss.mod
 constexpr const char* kLostBurst = "lost_burst";           ///< lost by loss.model gilbert_elliott (either state)
 constexpr const char* kLostTrace = "lost_trace";           ///< the trace record says lost
 constexpr const char* kTraceExhausted = "trace_exhausted"; ///< trace ran out with at_end: error
-constexpr const char* kRejected = "rejected";              ///< unusable packet (non-finite time, absurd index jump)
+constexpr const char* kRejected = "rejected";              ///< unusable packet (non-finite time, absurd index jump, age model: t_s > 1 s ahead of arrival)
 }  // namespace decision
 
 /// Ground truth of one decision; the node publishes one ncs_compensation/ProxyEvent per event.

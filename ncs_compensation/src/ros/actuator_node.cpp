@@ -36,6 +36,10 @@ ActuatorNode::ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       buffer_(scenario_.plant.inputSize(), scenario_.horizon, options_.mode) {
   applied_pub_ = nh_.advertise<ncs_compensation::AppliedControl>("applied", 100);
   counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
+  receipts_pub_ = private_nh_.advertise<ncs_compensation::PacketReceipt>("receipts", 1000);
+  for (const char* reason : {"malformed", "zero_stamp", "future_stamp", "past_stamp", "bad_index"}) {
+    measurement_rejected_[reason] = 0;
+  }
   control_in_ = std::make_unique<ChannelReceiver<ncs_compensation::ControlPacket>>(
       nh_, "control", &loop_queue_, [this](const auto& m) { onControl(m); },
       parseChannelOptions(privateParams(private_nh)));
@@ -51,7 +55,23 @@ ActuatorNode::~ActuatorNode() {
 }
 
 void ActuatorNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
+  const Eigen::VectorXd x = measurementState(*msg, scenario_.plant.stateSize(), scenario_.plant.inputSize());
+  const StampVerdict stamp = checkSampleStamp(msg->sample_stamp);
+  // kT and t_0 = t_k - kT must fit ros::Duration and ros::Time (an absurd k would throw in the
+  // callback).
+  const double kT_s = static_cast<double>(msg->k) * period_s_;
+  const double t0_s = std::abs(kT_s) < 2147483647.0 ? msg->sample_stamp.toSec() - kT_s : -1.0;
+  const char* refused = x.size() == 0 ? "malformed"
+                        : stamp != StampVerdict::kPlausible ? toString(stamp)
+                        : !(t0_s > 0.0 && t0_s < 4294967295.0) ? "bad_index" : nullptr;
   std::lock_guard<std::mutex> lock(mutex_);
+  if (refused) {
+    ++measurement_rejected_[refused];
+    ROS_WARN_THROTTLE(1.0, "%s: refused a measurement (session %lu, k = %ld): %s; counted",
+                      ros::this_node::getName().c_str(), static_cast<unsigned long>(msg->plant_session),
+                      static_cast<long>(msg->k), refused);
+    return;
+  }
   last_measurement_receipt_ = ros::Time::now();
   if (have_grid_ && msg->plant_session == plant_session_) return;
   // A new plant session (first start or restart): anchor the grid on its exact stamps and forget
@@ -67,7 +87,8 @@ void ActuatorNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& 
 }
 
 void ActuatorNode::onControl(const ncs_compensation::ControlPacket::ConstPtr& msg) {
-  const ControlPacket packet = fromMsg(*msg, scenario_.plant.inputSize(), scenario_.horizon);
+  ControlPacket packet = fromMsg(*msg, scenario_.plant.inputSize(), scenario_.horizon);
+  packet.stamp = checkSampleStamp(msg->sample_stamp);
   std::lock_guard<std::mutex> lock(mutex_);
   // The newest instant that has begun: a packet from a later sample cannot be genuine.
   const int64_t current_k =
@@ -75,6 +96,8 @@ void ActuatorNode::onControl(const ncs_compensation::ControlPacket::ConstPtr& ms
                  : packet.source_k;
   const AcceptResult r = buffer_.accept(packet, current_k);
   if (r.accepted) controller_session_ = packet.controller_session;
+  receipts_pub_.publish(receiptMsg("control", msg->controller_session, msg->sequence, msg->source_k,
+                                   r.accepted ? "accepted" : toString(r.reason)));
 }
 
 void ActuatorNode::tickLoop() {
@@ -132,6 +155,8 @@ void ActuatorNode::publishCounters() {
   out.emplace_back("ticks_late", ticks_late_);
   out.emplace_back("plant_sessions", plant_sessions_);
   out.emplace_back("dds_samples_lost", control_in_->samplesLost());
+  for (const auto& m : measurement_rejected_) out.emplace_back("measurement_rejected_" + m.first, m.second);
+  out.emplace_back("rejected_bad_layout", rejectedBadLayout());
   const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), plant_session_, out);
   // Published outside the lock: this normal-priority thread must not hold what the real-time
   // loop threads wait for (priority inversion under load).

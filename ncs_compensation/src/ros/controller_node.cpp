@@ -20,6 +20,7 @@ ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   const ChannelOptions channel = parseChannelOptions(params);
   control_out_ = std::make_unique<ChannelSender<ncs_compensation::ControlPacket>>(nh_, "control", channel);
   counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
+  receipts_pub_ = private_nh_.advertise<ncs_compensation::PacketReceipt>("receipts", 1000);
   measurement_in_ = std::make_unique<ChannelReceiver<ncs_compensation::Measurement>>(
       nh_, "measurement", &loop_queue_, [this](const auto& m) { onMeasurement(m); }, channel);
   counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
@@ -31,9 +32,11 @@ ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
 }
 
 void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
-  const Eigen::VectorXd x = toVector(msg->x, scenario_.plant.stateSize());
+  const Eigen::VectorXd x = measurementState(*msg, scenario_.plant.stateSize(), scenario_.plant.inputSize());
+  const StampVerdict stamp = checkSampleStamp(msg->sample_stamp);
   std::lock_guard<std::mutex> lock(mutex_);
-  const MeasurementVerdict verdict = filter_.offer(msg->plant_session, msg->k, x);
+  const MeasurementVerdict verdict = filter_.offer(msg->plant_session, msg->k, x, stamp);
+  receipts_pub_.publish(receiptMsg("measurement", msg->plant_session, msg->sequence, msg->k, toString(verdict)));
   if (!isAccepted(verdict)) {
     ROS_DEBUG("dropped measurement k=%ld: %s", static_cast<long>(msg->k), toString(verdict));
     return;
@@ -67,6 +70,7 @@ void ControllerNode::publishCounters() {
   c.emplace_back("packets_published", published_);
   c.emplace_back("dds_write_failures", control_out_->writeFailures());
   c.emplace_back("dds_samples_lost", measurement_in_->samplesLost());
+  c.emplace_back("rejected_bad_layout", rejectedBadLayout());
   const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), session_, c);
   // Published outside the lock: this normal-priority thread must not hold what the real-time
   // loop threads wait for (priority inversion under load).

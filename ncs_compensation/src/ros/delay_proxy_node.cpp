@@ -181,6 +181,7 @@ void DelayProxyNode::publishCounters() {
                                      {"late", c.late},
                                      {"released", c.released},
                                      {"in_flight", c.inFlight()},
+                                     {"rejected_bad_layout", rejectedBadLayout()},
                                      {"dds_write_failures", out_measurement_ ? out_measurement_->writeFailures()
                                                                              : out_control_->writeFailures()},
                                      {"dds_samples_lost", in_measurement_ ? in_measurement_->samplesLost()

@@ -11,6 +11,31 @@ Eigen::VectorXd toVector(const std::vector<double>& values, int size) {
 
 std::vector<double> toStd(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
+Eigen::VectorXd measurementState(const ncs_compensation::Measurement& msg, int states, int inputs) {
+  const Eigen::VectorXd x = toVector(msg.x, states);
+  if (x.size() != states || !x.allFinite()) return Eigen::VectorXd();
+  if (!msg.u_prev.empty()) {
+    const Eigen::VectorXd u = toVector(msg.u_prev, inputs);
+    if (u.size() != inputs || !u.allFinite()) return Eigen::VectorXd();
+  }
+  return x;
+}
+
+StampVerdict checkSampleStamp(const ros::Time& stamp) { return checkStamp(stamp.toSec(), ros::Time::now().toSec()); }
+
+ncs_compensation::PacketReceipt receiptMsg(const std::string& stream, uint64_t session, uint64_t sequence,
+                                           int64_t source_k, const std::string& verdict) {
+  ncs_compensation::PacketReceipt msg;
+  msg.header.stamp = ros::Time::now();
+  msg.stream = stream;
+  msg.session = session;
+  msg.sequence = sequence;
+  msg.source_k = source_k;
+  msg.t_received = msg.header.stamp;
+  msg.verdict = verdict;
+  return msg;
+}
+
 ControlPacket fromMsg(const ncs_compensation::ControlPacket& msg, int inputs, int horizon) {
   ControlPacket p;
   p.source_k = msg.source_k;

@@ -3,6 +3,7 @@
 #include <std_msgs/String.h>
 
 #include "ncs_compensation/config_error.h"
+#include "ncs_compensation/ros/loop_subscribe.h"
 #include "ncs_compensation/ros/node_runner.h"
 #include "ncs_compensation/ros/param_yaml.h"
 
@@ -34,33 +35,41 @@ RunLoggerNode::RunLoggerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   done_pub_ = private_nh.advertise<std_msgs::String>("done", 1, true);
   for (Variant v : options_.variants) {
     const std::string ns = "/" + toString(v) + "/";
-    subscribers_.push_back(nh.subscribe<ncs_compensation::Measurement>(
-        ns + "plant/measurement", 1000,
+    const ros::TransportHints fast = ros::TransportHints().tcpNoDelay();
+    subscribers_.push_back(subscribeBounded<ncs_compensation::Measurement>(
+        nh, ns + "plant/measurement", 1000,
         [this, v](const ncs_compensation::Measurement::ConstPtr& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           recorder_.addMeasurement(v, *m);
         },
-        ros::VoidPtr(), ros::TransportHints().tcpNoDelay()));
-    subscribers_.push_back(nh.subscribe<ncs_compensation::AppliedControl>(
-        ns + "actuator/applied", 1000,
+        nullptr, fast));
+    subscribers_.push_back(subscribeBounded<ncs_compensation::AppliedControl>(
+        nh, ns + "actuator/applied", 1000,
         [this, v](const ncs_compensation::AppliedControl::ConstPtr& m) {
           std::lock_guard<std::mutex> lock(mutex_);
           recorder_.addApplied(v, *m);
         },
-        ros::VoidPtr(), ros::TransportHints().tcpNoDelay()));
+        nullptr, fast));
     for (const std::string& node : counterNodes()) {
-      subscribers_.push_back(nh.subscribe<ncs_compensation::Counters>(
-          ns + node + "/counters", 10, [this, v, node](const ncs_compensation::Counters::ConstPtr& m) {
+      subscribers_.push_back(subscribeBounded<ncs_compensation::Counters>(
+          nh, ns + node + "/counters", 10, [this, v, node](const ncs_compensation::Counters::ConstPtr& m) {
             std::lock_guard<std::mutex> lock(mutex_);
             recorder_.addCounters(v, node, *m);
-          }));
+          }, nullptr, ros::TransportHints()));
     }
     for (const std::string& proxy : proxyNodes()) {
-      subscribers_.push_back(nh.subscribe<ncs_compensation::ProxyEvent>(
-          ns + proxy + "/events", 10000, [this, v](const ncs_compensation::ProxyEvent::ConstPtr& m) {
+      subscribers_.push_back(subscribeBounded<ncs_compensation::ProxyEvent>(
+          nh, ns + proxy + "/events", 10000, [this, v](const ncs_compensation::ProxyEvent::ConstPtr& m) {
             std::lock_guard<std::mutex> lock(mutex_);
             recorder_.addEvent(v, *m);
-          }));
+          }, nullptr, ros::TransportHints()));
+    }
+    for (const std::string& node : receiptNodes()) {
+      subscribers_.push_back(subscribeBounded<ncs_compensation::PacketReceipt>(
+          nh, ns + node + "/receipts", 10000, [this, v](const ncs_compensation::PacketReceipt::ConstPtr& m) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            recorder_.addReceipt(v, *m);
+          }, nullptr, ros::TransportHints()));
     }
   }
 }

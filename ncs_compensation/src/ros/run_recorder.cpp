@@ -33,6 +33,11 @@ const std::vector<std::string>& proxyNodes() {
   return nodes;
 }
 
+const std::vector<std::string>& receiptNodes() {
+  static const std::vector<std::string> nodes = {"controller", "actuator"};
+  return nodes;
+}
+
 RunRecorder::RunRecorder(Scenario scenario, std::vector<Variant> variants) : scenario_(std::move(scenario)) {
   for (Variant v : variants) logs_[v];
 }
@@ -59,6 +64,10 @@ void RunRecorder::addCounters(Variant v, const std::string& node, const ncs_comp
 }
 
 void RunRecorder::addEvent(Variant v, const ncs_compensation::ProxyEvent& msg) { logs_[v].events.push_back(msg); }
+
+void RunRecorder::addReceipt(Variant v, const ncs_compensation::PacketReceipt& msg) {
+  logs_[v].receipts.push_back(msg);
+}
 
 bool RunRecorder::complete() const {
   const int64_t W = scenario_.warmup_steps, N = scenario_.steps;
@@ -133,7 +142,18 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
              << stampString(e.t_in) << "," << e.state << "," << e.decision << ","
              << formatDouble(e.intended_delay_s) << "," << stampString(e.t_out) << "\n";
     }
-    if (!counters || !events) throw std::runtime_error("cannot write " + vdir + "/counters.csv or proxy_events.csv");
+    std::ofstream receipts(vdir + "/receipts.csv", std::ios::trunc);
+    receipts << "stream,session,sequence,source_k,t_received,verdict\n";
+    std::vector<ncs_compensation::PacketReceipt> by_stream = log.receipts;  // one publisher per stream
+    std::stable_sort(by_stream.begin(), by_stream.end(),
+                     [](const auto& a, const auto& b) { return a.stream < b.stream; });
+    for (const auto& r : by_stream) {
+      receipts << r.stream << "," << r.session << "," << r.sequence << "," << r.source_k << ","
+               << stampString(r.t_received) << "," << r.verdict << "\n";
+    }
+    if (!counters || !events || !receipts) {
+      throw std::runtime_error("cannot write " + vdir + "/counters.csv, proxy_events.csv or receipts.csv");
+    }
     results.push_back(std::move(result));
   }
   writeSummary(dir, results, metrics,

@@ -105,6 +105,12 @@ int run(const CliArgs& args) {
       if (!msg) wrongType(bag_path, m, "ncs_compensation/ProxyEvent");
       if (late) { ++after_settle; continue; }
       recorder.addEvent(v, *msg);
+    } else if (rest.size() > 9 && rest.compare(rest.size() - 9, 9, "/receipts") == 0 &&
+               std::count(receiptNodes().begin(), receiptNodes().end(), rest.substr(0, rest.size() - 9))) {
+      const auto msg = m.instantiate<ncs_compensation::PacketReceipt>();
+      if (!msg) wrongType(bag_path, m, "ncs_compensation/PacketReceipt");
+      if (late) { ++after_settle; continue; }
+      recorder.addReceipt(v, *msg);
     } else {
       ++ignored;
       continue;
@@ -116,7 +122,7 @@ int run(const CliArgs& args) {
   }
   const size_t missing = recorder.writeResults(out, "ROS loop (bag_to_results from " + bag_path + ")");
   std::cerr << "bag_to_results: " << read << " messages read, " << ignored << " on other topics (not used), "
-            << after_settle << " counters/events after the settle time (left out, like the live logger); wrote "
+            << after_settle << " counters/events/receipts after the settle time (left out, like the live logger); wrote "
             << out << "\n";
   if (missing > 0) {
     std::cerr << "bag_to_results: " << missing << " logged instants missing from the bag (run incomplete)\n";

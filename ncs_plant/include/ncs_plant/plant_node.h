@@ -61,8 +61,11 @@ class PlantNode {
   uint64_t applied_received_ = 0;
   uint64_t applied_stale_ = 0;     // other plant session or an instant already stepped
   uint64_t applied_duplicate_ = 0;
+  uint64_t applied_malformed_ = 0;  // u not q finite values: refused, so it cannot take the slot
+  uint64_t applied_future_ = 0;     // an instant more than a period ahead of the grid: not the actuator's
   std::unique_ptr<PlantSimulator> sim_;
   int64_t last_stepped_k_;
+  ros::Time t0_;             // t_0 of the grid, zero until the run starts
 
   ros::CallbackQueue loop_queue_;
   std::unique_ptr<LoopQueueThread> loop_spinner_;

@@ -4,7 +4,10 @@
  *
  * Subscribes `control` (ControlPacket, from the controller or the delay proxy) and `measurement`
  * (the local plant's samples, which give the sampling grid and the plant session); publishes
- * `applied` (AppliedControl, one per instant) and `~counters`. Parameters: config/actuator.yaml.
+ * `applied` (AppliedControl, one per instant), `~counters` and `~receipts` (PacketReceipt, one per
+ * control packet received, with the buffer's verdict). A local measurement that is malformed or
+ * has an implausible stamp or index (stamp_check.h) is refused and counted: it can neither
+ * anchor the grid nor start a plant session. Parameters: config/actuator.yaml.
  */
 #pragma once
 
@@ -14,6 +17,7 @@
 #include "ncs_compensation/ros/loop_subscribe.h"
 
 #include <memory>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -60,11 +64,12 @@ class ActuatorNode {
   uint64_t ticks_late_ = 0;
   uint64_t plant_sessions_ = 0;
   uint64_t controller_session_ = 0;
+  std::map<std::string, uint64_t> measurement_rejected_;  // by reason
 
   ros::CallbackQueue loop_queue_;
   std::unique_ptr<LoopQueueThread> loop_spinner_;
   ros::Subscriber measurement_sub_;  // local (plant host): always TCPROS
-  ros::Publisher applied_pub_, counters_pub_;
+  ros::Publisher applied_pub_, counters_pub_, receipts_pub_;
   ros::WallTimer counters_timer_;
   std::thread tick_thread_;
   // Last, so destroyed first: the DDS reader thread is joined before what its callback uses goes.

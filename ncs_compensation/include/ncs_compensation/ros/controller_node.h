@@ -3,7 +3,8 @@
  * @brief controller_node: event-driven m-step prediction (eq. 7, 8) on each new measurement.
  *
  * Subscribes `measurement` (ncs_compensation/Measurement, tcpNoDelay or DDS: loop_channel.h), publishes `control`
- * (ncs_compensation/ControlPacket) and `~counters`. Parameters: the scenario under `scenario`
+ * (ncs_compensation/ControlPacket), `~counters` and `~receipts` (PacketReceipt, one per measurement
+ * received, with the filter's verdict). Parameters: the scenario under `scenario`
  * (searched upwards from the node's namespace); see config/controller.yaml.
  */
 #pragma once
@@ -43,7 +44,7 @@ class ControllerNode {
   uint64_t published_ = 0;
   ros::CallbackQueue loop_queue_;  // the time-critical path, served by its own spinner
   std::unique_ptr<LoopQueueThread> loop_spinner_;
-  ros::Publisher counters_pub_;
+  ros::Publisher counters_pub_, receipts_pub_;
   ros::WallTimer counters_timer_;
   std::mutex mutex_;
   // Last, so destroyed first: the DDS reader thread is joined before what its callback uses goes.

@@ -17,13 +17,29 @@
 #include "ncs_compensation/AppliedControl.h"
 #include "ncs_compensation/ControlPacket.h"
 #include "ncs_compensation/Counters.h"
+#include "ncs_compensation/Measurement.h"
+#include "ncs_compensation/PacketReceipt.h"
 #include "ncs_compensation/actuator_buffer.h"
+#include "ncs_compensation/stamp_check.h"
 
 namespace ncs {
 
 /// The vector in @p values, or an empty vector when it does not have @p size entries.
 Eigen::VectorXd toVector(const std::vector<double>& values, int size);
 std::vector<double> toStd(const Eigen::VectorXd& v);
+
+/**
+ * @brief X(k) of a measurement, or an empty vector when the message is malformed: x not n finite
+ *        entries, or u_prev neither empty (first sample) nor q finite entries.
+ */
+Eigen::VectorXd measurementState(const ncs_compensation::Measurement& msg, int states, int inputs);
+
+/// checkStamp of @p stamp against the receiver's ros::Time::now().
+StampVerdict checkSampleStamp(const ros::Time& stamp);
+
+/// A receipt (stamped now) of one packet the receiver classified as @p verdict.
+ncs_compensation::PacketReceipt receiptMsg(const std::string& stream, uint64_t session, uint64_t sequence,
+                                           int64_t source_k, const std::string& verdict);
 
 /**
  * @brief The core packet of a message. When the declared sizes disagree with the array length or

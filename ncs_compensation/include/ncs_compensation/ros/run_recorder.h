@@ -7,8 +7,9 @@
  * applied controls by k (first plant session seen; messages of other sessions are counted in
  * counters.csv as run_logger/other_session_messages, not mixed in), the latest Counters per node
  * and every ProxyEvent (proxy_events.csv lists them stream by stream, each stream in its
- * publication order, so a live run and its bag give the same file). writeResults() writes summary.csv, summary.md and
- * `<variant>/{trajectory,steps,ages,counters,proxy_events}.csv` (results_writer.h).
+ * publication order, so a live run and its bag give the same file), and every PacketReceipt of
+ * the receivers (receipts.csv, likewise). writeResults() writes summary.csv, summary.md and
+ * `<variant>/{trajectory,steps,ages,counters,proxy_events,receipts}.csv` (results_writer.h).
  * Not thread-safe: the node serializes calls with its own mutex.
  */
 #pragma once
@@ -20,6 +21,7 @@
 #include "ncs_compensation/AppliedControl.h"
 #include "ncs_compensation/Counters.h"
 #include "ncs_compensation/Measurement.h"
+#include "ncs_compensation/PacketReceipt.h"
 #include "ncs_compensation/ProxyEvent.h"
 #include "ncs_compensation/loop_simulator.h"
 #include "ncs_compensation/scenario.h"
@@ -30,6 +32,8 @@ namespace ncs {
 const std::vector<std::string>& counterNodes();
 /// Proxies whose `<proxy>/events` a variant namespace has.
 const std::vector<std::string>& proxyNodes();
+/// Receivers whose `<node>/receipts` (PacketReceipt) a variant namespace has.
+const std::vector<std::string>& receiptNodes();
 
 class RunRecorder {
  public:
@@ -40,6 +44,7 @@ class RunRecorder {
   /// Keeps the latest counters of @p node (a name of counterNodes()).
   void addCounters(Variant v, const std::string& node, const ncs_compensation::Counters& msg);
   void addEvent(Variant v, const ncs_compensation::ProxyEvent& msg);
+  void addReceipt(Variant v, const ncs_compensation::PacketReceipt& msg);
 
   /// True once every instant k = −W..N has a measurement and k = −W..N−1 an applied control.
   bool complete() const;
@@ -58,6 +63,7 @@ class RunRecorder {
     std::map<int64_t, ncs_compensation::AppliedControl> applied;
     std::map<std::string, ncs_compensation::Counters> counters;  // latest per node
     std::vector<ncs_compensation::ProxyEvent> events;
+    std::vector<ncs_compensation::PacketReceipt> receipts;
     uint64_t other_session_messages = 0;
   };
   /// False (and counted) for a message of another plant session than the first one seen.
