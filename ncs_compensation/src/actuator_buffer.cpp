@@ -1,5 +1,7 @@
 #include "ncs_compensation/actuator_buffer.h"
 
+#include <limits>
+
 namespace ncs {
 
 const char* toString(DropReason reason) {
@@ -72,7 +74,9 @@ AppliedControl ActuatorBuffer::apply(int64_t k) {
     return out;
   }
   out.source_k = packet_.source_k;
-  out.age = k - packet_.source_k;
+  // A foreign source index near INT64_MIN would overflow k - s (undefined): such an age is
+  // beyond any horizon, so it is held like a collapse.
+  if (__builtin_sub_overflow(k, packet_.source_k, &out.age)) out.age = std::numeric_limits<int64_t>::max();
   if (mode_ == ActuatorMode::kUncompensated) {
     out.u = packet_.u.col(0);
   } else if (out.age >= 0 && out.age <= horizon_) {

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "ncs_compensation/actuator_buffer.h"
 
@@ -141,5 +142,14 @@ TEST(ActuatorBuffer, ImplausibleStampsAreRefusedByReasonWhateverElseThePacketIs)
   EXPECT_TRUE(buffer.accept(packet(6, 3, 1.0), 6).accepted);
   EXPECT_STREQ(toString(DropReason::kPastStamp), "past_stamp");
 }
+TEST(ActuatorBuffer, AnAgeBeyondInt64IsHeldNotOverflowed) {
+  ActuatorBuffer buffer(1, 3, ActuatorMode::kCompensated);
+  ASSERT_TRUE(buffer.accept(packet(std::numeric_limits<int64_t>::min(), 3, 0.0), 5).accepted);
+  const AppliedControl a = buffer.apply(5);
+  EXPECT_TRUE(a.held);
+  EXPECT_EQ(a.age, std::numeric_limits<int64_t>::max());
+  EXPECT_DOUBLE_EQ(a.u(0), 0.0);
+}
+
 }  // namespace
 }  // namespace ncs
