@@ -1,5 +1,7 @@
 #include "ncs_compensation/actuator_buffer.h"
 
+#include <limits>
+
 namespace ncs {
 
 const char* toString(DropReason reason) {
@@ -9,6 +11,9 @@ const char* toString(DropReason reason) {
     case DropReason::kMalformed: return "malformed";
     case DropReason::kFuture: return "future";
     case DropReason::kStaleSession: return "stale_session";
+    case DropReason::kZeroStamp: return "zero_stamp";
+    case DropReason::kFutureStamp: return "future_stamp";
+    case DropReason::kPastStamp: return "past_stamp";
     case DropReason::kCount: break;
   }
   return "unknown";
@@ -40,6 +45,9 @@ AcceptResult ActuatorBuffer::accept(const ControlPacket& packet, int64_t current
   if (packet.u.rows() != inputs_ || packet.u.cols() != horizon_ + 1 || !packet.u.allFinite()) {
     return drop(DropReason::kMalformed);
   }
+  if (packet.stamp == StampVerdict::kZero) return drop(DropReason::kZeroStamp);
+  if (packet.stamp == StampVerdict::kFuture) return drop(DropReason::kFutureStamp);
+  if (packet.stamp == StampVerdict::kPast) return drop(DropReason::kPastStamp);
   if (plant_session_ != 0 && packet.plant_session != plant_session_) {
     return drop(DropReason::kStaleSession);
   }
@@ -66,7 +74,9 @@ AppliedControl ActuatorBuffer::apply(int64_t k) {
     return out;
   }
   out.source_k = packet_.source_k;
-  out.age = k - packet_.source_k;
+  // A foreign source index near INT64_MIN would overflow k - s (undefined): such an age is
+  // beyond any horizon, so it is held like a collapse.
+  if (__builtin_sub_overflow(k, packet_.source_k, &out.age)) out.age = std::numeric_limits<int64_t>::max();
   if (mode_ == ActuatorMode::kUncompensated) {
     out.u = packet_.u.col(0);
   } else if (out.age >= 0 && out.age <= horizon_) {
