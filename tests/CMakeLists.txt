@@ -24,6 +24,24 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_proxy_models PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_proxy_models ${catkin_LIBRARIES})
 
+  # Lifecycle faults (README "Reliability"): the test starts, kills (by pid) and restarts the
+  # nodes itself (rostest/loop_harness.h).
+  add_rostest_gtest(test_lifecycle rostest/lifecycle.test rostest/test_lifecycle.cpp)
+  target_include_directories(test_lifecycle PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_lifecycle ${catkin_LIBRARIES})
+  target_compile_definitions(test_lifecycle PRIVATE
+    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
+    NCS_PLANT_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_plant")
+  add_dependencies(test_lifecycle plant_node controller_node actuator_node delay_proxy_node)
+  # Network collapse (trace replay), loss bursts, duplication, reordering on the control channel.
+  add_rostest_gtest(test_network_faults rostest/network_faults.test rostest/test_network_faults.cpp)
+  target_include_directories(test_network_faults PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_network_faults ${catkin_LIBRARIES})
+  target_compile_definitions(test_network_faults PRIVATE
+    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
+    NCS_PLANT_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_plant")
+  add_dependencies(test_network_faults plant_node controller_node actuator_node delay_proxy_node)
+
   # rosbag round trip of a whole run (shell-driven: two launches in sequence).
   catkin_run_tests_target("bag" "replay" "bag-replay.xml"
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bag_replay.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/bag-replay.xml"

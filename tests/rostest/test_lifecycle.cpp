@@ -1,0 +1,184 @@
+// Lifecycle faults of the loop (README "Reliability"): a node SIGKILLed by pid and started again
+// (controller, plant, each proxy), and several start orders. Each case runs a loop of its own in
+// its own namespace; the test starts the nodes itself (loop_harness.h) and checks what the loop
+// published against the buffer's rules and the nodes' counters.
+#include <cstdio>
+
+#include "loop_fixture.h"
+
+namespace ncs {
+namespace {
+
+using ncs_compensation::AppliedControl;
+using ncs_test::LoopNodes;
+using ncs_test::LoopRecorder;
+
+const std::vector<std::string>& kDefaultOrder = ncs_test::defaultOrder();
+
+using Lifecycle = ncs_test::LoopFixture;
+
+TEST_F(Lifecycle, ControllerKilledPlaysOutBufferHoldsThenNewSessionWithinOneSecond) {
+  makeLoop("/lc_controller");
+  start(kDefaultOrder, 0.0);
+  ASSERT_TRUE(steady()) << "no steady operation; logs in " << ncs_test::logDir();
+  ASSERT_TRUE(allUp());
+  const uint64_t old_session = rec_->sent().back().msg.controller_session;
+  killByPid("controller");
+  waitSamples(30);  // well past H: the buffer must have run out
+  ASSERT_TRUE(loop_->running("actuator") && loop_->running("plant"));
+  int64_t s_last = INT64_MIN;
+  for (const auto& d : rec_->delivered())
+    if (d.msg.controller_session == old_session) s_last = std::max(s_last, d.msg.source_k);
+  const int held = expectPlayOutThenHold(old_session, s_last);
+  EXPECT_GE(held, 30 - horizon_ - 5) << "the hold after the buffer ran out";
+
+  const ros::WallTime restart = ros::WallTime::now();
+  loop_->start("controller");
+  ros::WallTime first_new;
+  ASSERT_TRUE(LoopRecorder::waitFor([&] {
+    for (const auto& a : rec_->applied())
+      if (a.msg.controller_session != old_session && a.msg.controller_session != 0 && !a.msg.held) {
+        first_new = a.at;
+        return true;
+      }
+    return false;
+  }, 5.0)) << "no packet of the restarted controller applied within 5 s";
+  const double latency_s = (first_new - restart).toSec();
+  RecordProperty("restart_to_applied_s", std::to_string(latency_s));
+  EXPECT_LT(latency_s, 1.0) << "the restarted controller's packets must be applied within 1 s";
+  std::printf("controller: s* = %ld played out, then %d samples held; restart to first applied packet %.3f s\n",
+              static_cast<long>(s_last), held, latency_s);
+  ASSERT_TRUE(steady(50, 10.0, [&](const AppliedControl& a) { return a.controller_session != old_session; }));
+  const auto counters = finish();
+
+  // Once the new session's packet is applied no packet of the old one is (stale ones: older).
+  bool seen_new = false;
+  for (const auto& a : rec_->applied()) {
+    if (a.msg.controller_session != old_session && a.msg.controller_session != 0) seen_new = true;
+    if (seen_new) EXPECT_NE(a.msg.controller_session, old_session) << "k = " << a.msg.k;
+  }
+  ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
+  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered());
+  uint64_t session = 0;
+  const auto controller = rec_->countersAfter("controller", restart, 3.0, &session);
+  EXPECT_NE(session, old_session);
+  EXPECT_EQ(controller.at("measurement_new_session"), 1u) << "a restarted controller joins the running plant";
+  EXPECT_EQ(controller.at("measurement_stale_session"), 0u);
+}
+
+TEST_F(Lifecycle, PlantRestartedControllerPredictsOnlyFromTheNewSession) {
+  makeLoop("/lc_plant");
+  start(kDefaultOrder, 0.0);
+  ASSERT_TRUE(steady()) << "no steady operation; logs in " << ncs_test::logDir();
+  const uint64_t old_plant = rec_->measurements().back().msg.plant_session;
+  killByPid("plant");
+  waitSamples(20);
+  loop_->start("plant");
+  uint64_t new_plant = 0;
+  ASSERT_TRUE(LoopRecorder::waitFor([&] {
+    const auto m = rec_->measurements();
+    if (m.empty() || m.back().msg.plant_session == old_plant) return false;
+    new_plant = m.back().msg.plant_session;
+    return true;
+  }, 15.0));
+  ASSERT_TRUE(steady(50, 20.0, [&](const AppliedControl& a) { return a.plant_session == new_plant; }));
+  const auto counters = finish();
+
+  // The new session starts at k = -W, and the controller predicts from its states only: each of its
+  // packets is exactly the prediction (7), (8) from the new session's X(s).
+  std::map<int64_t, Eigen::VectorXd> x_new;
+  for (const auto& m : rec_->measurements())
+    if (m.msg.plant_session == new_plant)
+      x_new[m.msg.k] = Eigen::Map<const Eigen::VectorXd>(m.msg.x.data(), static_cast<Eigen::Index>(m.msg.x.size()));
+  ASSERT_FALSE(x_new.empty());
+  EXPECT_EQ(x_new.begin()->first, -scenario_.warmup_steps);
+  const Predictor predictor = scenario_.predictor();
+  bool seen_new = false;
+  size_t checked = 0;
+  for (const auto& p : rec_->sent()) {
+    if (p.msg.plant_session == new_plant) seen_new = true;
+    if (!seen_new) continue;
+    ASSERT_EQ(p.msg.plant_session, new_plant) << "a packet from a pre-restart state after the restart";
+    const auto it = x_new.find(p.msg.source_k);
+    ASSERT_NE(it, x_new.end()) << "packet s = " << p.msg.source_k << " has no new-session measurement";
+    const Eigen::MatrixXd expected = predictor.predict(p.msg.source_k, it->second, scenario_.setpoint).u;
+    EXPECT_LE((ncs_test::packetInputs(p.msg) - expected).cwiseAbs().maxCoeff(), 1e-12) << "s = " << p.msg.source_k;
+    ++checked;
+  }
+  EXPECT_GT(checked, 50u);
+  std::printf("plant restart: %zu packets of the new session equal the prediction from its own states\n", checked);
+
+  // The actuator re-anchored its grid on the new session: its first instant is -W.
+  for (const auto& a : rec_->applied())
+    if (a.msg.plant_session == new_plant) {
+      EXPECT_EQ(a.msg.k, -scenario_.warmup_steps);
+      break;
+    }
+  ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
+  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered());
+  EXPECT_EQ(counters.at("plant_sessions"), 2u);
+  const auto controller = rec_->countersAfter("controller", ros::WallTime::now(), 3.0);
+  EXPECT_EQ(controller.at("measurement_new_session"), 2u);
+}
+
+class ProxyRestart : public Lifecycle, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(ProxyRestart, LoopResumesWithFreshPacketsAndTheGapIsCounted) {
+  const std::string proxy = GetParam();
+  makeLoop("/lc_" + proxy);
+  start(kDefaultOrder, 0.0);
+  ASSERT_TRUE(steady()) << "no steady operation; logs in " << ncs_test::logDir();
+  const uint64_t session = rec_->sent().back().msg.controller_session;
+  killByPid(proxy);
+  waitSamples(25);
+  const int64_t k_gap = rec_->applied().back().msg.k;
+  int64_t s_last = INT64_MIN;
+  for (const auto& d : rec_->delivered()) s_last = std::max(s_last, d.msg.source_k);
+  const ros::WallTime restart = ros::WallTime::now();
+  loop_->start(proxy);
+  ASSERT_TRUE(steady(50, 15.0, [&](const AppliedControl& a) { return a.k > k_gap; }))
+      << "the loop did not resume after the restart of " << proxy;
+  const auto counters = finish();
+
+  // The gap: the last packet before it played out, then held; fresh packets after the restart.
+  const int held = expectPlayOutThenHold(session, s_last);
+  EXPECT_GE(held, 25 - horizon_ - 5);
+  std::printf("%s restart: s* = %ld played out, then %d samples held until fresh packets came\n", proxy.c_str(),
+              static_cast<long>(s_last), held);
+  ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
+  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered());
+  ncs_test::expectProxyConserves(rec_->countersAfter(proxy, restart, 3.0), proxy);
+}
+
+INSTANTIATE_TEST_SUITE_P(Proxies, ProxyRestart, ::testing::Values("proxy_control", "proxy_measurement"));
+
+class StartOrder : public Lifecycle, public ::testing::WithParamInterface<std::vector<std::string>> {};
+
+TEST_P(StartOrder, LoopReachesSteadyOperation) {
+  static int run = 0;
+  makeLoop("/lc_order" + std::to_string(++run));
+  start(GetParam(), 0.7);
+  const ros::WallTime all_started = ros::WallTime::now();
+  ASSERT_TRUE(steady(50, 25.0)) << "no steady operation; logs in " << ncs_test::logDir();
+  std::printf("start order %s..%s: 50 admissible samples %.2f s after the last start\n", GetParam().front().c_str(),
+              GetParam().back().c_str(), (ros::WallTime::now() - all_started).toSec());
+  EXPECT_TRUE(allUp()) << "a node died or is not the one started";
+  const auto counters = finish();
+  ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
+  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Orders, StartOrder,
+    ::testing::Values(
+        // the plant first: it waits for its subscribers, then for the rest of the loop
+        std::vector<std::string>{"plant", "actuator", "proxy_measurement", "controller", "proxy_control"},
+        // the actuator before the controller, the plant in the middle
+        std::vector<std::string>{"actuator", "proxy_control", "plant", "proxy_measurement", "controller"},
+        // the controller before the plant, the actuator last
+        std::vector<std::string>{"controller", "proxy_measurement", "proxy_control", "plant", "actuator"}));
+
+}  // namespace
+}  // namespace ncs
+
+int main(int argc, char** argv) { return ncs_test::runLoopTests(argc, argv, "test_lifecycle"); }
