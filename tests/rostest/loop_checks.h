@@ -129,9 +129,12 @@ inline void expectActuatorCounters(const std::map<std::string, uint64_t>& c,
   EXPECT_EQ(c.at("ticks_late"), late);
   const BufferReplay b = replayBuffer(delivered);
   EXPECT_EQ(c.at("accepted"), b.accepted);
-  EXPECT_EQ(c.at("dropped_older"), b.older);
   EXPECT_EQ(c.at("dropped_duplicate"), b.duplicate);
-  EXPECT_EQ(c.at("dropped_stale_session"), b.stale_session);
+  // The actuator retires a plant session when the new one's first measurement arrives, the replay
+  // when its first packet does: an old packet in between is stale there, older here.
+  EXPECT_EQ(c.at("dropped_older") + c.at("dropped_stale_session"), b.older + b.stale_session);
+  EXPECT_GE(c.at("dropped_stale_session"), b.stale_session);
+  if (b.stale_session == 0 && c.at("plant_sessions") <= 1) EXPECT_EQ(c.at("dropped_older"), b.older);
   EXPECT_EQ(c.at("dropped_malformed"), 0u);
   EXPECT_EQ(c.at("dropped_future"), 0u);
 }

@@ -70,10 +70,13 @@ class LoopFixture : public ::testing::Test {
               const std::function<bool(const ncs_compensation::AppliedControl&)>& also = [](const ncs_compensation::AppliedControl&) { return true; }) {
     return waitSteady(*rec_, n, horizon_, timeout_s, also);
   }
-  /// Stops the plant and returns the actuator's counters once its ticks have ended.
-  std::map<std::string, uint64_t> finish() {
+  /**
+   * Stops the plant and returns the actuator's counters once its ticks have ended and the packets
+   * still in the control proxy (up to @p drain_s more) have arrived.
+   */
+  std::map<std::string, uint64_t> finish(double drain_s = 0.0) {
     loop_->signal("plant", SIGINT);
-    const ros::WallTime quiet = ros::WallTime::now() + ros::WallDuration(5 * period_s_ + 0.2);
+    const ros::WallTime quiet = ros::WallTime::now() + ros::WallDuration(5 * period_s_ + 0.2 + drain_s);
     ros::WallDuration(quiet - ros::WallTime::now()).sleep();
     return rec_->countersAfter("actuator", quiet, 3.0);
   }

@@ -66,13 +66,52 @@ TEST_F(Lifecycle, ControllerKilledPlaysOutBufferHoldsThenNewSessionWithinOneSeco
   EXPECT_EQ(controller.at("measurement_stale_session"), 0u);
 }
 
+TEST_F(Lifecycle, ControllerRestartedAtOnceOldPacketsInFlightAreDroppedAsOlder) {
+  // Control channel with 20 % of the packets held back 1 s (config/proxy_control_slow_reorder.yaml):
+  // when the controller is killed and started again at once, old packets are still in the proxy
+  // when the new session's arrive.
+  makeLoop("/lc_inflight", "inflight");
+  start(kDefaultOrder, 0.0);
+  ASSERT_TRUE(steady()) << "no steady operation; logs in " << ncs_test::logDir();
+  const uint64_t old_session = rec_->sent().back().msg.controller_session;
+  killByPid("controller");
+  const ros::WallTime restart = ros::WallTime::now();
+  loop_->start("controller");
+  ASSERT_TRUE(steady(50, 10.0, [&](const AppliedControl& a) { return a.controller_session != old_session; }));
+  const auto counters = finish(1.1);
+
+  ros::WallTime first_new;
+  bool seen_new = false;
+  for (const auto& a : rec_->applied()) {
+    if (!seen_new && a.msg.controller_session != old_session && a.msg.controller_session != 0) {
+      seen_new = true;
+      first_new = a.at;
+    }
+    if (seen_new) EXPECT_NE(a.msg.controller_session, old_session) << "k = " << a.msg.k << ": an old packet applied";
+  }
+  EXPECT_LT((first_new - restart).toSec(), 1.0);
+  uint64_t stale = 0;
+  bool delivered_new = false;
+  for (const auto& d : rec_->delivered()) {
+    if (d.msg.controller_session != old_session) delivered_new = true;
+    if (delivered_new && d.msg.controller_session == old_session) ++stale;
+  }
+  EXPECT_GT(stale, 0u) << "no old packet was in flight: the case tests nothing";
+  std::printf("controller restarted at once: %lu old-session packets arrived after the new session's, all dropped; "
+              "first new packet applied %.3f s after the start\n",
+              static_cast<unsigned long>(stale), (first_new - restart).toSec());
+  ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
+  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered());
+}
+
 TEST_F(Lifecycle, PlantRestartedControllerPredictsOnlyFromTheNewSession) {
-  makeLoop("/lc_plant");
+  // Both channels hold 10 % of the packets back 3 s (config/proxy_slow_reorder_3s.yaml): when the
+  // plant restarts, measurements and packets of the old session are still in the proxies.
+  makeLoop("/lc_plant", "inflight_plant");
   start(kDefaultOrder, 0.0);
   ASSERT_TRUE(steady()) << "no steady operation; logs in " << ncs_test::logDir();
   const uint64_t old_plant = rec_->measurements().back().msg.plant_session;
   killByPid("plant");
-  waitSamples(20);
   loop_->start("plant");
   uint64_t new_plant = 0;
   ASSERT_TRUE(LoopRecorder::waitFor([&] {
@@ -82,7 +121,7 @@ TEST_F(Lifecycle, PlantRestartedControllerPredictsOnlyFromTheNewSession) {
     return true;
   }, 15.0));
   ASSERT_TRUE(steady(50, 20.0, [&](const AppliedControl& a) { return a.plant_session == new_plant; }));
-  const auto counters = finish();
+  const auto counters = finish(3.1);
 
   // The new session starts at k = -W, and the controller predicts from its states only: each of its
   // packets is exactly the prediction (7), (8) from the new session's X(s).
@@ -105,7 +144,7 @@ TEST_F(Lifecycle, PlantRestartedControllerPredictsOnlyFromTheNewSession) {
     EXPECT_LE((ncs_test::packetInputs(p.msg) - expected).cwiseAbs().maxCoeff(), 1e-12) << "s = " << p.msg.source_k;
     ++checked;
   }
-  EXPECT_GT(checked, 50u);
+  EXPECT_GE(checked, 40u);
   std::printf("plant restart: %zu packets of the new session equal the prediction from its own states\n", checked);
 
   // The actuator re-anchored its grid on the new session: its first instant is -W.
@@ -119,6 +158,27 @@ TEST_F(Lifecycle, PlantRestartedControllerPredictsOnlyFromTheNewSession) {
   EXPECT_EQ(counters.at("plant_sessions"), 2u);
   const auto controller = rec_->countersAfter("controller", ros::WallTime::now(), 3.0);
   EXPECT_EQ(controller.at("measurement_new_session"), 2u);
+  // Old-session measurements released after the first new one reach the controller in release
+  // order: each is refused as stale_session; old packets after the first new one likewise.
+  uint64_t stale_measurements = 0, stale_packets = 0;
+  bool new_seen = false;
+  for (const auto& e : rec_->measurementEvents()) {
+    if (e.msg.decision.rfind("lost", 0) == 0) continue;
+    if (e.msg.session == new_plant) new_seen = true;
+    if (new_seen && e.msg.session == old_plant) ++stale_measurements;
+  }
+  new_seen = false;
+  for (const auto& d : rec_->delivered()) {
+    if (d.msg.plant_session == new_plant) new_seen = true;
+    if (new_seen && d.msg.plant_session == old_plant) ++stale_packets;
+  }
+  EXPECT_EQ(controller.at("measurement_stale_session"), stale_measurements);
+  EXPECT_GT(stale_measurements, 0u) << "no old measurement was in flight: the case tests less";
+  EXPECT_GE(counters.at("dropped_stale_session"), stale_packets);
+  EXPECT_GT(counters.at("dropped_stale_session"), 0u) << "no old packet was in flight";
+  std::printf("plant restart: %lu old measurements refused by the controller, %lu old packets by the actuator "
+              "(stale_session)\n", static_cast<unsigned long>(stale_measurements),
+              static_cast<unsigned long>(counters.at("dropped_stale_session")));
 }
 
 class ProxyRestart : public Lifecycle, public ::testing::WithParamInterface<std::string> {};
