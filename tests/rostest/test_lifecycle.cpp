@@ -1,8 +1,9 @@
 // Lifecycle faults of the loop (README "Reliability"): a node SIGKILLed by pid and started again
-// (controller, plant, each proxy), and several start orders. Each case runs a loop of its own in
+// (controller, plant, actuator, each proxy), and several start orders. Each case runs a loop of its own in
 // its own namespace; the test starts the nodes itself (loop_harness.h) and checks what the loop
 // published against the buffer's rules and the nodes' counters.
 #include <cstdio>
+#include <set>
 
 #include "loop_fixture.h"
 
@@ -10,7 +11,6 @@ namespace ncs {
 namespace {
 
 using ncs_compensation::AppliedControl;
-using ncs_test::LoopNodes;
 using ncs_test::LoopRecorder;
 
 const std::vector<std::string>& kDefaultOrder = ncs_test::defaultOrder();
@@ -179,6 +179,47 @@ TEST_F(Lifecycle, PlantRestartedControllerPredictsOnlyFromTheNewSession) {
   std::printf("plant restart: %lu old measurements refused by the controller, %lu old packets by the actuator "
               "(stale_session)\n", static_cast<unsigned long>(stale_measurements),
               static_cast<unsigned long>(counters.at("dropped_stale_session")));
+}
+
+TEST_F(Lifecycle, ActuatorKilledPlantHoldsAndCountsEveryMissedStep) {
+  makeLoop("/lc_actuator");
+  start(kDefaultOrder, 0.0);
+  ASSERT_TRUE(steady()) << "no steady operation; logs in " << ncs_test::logDir();
+  killByPid("actuator");
+  const ros::WallTime killed = ros::WallTime::now();
+  waitSamples(25);
+  const int64_t k_restart = rec_->measurements().back().msg.k;
+  loop_->start("actuator");
+  ASSERT_TRUE(steady(50, 15.0, [&](const AppliedControl& a) { return a.k > k_restart; }));
+  const auto applied = rec_->applied();
+  const auto measurements = rec_->measurements();
+  loop_->signal("plant", SIGINT);
+
+  // The plant flags each step without the actuator's value (prev_deadline_miss, holding u(k-1))
+  // and counts them: exactly the instants with no on-time applied sample.
+  std::set<int64_t> on_time;
+  for (const auto& a : applied)
+    if (!a.msg.deadline_miss) on_time.insert(a.msg.k);
+  uint64_t flagged = 0, gap = 0;
+  for (size_t i = 1; i < measurements.size(); ++i) {
+    const auto& m = measurements[i].msg;
+    flagged += m.prev_deadline_miss;
+    EXPECT_EQ(m.prev_deadline_miss, !on_time.count(m.k - 1)) << "step k = " << m.k - 1;
+    if (m.prev_deadline_miss && measurements[i].at > killed) ++gap;
+    if (m.prev_deadline_miss) {
+      const auto& prev = measurements[i - 1].msg;
+      if (!prev.u_prev.empty()) EXPECT_EQ(m.u_prev, prev.u_prev) << "a missed step holds the previous input";
+    }
+  }
+  EXPECT_EQ(measurements.back().msg.deadline_misses, flagged) << "the plant's count";
+  EXPECT_GE(gap, 20u) << "the actuator was away for 25 periods";
+  // Before the kill and after the restart the actuator applied what its buffer held.
+  std::vector<ncs_test::Received<AppliedControl>> before, after;
+  for (const auto& a : applied) (a.at < killed ? before : after).push_back(a);
+  ncs_test::expectAppliedFollowsBuffer(before, rec_->delivered(), horizon_);
+  ncs_test::expectAppliedFollowsBuffer(after, rec_->delivered(), horizon_);
+  std::printf("actuator restart: the plant held and flagged %lu steps (%lu in the gap)\n",
+              static_cast<unsigned long>(flagged), static_cast<unsigned long>(gap));
 }
 
 class ProxyRestart : public Lifecycle, public ::testing::WithParamInterface<std::string> {};
