@@ -66,8 +66,10 @@ class LoopFixture : public ::testing::Test {
     loop_->signal(node, SIGKILL);
     EXPECT_FALSE(loop_->running(node));
   }
+  /// waitSteady() on this case's recorder: the last @p n applied samples admissible and @p also.
   bool steady(size_t n = 50, double timeout_s = 20.0,
-              const std::function<bool(const ncs_compensation::AppliedControl&)>& also = [](const ncs_compensation::AppliedControl&) { return true; }) {
+              const std::function<bool(const ncs_compensation::AppliedControl&)>& also =
+                  [](const ncs_compensation::AppliedControl&) { return true; }) {
     return waitSteady(*rec_, n, horizon_, timeout_s, also);
   }
   /**

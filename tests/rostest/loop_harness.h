@@ -7,7 +7,8 @@
  *
  * Parameters: the rostest loads each node's private parameters under a template namespace
  * (`/params/<node>`, and per case overlays such as `/collapse/proxy_control`); LoopNodes copies
- * them to `/<ns>/<node>` so every test case gets a loop of its own in its own namespace. The scenario is at `/scenario` (the nodes search it upwards).
+ * them to `/<ns>/<node>` so every test case gets a loop of its own in its own namespace. The
+ * scenario is at `/scenario` (the nodes search it upwards).
  */
 #pragma once
 
@@ -229,15 +230,6 @@ class LoopRecorder {
       ros::WallDuration(0.01).sleep();
     }
     return done();
-  }
-
-  /// True once every recorder subscription of a loop topic is connected to @p n publishers or more.
-  bool connected(const std::string& topic_suffix, uint32_t n) const {
-    for (const auto& s : subs_)
-      if (s.getTopic().size() >= topic_suffix.size() &&
-          s.getTopic().compare(s.getTopic().size() - topic_suffix.size(), topic_suffix.size(), topic_suffix) == 0)
-        return s.getNumPublishers() >= n;
-    return false;
   }
 
  private:
