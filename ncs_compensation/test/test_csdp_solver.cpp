@@ -109,6 +109,9 @@ TEST(IsolatedCall, ChildFailuresBecomeClearErrorsAndTheDirectoryIsRemoved) {
   EXPECT_NE(m.find("about to exit"), std::string::npos) << m;
 
   m = expectSolverError([&] { runIsolated("crashing", [](const std::string&) -> std::string {
+    // The default action, so the child dies of the signal also under AddressSanitizer, whose
+    // SIGSEGV handler would otherwise report the deliberate crash and exit with code 1.
+    ::signal(SIGSEGV, SIG_DFL);
     ::raise(SIGSEGV);
     return "";
   }, options); });

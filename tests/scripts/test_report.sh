@@ -49,7 +49,7 @@ check report_of_csvs_without_bag bash -c "'$root/launch_scripts/ncs' report --no
 check missing_path_is_an_error bash -c "out=\$('$root/launch_scripts/ncs' report --no-build '$work/nothing' 2>&1); \
   test \$? -ne 0 && echo \"\$out\" | grep -q 'neither a results directory nor a bag'"
 echo no > "$work/not.bag"
-check bag_to_results_rejects_a_non_bag bash -c "'$root/catkin_ws/devel/lib/ncs_compensation/bag_to_results' \
+check bag_to_results_rejects_a_non_bag bash -c "'${NCS_DEVEL:-$root/catkin_ws/devel}/lib/ncs_compensation/bag_to_results' \
   --bag '$work/not.bag' --output '$work/x' > '$work/not_bag.log' 2>&1; test \$? -eq 4 && grep -q 'not.bag' '$work/not_bag.log'"
 
 # ncs watch while the bag is played: the last line of each variant shows the final instant.
