@@ -1,7 +1,7 @@
 /**
  * @file results_csv.h
  * @brief Readers of the results contract files the whole-loop tests check (README "Results
- *        contract"): `<variant>/counters.csv` and `<variant>/receipts.csv`.
+ *        contract"): `<variant>/counters.csv`, `<variant>/receipts.csv` and `<variant>/proxy_events.csv`.
  */
 #pragma once
 
@@ -59,6 +59,35 @@ inline std::vector<Receipt> readReceipts(const std::string& variant_dir) {
     receipts.push_back(r);
   }
   return receipts;
+}
+
+/// One row of proxy_events.csv (the proxies' ground truth).
+struct Event {
+  std::string stream, decision;
+  uint64_t session = 0, sequence = 0;
+  int64_t source_k = 0;
+  int state = -1;
+  double t_out = 0.0;
+};
+
+inline std::vector<Event> readProxyEvents(const std::string& variant_dir) {
+  std::ifstream in(variant_dir + "/proxy_events.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<Event> events;
+  while (std::getline(in, line)) {
+    const auto c = split(line);
+    Event e;
+    e.stream = c.at(0);
+    e.session = std::stoull(c.at(1));
+    e.sequence = std::stoull(c.at(2));
+    e.source_k = std::stoll(c.at(3));
+    e.state = std::stoi(c.at(5));
+    e.decision = c.at(6);
+    e.t_out = std::stod(c.at(8));
+    events.push_back(e);
+  }
+  return events;
 }
 
 }  // namespace ncs_test

@@ -26,36 +26,9 @@ namespace {
 
 std::string g_dir;
 
-struct Event {
-  std::string stream, decision;
-  uint64_t session = 0, sequence = 0;
-  int64_t source_k = 0;
-  int state = -1;
-  double t_out = 0.0;
-};
-
+using ncs_test::Event;
 using ncs_test::Receipt;
 using ncs_test::split;
-
-std::vector<Event> readEvents() {
-  std::ifstream in(g_dir + "/compensated/proxy_events.csv");
-  std::string line;
-  std::getline(in, line);
-  std::vector<Event> events;
-  while (std::getline(in, line)) {
-    const auto c = split(line);
-    Event e;
-    e.stream = c.at(0);
-    e.session = std::stoull(c.at(1));
-    e.sequence = std::stoull(c.at(2));
-    e.source_k = std::stoll(c.at(3));
-    e.state = std::stoi(c.at(5));
-    e.decision = c.at(6);
-    e.t_out = std::stod(c.at(8));
-    events.push_back(e);
-  }
-  return events;
-}
 
 bool isLost(const Event& e) { return e.decision.rfind("lost", 0) == 0; }
 /// Every decision of the ground truth that drops the packet (network_emulator.h).
@@ -85,7 +58,7 @@ class ProxyModels : public ::testing::Test {
     scenario_ = parseScenario(paramsAsYaml(nh, "scenario", true));
     control_ = proxyOptions(nh, "/compensated/proxy_control");
     measurement_ = proxyOptions(nh, "/compensated/proxy_measurement");
-    events_ = readEvents();
+    events_ = ncs_test::readProxyEvents(g_dir + "/compensated");
     counters_ = ncs_test::readCounters(g_dir + "/compensated");
     receipts_ = ncs_test::readReceipts(g_dir + "/compensated");
   }
