@@ -22,7 +22,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_paper_loop ${catkin_LIBRARIES})
   add_rostest_gtest(test_proxy_models rostest/proxy_models.test rostest/test_proxy_models.cpp)
   target_include_directories(test_proxy_models PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_proxy_models ${catkin_LIBRARIES})
+  target_link_libraries(test_proxy_models ${catkin_LIBRARIES} ncs_test_support)
   # Hostile messages and crafted raw bytes against the running nodes (README "Reliability").
   add_rostest_gtest(test_hostile_input rostest/hostile_input.test rostest/test_hostile_input.cpp)
   target_include_directories(test_hostile_input PRIVATE ${catkin_INCLUDE_DIRS})

@@ -3,12 +3,12 @@
 #include <cmath>
 
 #include "ncs_compensation/Measurement.h"
-#include "ncs_compensation/config_error.h"
-#include "ncs_compensation/ros/loop_clock.h"
-#include "ncs_compensation/ros/loop_channel.h"
-#include "ncs_compensation/ros/msg_conversions.h"
-#include "ncs_compensation/ros/node_runner.h"
-#include "ncs_compensation/ros/param_yaml.h"
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/ros/transport/loop_clock.h"
+#include "ncs_compensation/ros/transport/loop_channel.h"
+#include "ncs_compensation/ros/convert/msg_conversions.h"
+#include "ncs_compensation/ros/runtime/node_runner.h"
+#include "ncs_compensation/ros/convert/param_yaml.h"
 
 namespace ncs {
 

@@ -6,9 +6,9 @@
 
 #include <Eigen/Dense>
 
-#include "ncs_compensation/actuator_buffer.h"
-#include "ncs_compensation/predictor.h"
-#include "ncs_compensation/setpoint_schedule.h"
+#include "ncs_compensation/loop/actuator_buffer.h"
+#include "ncs_compensation/model/predictor.h"
+#include "ncs_compensation/model/setpoint_schedule.h"
 
 namespace {
 

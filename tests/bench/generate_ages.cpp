@@ -5,10 +5,10 @@
 #include <iostream>
 #include <string>
 
-#include "ncs_compensation/cli_args.h"
-#include "ncs_compensation/config_error.h"
-#include "ncs_compensation/rng.h"
-#include "ncs_compensation/scenario.h"
+#include "ncs_compensation/cli/cli_args.h"
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/common/rng.h"
+#include "ncs_compensation/loop/scenario.h"
 
 int main(int argc, char** argv) {
   try {

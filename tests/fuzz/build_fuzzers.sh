@@ -13,8 +13,9 @@ command -v "$CXX" >/dev/null || { echo "build_fuzzers: $CXX not found (ncs setup
 mkdir -p "$OUT/obj"
 FLAGS=(-std=c++17 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
        -I"$INC" -I"$DEVEL_INC" -I/usr/include/eigen3)
-CORE=(actuator_buffer age_log_reader delay_trace scenario yaml_reader markov_chain plant_model
-      setpoint_schedule matrix_format markov_fit predictor transition_statistics cli_args stamp_check)
+CORE=(loop/actuator_buffer fit/age_log_reader network/delay_trace loop/scenario common/yaml_reader
+      model/markov_chain model/plant_model model/setpoint_schedule common/matrix_format
+      fit/markov_fit model/predictor fit/transition_statistics cli/cli_args common/stamp_check)
 compile() {  # compile SRC_FILE -> obj, only when the source or a header changed
   local src="$1" obj="$OUT/obj/$(basename "${1%.cpp}").o"
   if [ ! -f "$obj" ] || [ -n "$(find "$src" "$INC" "$HERE" -newer "$obj" -name '*.[ch]*' -print -quit)" ]; then
@@ -24,9 +25,9 @@ compile() {  # compile SRC_FILE -> obj, only when the source or a header changed
 }
 objs=()
 for name in "${CORE[@]}"; do
-  [ -f "$SRC/$name.cpp" ] && objs+=("$(compile "$SRC/$name.cpp")")
+  objs+=("$(compile "$SRC/$name.cpp")")
 done
-objs+=("$(compile "$SRC/ros/msg_conversions.cpp")")
+objs+=("$(compile "$SRC/ros/convert/msg_conversions.cpp")")
 LIBS=(-lceres -lglog -lyaml-cpp -lrostime -lroscpp_serialization -lcpp_common)
 for h in packet csv scenario; do
   "$CXX" "${FLAGS[@]/fuzzer-no-link/fuzzer}" "$HERE/fuzz_$h.cpp" "${objs[@]}" "${LIBS[@]}" -o "$OUT/fuzz_$h"

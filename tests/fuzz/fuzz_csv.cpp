@@ -8,9 +8,9 @@
 #include <cstdlib>
 #include <string>
 
-#include "ncs_compensation/age_log_reader.h"
-#include "ncs_compensation/config_error.h"
-#include "ncs_compensation/delay_trace.h"
+#include "ncs_compensation/fit/age_log_reader.h"
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/network/delay_trace.h"
 
 namespace {
 std::string tempPath() {

@@ -9,9 +9,9 @@
 #include <cstdlib>
 
 #include "ncs_compensation/ControlPacket.h"
-#include "ncs_compensation/actuator_buffer.h"
-#include "ncs_compensation/ros/msg_conversions.h"
-#include "ncs_compensation/ros/serialized_layout.h"
+#include "ncs_compensation/loop/actuator_buffer.h"
+#include "ncs_compensation/ros/convert/msg_conversions.h"
+#include "ncs_compensation/ros/transport/serialized_layout.h"
 
 namespace {
 constexpr int kInputs = 1;

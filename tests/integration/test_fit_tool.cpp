@@ -18,9 +18,9 @@
 #include <sstream>
 #include <string>
 
-#include "ncs_compensation/markov_chain.h"
-#include "ncs_compensation/rng.h"
-#include "ncs_compensation/yaml_reader.h"
+#include "ncs_compensation/model/markov_chain.h"
+#include "ncs_compensation/common/rng.h"
+#include "ncs_compensation/common/yaml_reader.h"
 
 // A message with the AppliedControl name but another definition (an older build's): its md5 differs.
 struct OldAppliedControl {

@@ -12,8 +12,8 @@
 
 #include "loop_checks.h"
 #include "loop_harness.h"
-#include "ncs_compensation/ros/param_yaml.h"
-#include "ncs_compensation/scenario.h"
+#include "ncs_compensation/ros/convert/param_yaml.h"
+#include "ncs_compensation/loop/scenario.h"
 
 namespace ncs_test {
 

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "ncs_compensation/replay.h"
-#include "ncs_compensation/ros/param_yaml.h"
-#include "ncs_compensation/scenario.h"
+#include "ncs_compensation/results/replay.h"
+#include "ncs_compensation/ros/convert/param_yaml.h"
+#include "ncs_compensation/loop/scenario.h"
 #include "wait_for_logger.h"
 
 namespace ncs {

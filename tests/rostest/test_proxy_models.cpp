@@ -12,12 +12,12 @@
 #include <set>
 #include <sstream>
 
-#include "ncs_compensation/actuator_buffer.h"
-#include "ncs_compensation/chi_square.h"
-#include "ncs_compensation/measurement_filter.h"
-#include "ncs_compensation/network_emulator.h"
-#include "ncs_compensation/ros/param_yaml.h"
-#include "ncs_compensation/scenario.h"
+#include "ncs_compensation/loop/actuator_buffer.h"
+#include "support/chi_square.h"
+#include "ncs_compensation/loop/measurement_filter.h"
+#include "ncs_compensation/network/network_emulator.h"
+#include "ncs_compensation/ros/convert/param_yaml.h"
+#include "ncs_compensation/loop/scenario.h"
 #include "results_csv.h"
 #include "wait_for_logger.h"
 

@@ -1,5 +1,5 @@
-#include "ncs_compensation/ros/controller_node.h"
-#include "ncs_compensation/ros/node_runner.h"
+#include "ncs_compensation/ros/node/controller_node.h"
+#include "ncs_compensation/ros/runtime/node_runner.h"
 
 int main(int argc, char** argv) {
   return ncs::runNode(argc, argv, "controller", [] {

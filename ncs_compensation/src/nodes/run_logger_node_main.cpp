@@ -1,5 +1,5 @@
-#include "ncs_compensation/ros/node_runner.h"
-#include "ncs_compensation/ros/run_logger_node.h"
+#include "ncs_compensation/ros/runtime/node_runner.h"
+#include "ncs_compensation/ros/node/run_logger_node.h"
 
 int main(int argc, char** argv) {
   return ncs::runNode(argc, argv, "run_logger", [] {

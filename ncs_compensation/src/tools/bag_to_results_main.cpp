@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <iostream>
 
-#include "ncs_compensation/cli_args.h"
-#include "ncs_compensation/config_error.h"
-#include "ncs_compensation/ros/run_recorder.h"
+#include "ncs_compensation/cli/cli_args.h"
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/ros/bag/run_recorder.h"
 
 namespace ncs {
 namespace {

@@ -1,5 +1,5 @@
 // fit_delay_chain: the age chain P^r fitted to logged ages (README, "Fitting the delay chain").
-#include "ncs_compensation/fit_tool.h"
-#include "age_bag_reader.h"
+#include "ncs_compensation/fit/fit_tool.h"
+#include "ncs_compensation/ros/bag/age_bag_reader.h"
 
 int main(int argc, char** argv) { return ncs::runFitDelayChain(argc, argv, ncs::readAgeBag); }

@@ -2,9 +2,9 @@
 #include <cstdio>
 #include <iostream>
 
-#include "ncs_compensation/cli_args.h"
-#include "ncs_compensation/config_error.h"
-#include "ncs_compensation/replay.h"
+#include "ncs_compensation/cli/cli_args.h"
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/results/replay.h"
 
 namespace {
 

@@ -1,11 +1,11 @@
 // Runs a scenario through the offline loop simulator and writes the results contract.
 #include <iostream>
 
-#include "ncs_compensation/cli_args.h"
-#include "ncs_compensation/config_error.h"
-#include "ncs_compensation/metrics.h"
-#include "ncs_compensation/results_writer.h"
-#include "ncs_compensation/scenario.h"
+#include "ncs_compensation/cli/cli_args.h"
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/results/metrics.h"
+#include "ncs_compensation/results/results_writer.h"
+#include "ncs_compensation/loop/scenario.h"
 
 namespace {
 

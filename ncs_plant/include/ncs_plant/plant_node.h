@@ -12,7 +12,7 @@
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
-#include "ncs_compensation/ros/loop_subscribe.h"
+#include "ncs_compensation/ros/transport/loop_subscribe.h"
 
 #include <map>
 #include <memory>
@@ -21,8 +21,8 @@
 
 #include "ncs_compensation/AppliedControl.h"
 #include "ncs_compensation/Measurement.h"
-#include "ncs_compensation/ros/loop_channel.h"
-#include "ncs_compensation/scenario.h"
+#include "ncs_compensation/ros/transport/loop_channel.h"
+#include "ncs_compensation/loop/scenario.h"
 #include "ncs_plant/plant_simulator.h"
 
 namespace ncs {

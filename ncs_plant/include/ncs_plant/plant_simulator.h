@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "ncs_compensation/plant_model.h"
+#include "ncs_compensation/model/plant_model.h"
 
 namespace ncs {
 

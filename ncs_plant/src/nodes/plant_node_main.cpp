@@ -1,4 +1,4 @@
-#include "ncs_compensation/ros/node_runner.h"
+#include "ncs_compensation/ros/runtime/node_runner.h"
 #include "ncs_plant/plant_node.h"
 
 int main(int argc, char** argv) {

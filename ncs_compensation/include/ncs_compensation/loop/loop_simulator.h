@@ -1,0 +1,77 @@
+/**
+ * @file loop_simulator.h
+ * @brief The whole discrete loop of DESIGN §1 for a given age sequence, without ROS.
+ *
+ * It is built from the same components as the nodes (Predictor, ActuatorBuffer, PlantModel), so a
+ * ROS run replayed here with its logged ages must give the same trajectory to rounding.
+ */
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ncs_compensation/loop/actuator_buffer.h"
+#include "ncs_compensation/model/plant_model.h"
+#include "ncs_compensation/model/predictor.h"
+#include "ncs_compensation/model/setpoint_schedule.h"
+
+namespace ncs {
+
+/// The three loops the paper compares.
+enum class Variant {
+  kDelayFree,      ///< r_k = 0: U(k) = N h(k) − K X(k)
+  kUncompensated,  ///< eq. (5): U(s|s) applied with s = k − r_k
+  kCompensated     ///< eq. (9): U(k|k − r_k) from the actuator buffer
+};
+/// "delay_free", "uncompensated", "compensated".
+std::string toString(Variant variant);
+/// Inverse of toString(); throws ConfigError naming @p where.
+Variant parseVariant(const std::string& text, const std::string& where);
+/// All three, in the order results are written.
+std::vector<Variant> allVariants();
+
+/// One row of `<variant>/trajectory.csv`.
+struct StepRecord {
+  int64_t k = 0;
+  Eigen::VectorXd setpoint;  ///< h(k)
+  Eigen::VectorXd x;         ///< X(k), before the step
+  Eigen::VectorXd y;         ///< Y(k) = C X(k)
+  Eigen::VectorXd u;         ///< value applied at k
+  int64_t age = 0;           ///< r_k (0 for delay_free)
+  int64_t source_k = 0;      ///< s = k − r_k
+  bool held = false;         ///< hold-last was used
+};
+
+/// A run: rows for k = 0..N−1 plus the actuator's counters over the whole run (warm-up included).
+struct LoopResult {
+  Variant variant = Variant::kCompensated;
+  std::vector<StepRecord> rows;
+  ActuatorCounters actuator;
+  uint64_t deadline_misses = 0;  ///< always 0 offline; the ROS loop fills it in
+};
+
+/// Run length and start-up.
+struct LoopOptions {
+  int64_t steps = 200;        ///< N: logged rows k = 0..N−1
+  int64_t warmup_steps = 4;   ///< W ≥ H + 1 steps before k = 0 at rest with h = 0
+};
+
+/**
+ * @brief Checks an age sequence: every r ≥ 0 and r_{k+1} ≤ r_k + 1 (the buffer keeps the newest
+ *        packet, so the applied packet's age grows by at most one per step).
+ * @throws ConfigError naming @p where with the first offending index.
+ */
+void validateAgeSequence(const std::vector<int64_t>& ages, const std::string& where);
+
+/**
+ * @brief Simulates one variant.
+ * @param ages r_k for k = −W .. N−1 (size W + N); ignored for kDelayFree
+ * @throws ConfigError for a bad age sequence or options (W < H + 1, N ≤ 0)
+ */
+LoopResult simulateLoop(Variant variant, const PlantModel& plant, const Predictor& predictor,
+                        const SetpointSchedule& setpoint, const std::vector<int64_t>& ages,
+                        const LoopOptions& options);
+
+}  // namespace ncs

@@ -1,0 +1,79 @@
+/**
+ * @file actuator_node.h
+ * @brief actuator_node: the buffer of future control actions (§3.2, §3.3) ticking at t_k + θT.
+ *
+ * Subscribes `control` (ControlPacket, from the controller or the delay proxy) and `measurement`
+ * (the local plant's samples, which give the sampling grid and the plant session); publishes
+ * `applied` (AppliedControl, one per instant), `~counters` and `~receipts` (PacketReceipt, one per
+ * control packet received, with the buffer's verdict). A local measurement that is malformed or
+ * has an implausible stamp or index (stamp_check.h) is refused and counted: it can neither
+ * anchor the grid nor start a plant session. Parameters: config/actuator.yaml.
+ */
+#pragma once
+
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include "ncs_compensation/ros/transport/loop_subscribe.h"
+
+#include <memory>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "ncs_compensation/ControlPacket.h"
+#include "ncs_compensation/Measurement.h"
+#include "ncs_compensation/loop/actuator_buffer.h"
+#include "ncs_compensation/ros/transport/loop_channel.h"
+#include "ncs_compensation/loop/scenario.h"
+
+namespace ncs {
+
+/// Private parameters of the actuator (config/actuator.yaml).
+struct ActuatorNodeOptions {
+  ActuatorMode mode = ActuatorMode::kCompensated;
+  double plant_silence_periods = 5;  ///< stop ticking when the plant has been silent this long
+};
+ActuatorNodeOptions parseActuatorOptions(const class YamlReader& r);
+
+class ActuatorNode {
+ public:
+  ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+  ~ActuatorNode();
+  void spin();
+
+ private:
+  void onControl(const ncs_compensation::ControlPacket::ConstPtr& msg);
+  void onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg);
+  void tickLoop();
+  void publishCounters();
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle private_nh_;
+  Scenario scenario_;
+  ActuatorNodeOptions options_;
+  double period_s_;
+
+  std::mutex mutex_;  // guards everything below
+  ActuatorBuffer buffer_;
+  bool have_grid_ = false;
+  ros::Time t0_;               // t_0 of the current plant session's grid
+  uint64_t plant_session_ = 0;
+  int64_t next_k_ = 0;
+  ros::Time last_measurement_receipt_;
+  uint64_t ticks_late_ = 0;
+  uint64_t plant_sessions_ = 0;
+  uint64_t controller_session_ = 0;
+  std::map<std::string, uint64_t> measurement_rejected_;  // by reason
+
+  ros::CallbackQueue loop_queue_;
+  std::unique_ptr<LoopQueueThread> loop_spinner_;
+  ros::Subscriber measurement_sub_;  // local (plant host): always TCPROS
+  ros::Publisher applied_pub_, counters_pub_, receipts_pub_;
+  ros::WallTimer counters_timer_;
+  std::thread tick_thread_;
+  // Last, so destroyed first: the DDS reader thread is joined before what its callback uses goes.
+  std::unique_ptr<ChannelReceiver<ncs_compensation::ControlPacket>> control_in_;  // TCPROS or DDS
+};
+
+}  // namespace ncs

@@ -1,0 +1,55 @@
+/**
+ * @file controller_node.h
+ * @brief controller_node: event-driven m-step prediction (eq. 7, 8) on each new measurement.
+ *
+ * Subscribes `measurement` (ncs_compensation/Measurement, tcpNoDelay or DDS: loop_channel.h), publishes `control`
+ * (ncs_compensation/ControlPacket), `~counters` and `~receipts` (PacketReceipt, one per measurement
+ * received, with the filter's verdict). Parameters: the scenario under `scenario`
+ * (searched upwards from the node's namespace); see config/controller.yaml.
+ */
+#pragma once
+
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include "ncs_compensation/ros/transport/loop_subscribe.h"
+
+#include <memory>
+
+#include "ncs_compensation/ControlPacket.h"
+#include "ncs_compensation/Measurement.h"
+#include "ncs_compensation/loop/measurement_filter.h"
+#include "ncs_compensation/ros/transport/loop_channel.h"
+#include "ncs_compensation/loop/scenario.h"
+
+namespace ncs {
+
+class ControllerNode {
+ public:
+  ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+  /// Runs until shutdown; publishes the final counters on the way out.
+  void spin();
+
+ private:
+  void onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg);
+  void publishCounters();
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle private_nh_;
+  Scenario scenario_;
+  Predictor predictor_;
+  MeasurementFilter filter_;
+  uint64_t session_;
+  uint64_t sequence_ = 0;
+  uint64_t published_ = 0;
+  ros::CallbackQueue loop_queue_;  // the time-critical path, served by its own spinner
+  std::unique_ptr<LoopQueueThread> loop_spinner_;
+  ros::Publisher counters_pub_, receipts_pub_;
+  ros::WallTimer counters_timer_;
+  std::mutex mutex_;
+  // Last, so destroyed first: the DDS reader thread is joined before what its callback uses goes.
+  std::unique_ptr<ChannelSender<ncs_compensation::ControlPacket>> control_out_;
+  std::unique_ptr<ChannelReceiver<ncs_compensation::Measurement>> measurement_in_;  // TCPROS or DDS
+};
+
+}  // namespace ncs

@@ -1,0 +1,78 @@
+/**
+ * @file delay_proxy_node.h
+ * @brief delay_proxy_node: the network emulator on one channel of the loop (DESIGN.md §2).
+ *
+ * Subscribes `in` and publishes `out` (Measurement for stream measurement, ControlPacket for
+ * stream control) unchanged, when and as often as the NetworkEmulator decides, by its own release
+ * thread; publishes one `~events` (ProxyEvent) per decision and `~counters`. Parameters: the
+ * emulator options (config/delay_proxy.yaml) in the private namespace; the loop's T and θ, and
+ * for `delay: {model: age}` the age chain, seed and first_k, default to the scenario's.
+ */
+#pragma once
+
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include "ncs_compensation/ros/transport/loop_subscribe.h"
+
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "ncs_compensation/ControlPacket.h"
+#include "ncs_compensation/Measurement.h"
+#include "ncs_compensation/network/network_emulator.h"
+#include "ncs_compensation/ros/transport/loop_channel.h"
+#include "ncs_compensation/loop/scenario.h"
+
+namespace ncs {
+
+class YamlReader;
+
+/**
+ * @brief The emulator options of a proxy: its private parameters, completed from the scenario
+ *        (sampling_period_s, actuator_phase; seed and the age chain for the age model). A value
+ *        given in both places must agree with the scenario's. The channel keys (`transport`,
+ *        `dds`: loop_channel.h) are not the emulator's and are ignored here.
+ * @throws ConfigError naming the parameter, value and rule
+ */
+EmulatorOptions proxyOptionsFromParams(const YamlReader& params, const Scenario& scenario);
+
+class DelayProxyNode {
+ public:
+  DelayProxyNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+  void spin();
+
+ private:
+  template <class Msg>
+  void onMessage(const boost::shared_ptr<const Msg>& msg);
+  void releaseLoop();
+  void publishEvent(const EmulatorEvent& event, const ros::Time& t_out);
+  void publishCounters();
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle private_nh_;
+  Scenario scenario_;
+  std::mutex mutex_;  // guards the emulator and the stored messages
+  std::condition_variable wake_;  // an arrival may have scheduled an earlier release
+  std::unique_ptr<NetworkEmulator> emulator_;
+  std::map<uint64_t, boost::shared_ptr<const void>> stored_;  // message per handle, as received
+  std::function<void(const boost::shared_ptr<const void>&)> publish_out_;
+
+  ros::CallbackQueue loop_queue_;
+  std::unique_ptr<LoopQueueThread> loop_spinner_;
+  ros::Publisher events_pub_, counters_pub_;
+  ros::WallTimer counters_timer_;
+  std::thread release_thread_;
+  std::string describe_;
+  // The channel, TCPROS or DDS (loop_channel.h): one pair, of the stream's message type. Last, so
+  // destroyed first: the DDS reader thread is joined before what its callback uses goes.
+  std::unique_ptr<ChannelSender<ncs_compensation::Measurement>> out_measurement_;
+  std::unique_ptr<ChannelSender<ncs_compensation::ControlPacket>> out_control_;
+  std::unique_ptr<ChannelReceiver<ncs_compensation::Measurement>> in_measurement_;
+  std::unique_ptr<ChannelReceiver<ncs_compensation::ControlPacket>> in_control_;
+};
+
+}  // namespace ncs

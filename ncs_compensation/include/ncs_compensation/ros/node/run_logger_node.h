@@ -1,0 +1,53 @@
+/**
+ * @file run_logger_node.h
+ * @brief run_logger_node: turns what the loop's nodes publish into the results contract.
+ *
+ * For each variant namespace `/<variant>` it subscribes `plant/measurement`, `actuator/applied`,
+ * the nodes' `counters` and the proxies' `events`, and writes, once every instant k = −W..N has
+ * been seen (or at shutdown / timeout, with the gaps counted and reported):
+ * summary.csv, summary.md, `<variant>/{trajectory,steps,ages,counters,proxy_events}.csv`.
+ * The files are written by RunRecorder (run_recorder.h), which bag_to_results shares.
+ * Fed by `rosbag play` of a recorded run, it reproduces the same files. Parameters:
+ * config/run_logger.yaml.
+ */
+#pragma once
+
+#include <ros/ros.h>
+
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "ncs_compensation/loop/loop_simulator.h"
+#include "ncs_compensation/ros/bag/run_recorder.h"
+
+namespace ncs {
+
+class YamlReader;
+
+struct RunLoggerOptions {
+  std::vector<Variant> variants = allVariants();  ///< namespaces /<variant> to log
+  std::string output_dir;                          ///< required
+  double timeout_s = 0.0;      ///< write whatever arrived after this long (0 = wait for completion)
+  bool exit_when_done = true;  ///< shut down after writing (ends a launch where it is required)
+};
+RunLoggerOptions parseRunLoggerOptions(const YamlReader& r);
+
+class RunLoggerNode {
+ public:
+  RunLoggerNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
+  void spin();
+
+ private:
+  bool complete();
+  /// Writes the contract; returns the number of instants missing from the logs.
+  size_t write();
+
+  RunLoggerOptions options_;
+  std::mutex mutex_;  // the subscriber callbacks run on two spinner threads
+  RunRecorder recorder_;
+  std::vector<ros::Subscriber> subscribers_;
+  ros::Publisher done_pub_;
+};
+
+}  // namespace ncs

@@ -1,0 +1,77 @@
+/**
+ * @file stability_analysis.h
+ * @brief The stability analysis of a scenario as `check_stability` runs it: chain loading and
+ *        checks, the exact nominal mean-square test, the LMI (18) margin and robustness margin,
+ *        an optional certificate check, the Monte Carlo evidence, and the stability.yaml writer.
+ */
+#pragma once
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "ncs_compensation/stability/lmi_condition.h"
+#include "ncs_compensation/stability/monte_carlo.h"
+#include "ncs_compensation/stability/ms_stability.h"
+#include "ncs_compensation/loop/scenario.h"
+
+namespace ncs {
+
+/**
+ * @brief Reads a delay chain from a fit.yaml-like file: top-level `states: [..]` and
+ *        `transition_matrix: [[..]]`; every other key is ignored.
+ * @throws ConfigError naming the file and key (P not stochastic, sizes, missing keys)
+ */
+MarkovChain loadChainFile(const std::string& path);
+
+/**
+ * @brief The chain must describe ages the extended model has modes for: every state in 0..m and
+ *        no transition that raises the age by more than one (the buffer keeps the newest packet).
+ * @throws ConfigError naming @p where
+ */
+void checkChainAgainstModel(const MarkovChain& chain, int m, const std::string& where);
+
+struct StabilityOptions {
+  Formulation formulation = Formulation::kDerived;
+  bool robustness = true;            ///< run the γ bisection
+  RobustnessOptions robustness_options;
+  SdpSettings sdp;
+  MonteCarloOptions monte_carlo;
+  LmiVerdictOptions verdict;
+};
+
+struct StabilityReport {
+  std::string scenario_name;
+  std::string scenario_file;
+  std::string chain_source;          ///< "scenario delay section" or the --chain file
+  MarkovChain chain;
+  int n = 0, q = 0, m = 0, N = 0;
+  Formulation formulation = Formulation::kDerived;
+  MeanSquareResult nominal;          ///< exact test of the selected formulation's nominal modes
+  LmiSolution lmi;
+  std::optional<RobustnessResult> robustness;
+  std::string certificate_file;      ///< empty when no certificate was checked
+  std::optional<CertificateCheck> certificate;
+  MonteCarloResult monte_carlo;      ///< always with the derived model (the loop itself)
+  std::string uncertainty_kind;
+  double seconds = 0.0;              ///< wall time of the whole analysis
+
+  /// Nominal mean-square stable and (18) verified feasible.
+  bool stable() const { return nominal.stable() && lmi.status == "feasible"; }
+};
+
+/**
+ * @brief Runs the whole analysis.
+ * @param certificate_file empty for none
+ * @throws ConfigError for inconsistent input, SolverError when CSDP fails
+ */
+StabilityReport analyseStability(const Scenario& scenario, const MarkovChain& chain,
+                                 const std::string& chain_source, const std::string& certificate_file,
+                                 const StabilityOptions& options);
+
+/// Writes stability.yaml (keys: README "Stability analysis"); creates the parent directory.
+void writeStabilityYaml(const std::string& path, const StabilityReport& report);
+/// The readable report of check_stability.
+void printStabilityReport(std::ostream& out, const StabilityReport& report);
+
+}  // namespace ncs

@@ -1,0 +1,3 @@
+# The loop's pieces: actuator buffer, measurement filter, the offline loop simulator, scenarios.
+ncs_add_library(ncs_loop actuator_buffer.cpp loop_simulator.cpp measurement_filter.cpp scenario.cpp)
+target_link_libraries(ncs_loop PUBLIC ncs_model)

@@ -1,0 +1,153 @@
+#include "ncs_compensation/loop/scenario.h"
+
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/common/yaml_reader.h"
+
+namespace ncs {
+namespace {
+
+PlantMatrices parsePlant(const YamlReader& r) {
+  r.rejectUnknownKeys({"A", "B", "C", "D", "E1", "E2"});
+  PlantMatrices p;
+  p.A = r.getMatrix("A");
+  p.B = r.getMatrix("B");
+  p.C = r.getMatrix("C");
+  p.D = r.getMatrix("D");
+  p.E1 = r.getMatrix("E1");
+  p.E2 = r.getMatrix("E2");
+  p.validate(r.location());
+  return p;
+}
+
+UncertaintyOptions parseUncertainty(const YamlReader& r) {
+  r.rejectUnknownKeys({"kind", "constant", "seed"});
+  UncertaintyOptions u;
+  u.kind = parseUncertaintyKind(r.getString("kind"), r.where("kind"));
+  if (u.kind == UncertaintyKind::kConstant) u.constant = r.getMatrix("constant");
+  if (r.has("seed")) u.seed = r.getUnsigned("seed");
+  return u;
+}
+
+SetpointSchedule parseSetpoint(const YamlReader& r, int outputs) {
+  r.rejectUnknownKeys({"steps"});
+  const YAML::Node list = r.node()["steps"];
+  if (!list.IsDefined() || !list.IsSequence() || list.size() == 0) {
+    throw ConfigError(r.where("steps"), "(missing or not a list)",
+                      "must be a list of {k: <sample index>, value: [<one per output>]}");
+  }
+  std::vector<SetpointStep> steps;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YamlReader item(list[i], r.where("steps") + "[" + std::to_string(i) + "]");
+    if (!list[i].IsMap()) throw ConfigError(item.location(), "(not a mapping)", "must be {k: ..., value: [...]}");
+    item.rejectUnknownKeys({"k", "value"});
+    steps.push_back({item.getInt("k"), item.getVector("value")});
+  }
+  return SetpointSchedule(std::move(steps), outputs, r.where("steps"));
+}
+
+}  // namespace
+
+Scenario parseScenario(const YamlReader& root) {
+  root.rejectUnknownKeys({"name", "sampling_period_s", "actuator_phase", "steps", "warmup_steps", "seed", "plant",
+                          "uncertainty", "controller", "delay", "setpoint"});
+  Scenario s;
+  s.source = root.location();
+  s.name = root.getString("name");
+  s.sampling_period_s = root.getDouble("sampling_period_s");
+  if (!(s.sampling_period_s > 0.0)) {
+    throw ConfigError(root.where("sampling_period_s"), std::to_string(s.sampling_period_s), "must be > 0 (seconds)");
+  }
+  s.actuator_phase = root.getDouble("actuator_phase", s.actuator_phase);
+  if (!(s.actuator_phase > 0.0 && s.actuator_phase < 1.0)) {
+    throw ConfigError(root.where("actuator_phase"), std::to_string(s.actuator_phase),
+                      "must be in (0, 1): the actuator ticks between t_k and t_k+1");
+  }
+  s.steps = root.getInt("steps");
+  if (s.steps <= 0) throw ConfigError(root.where("steps"), std::to_string(s.steps), "must be > 0");
+  s.seed = root.getUnsigned("seed");
+  s.plant = parsePlant(root.child("plant"));
+  const int n = s.plant.stateSize(), q = s.plant.inputSize(), p = s.plant.outputSize();
+  s.uncertainty = parseUncertainty(root.child("uncertainty"));
+  // Validates the constant F against D and E1.
+  Uncertainty(s.uncertainty, s.plant.uncertaintyRows(), s.plant.uncertaintyCols(),
+              root.where("uncertainty"));
+
+  const YamlReader c = root.child("controller");
+  c.rejectUnknownKeys({"K", "feedforward", "m", "horizon"});
+  s.K = c.getMatrix("K");
+  if (s.K.rows() != q || s.K.cols() != n) {
+    throw ConfigError(c.where("K"), std::to_string(s.K.rows()) + "x" + std::to_string(s.K.cols()),
+                      "must be " + std::to_string(q) + "x" + std::to_string(n) + " (inputs x states)");
+  }
+  s.m = static_cast<int>(c.getInt("m"));
+  if (s.m < 0) throw ConfigError(c.where("m"), std::to_string(s.m), "must be >= 0");
+  s.horizon = static_cast<int>(c.getInt("horizon", s.m));
+  if (s.horizon < s.m) {
+    throw ConfigError(c.where("horizon"), std::to_string(s.horizon),
+                      "must be >= m = " + std::to_string(s.m) + " (the packet must cover every normal age)");
+  }
+  const std::string ff = c.has("feedforward") && c.node()["feedforward"].IsScalar()
+                             ? c.getString("feedforward") : "";
+  s.feedforward_auto = !c.has("feedforward") || ff == "auto";
+  if (s.feedforward_auto) {
+    s.N = computeFeedforward(s.plant.A, s.plant.B, s.plant.C, s.K, c.where("feedforward"));
+  } else {
+    s.N = c.getMatrix("feedforward");
+    if (s.N.rows() != q || s.N.cols() != p) {
+      throw ConfigError(c.where("feedforward"), std::to_string(s.N.rows()) + "x" + std::to_string(s.N.cols()),
+                        "must be 'auto' or a " + std::to_string(q) + "x" + std::to_string(p) +
+                            " matrix (inputs x outputs)");
+    }
+  }
+
+  s.warmup_steps = root.getInt("warmup_steps", s.horizon + 1);
+  if (s.warmup_steps < s.horizon + 1) {
+    throw ConfigError(root.where("warmup_steps"), std::to_string(s.warmup_steps),
+                      "must be >= horizon + 1 = " + std::to_string(s.horizon + 1) +
+                          " so the actuator buffer is full at k = 0");
+  }
+
+  const YamlReader d = root.child("delay");
+  d.rejectUnknownKeys({"states", "transition_matrix", "initial_state"});
+  std::vector<int> states;
+  for (int64_t v : d.getIntList("states")) {
+    if (v < 0 || v > s.m) {
+      throw ConfigError(d.where("states"), std::to_string(v),
+                        "ages must be in 0..m = 0.." + std::to_string(s.m));
+    }
+    states.push_back(static_cast<int>(v));
+  }
+  s.age_chain = MarkovChain(states, d.getMatrix("transition_matrix"), d.location());
+  std::string violation;
+  if (!s.age_chain.respectsAgeStructure(&violation)) {
+    throw ConfigError(d.where("transition_matrix"), "(matrix)", violation);
+  }
+  if (d.has("initial_state")) {
+    const int64_t initial = d.getInt("initial_state");
+    s.initial_age_index = s.age_chain.indexOf(static_cast<int>(initial));
+    if (s.initial_age_index < 0) {
+      throw ConfigError(d.where("initial_state"), std::to_string(initial), "must be one of delay.states");
+    }
+  }
+  s.setpoint = parseSetpoint(root.child("setpoint"), p);
+  return s;
+}
+
+Scenario loadScenario(const std::string& path) { return parseScenario(YamlReader::fromFile(path)); }
+
+PlantModel Scenario::plantModel() const {
+  return PlantModel(plant, Uncertainty(uncertainty, plant.uncertaintyRows(), plant.uncertaintyCols(),
+                                       source + " uncertainty"));
+}
+
+Predictor Scenario::predictor() const {
+  return Predictor(PredictorOptions{plant.A, plant.B, K, N, horizon}, source + " controller");
+}
+
+std::vector<int64_t> Scenario::sampleAges(uint64_t age_seed) const {
+  Rng rng(age_seed);
+  const std::vector<int> path = age_chain.samplePath(warmup_steps + steps, rng, initial_age_index);
+  return std::vector<int64_t>(path.begin(), path.end());
+}
+
+}  // namespace ncs

@@ -1,0 +1,118 @@
+#include "ncs_compensation/results/replay.h"
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/results/results_writer.h"
+
+namespace ncs {
+
+void writeAges(const std::string& dir, Variant variant, const std::vector<AgeRecord>& ages) {
+  const std::string variant_dir = dir + "/" + toString(variant);
+  makeDirectories(variant_dir);
+  std::ofstream out(variant_dir + "/ages.csv", std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot write " + variant_dir + "/ages.csv");
+  out << "k,age,source_k,held,deadline_miss\n";
+  for (const auto& a : ages) {
+    out << a.k << "," << a.age << "," << a.source_k << "," << (a.held ? 1 : 0) << ","
+        << (a.deadline_miss ? 1 : 0) << "\n";
+  }
+}
+
+std::vector<AgeRecord> readAges(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::string line;
+  std::getline(in, line);
+  if (line != "k,age,source_k,held,deadline_miss") {
+    throw std::runtime_error(path + ":1: unexpected header '" + line + "'");
+  }
+  std::vector<AgeRecord> out;
+  int number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    AgeRecord a;
+    int held = 0, miss = 0;
+    char c1, c2, c3, c4;
+    std::istringstream ss(line);
+    if (!(ss >> a.k >> c1 >> a.age >> c2 >> a.source_k >> c3 >> held >> c4 >> miss)) {
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": malformed line '" + line + "'");
+    }
+    a.held = held != 0;
+    a.deadline_miss = miss != 0;
+    out.push_back(a);
+  }
+  return out;
+}
+
+std::vector<int64_t> agesForReplay(const std::vector<AgeRecord>& ages, int64_t warmup_steps,
+                                   int64_t steps, const std::string& where) {
+  std::map<int64_t, int64_t> by_k;
+  for (const auto& a : ages) {
+    // A miss means the plant held its input without the actuator applying one, which the loop
+    // simulator has no input for: say so instead of failing later on the age rule.
+    if (a.deadline_miss && a.k >= -warmup_steps && a.k < steps) {
+      throw ConfigError(where, "k = " + std::to_string(a.k),
+                        "it was a deadline miss (the plant held its previous input); an exact replay "
+                        "needs a run without deadline misses (see the plant's deadline_misses counter)");
+    }
+    by_k[a.k] = a.age;
+  }
+  std::vector<int64_t> out;
+  for (int64_t k = -warmup_steps; k < steps; ++k) {
+    const auto it = by_k.find(k);
+    if (it == by_k.end()) throw ConfigError(where, "k = " + std::to_string(k), "instant missing from the log");
+    out.push_back(it->second < 0 ? k + warmup_steps + 1 : it->second);
+  }
+  return out;
+}
+
+ReplayReport replayVariant(const Scenario& scenario, const std::string& dir, Variant variant) {
+  const std::string vdir = dir + "/" + toString(variant);
+  const int n = scenario.plant.stateSize(), p = scenario.plant.outputSize(), q = scenario.plant.inputSize();
+  const LoopResult logged = readTrajectory(vdir + "/trajectory.csv", variant, n, p, q);
+  const std::vector<AgeRecord> records = readAges(vdir + "/ages.csv");
+  const std::vector<int64_t> ages =
+      agesForReplay(records, scenario.warmup_steps, scenario.steps, vdir + "/ages.csv");
+  // A ROS "delay-free" loop is the compensated actuator without a proxy: replaying it as such
+  // with its logged ages (0 when the network kept up) checks both the physics and the ages.
+  const Variant simulated = variant == Variant::kDelayFree ? Variant::kCompensated : variant;
+  LoopResult sim = simulateLoop(simulated, scenario.plantModel(), scenario.predictor(),
+                                      scenario.setpoint, ages, scenario.loopOptions());
+  sim.variant = variant;
+  ReplayReport report;
+  report.variant = variant;
+  report.rows = logged.rows.size();
+  if (logged.rows.size() != sim.rows.size()) {
+    report.ages_equal = false;
+    report.first_difference = "logged " + std::to_string(logged.rows.size()) + " rows, simulated " +
+                              std::to_string(sim.rows.size());
+    return report;
+  }
+  double scale_x = 0.0, scale_u = 0.0, err_x = 0.0, err_u = 0.0;
+  for (size_t i = 0; i < sim.rows.size(); ++i) {
+    const StepRecord& a = logged.rows[i];
+    const StepRecord& b = sim.rows[i];
+    scale_x = std::max(scale_x, b.x.cwiseAbs().maxCoeff());
+    scale_u = std::max(scale_u, b.u.cwiseAbs().maxCoeff());
+    err_x = std::max(err_x, (a.x - b.x).cwiseAbs().maxCoeff());
+    err_u = std::max(err_u, (a.u - b.u).cwiseAbs().maxCoeff());
+    const bool same = a.k == b.k && a.age == b.age && a.source_k == b.source_k && a.held == b.held;
+    if (!same && report.ages_equal) {
+      report.ages_equal = false;
+      report.first_difference = "k = " + std::to_string(a.k) + ": logged age " + std::to_string(a.age) +
+                                " source " + std::to_string(a.source_k) + " held " + std::to_string(a.held) +
+                                ", replay age " + std::to_string(b.age) + " source " +
+                                std::to_string(b.source_k) + " held " + std::to_string(b.held);
+    }
+  }
+  report.max_rel_error_x = scale_x > 0 ? err_x / scale_x : err_x;
+  report.max_rel_error_u = scale_u > 0 ? err_u / scale_u : err_u;
+  return report;
+}
+
+}  // namespace ncs

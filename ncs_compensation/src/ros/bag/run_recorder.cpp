@@ -1,0 +1,164 @@
+#include "ncs_compensation/ros/bag/run_recorder.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include "ncs_compensation/common/matrix_format.h"
+#include "ncs_compensation/results/metrics.h"
+#include "ncs_compensation/results/replay.h"
+#include "ncs_compensation/results/results_writer.h"
+#include "ncs_compensation/ros/convert/msg_conversions.h"
+
+namespace ncs {
+namespace {
+
+std::string stampString(const ros::Time& t) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%u.%09u", t.sec, t.nsec);
+  return buffer;
+}
+
+}  // namespace
+
+const std::vector<std::string>& counterNodes() {
+  static const std::vector<std::string> nodes = {"plant", "controller", "actuator", "proxy_measurement",
+                                                 "proxy_control"};
+  return nodes;
+}
+
+const std::vector<std::string>& proxyNodes() {
+  static const std::vector<std::string> nodes = {"proxy_measurement", "proxy_control"};
+  return nodes;
+}
+
+const std::vector<std::string>& receiptNodes() {
+  static const std::vector<std::string> nodes = {"controller", "actuator"};
+  return nodes;
+}
+
+RunRecorder::RunRecorder(Scenario scenario, std::vector<Variant> variants) : scenario_(std::move(scenario)) {
+  for (Variant v : variants) logs_[v];
+}
+
+bool RunRecorder::sameSession(VariantLog* log, uint64_t session) {
+  if (log->plant_session == 0) log->plant_session = session;
+  if (session == log->plant_session) return true;
+  ++log->other_session_messages;
+  return false;
+}
+
+void RunRecorder::addMeasurement(Variant v, const ncs_compensation::Measurement& msg) {
+  VariantLog& log = logs_[v];
+  if (sameSession(&log, msg.plant_session)) log.measurements[msg.k] = msg;
+}
+
+void RunRecorder::addApplied(Variant v, const ncs_compensation::AppliedControl& msg) {
+  VariantLog& log = logs_[v];
+  if (sameSession(&log, msg.plant_session)) log.applied[msg.k] = msg;
+}
+
+void RunRecorder::addCounters(Variant v, const std::string& node, const ncs_compensation::Counters& msg) {
+  logs_[v].counters[node] = msg;
+}
+
+void RunRecorder::addEvent(Variant v, const ncs_compensation::ProxyEvent& msg) { logs_[v].events.push_back(msg); }
+
+void RunRecorder::addReceipt(Variant v, const ncs_compensation::PacketReceipt& msg) {
+  logs_[v].receipts.push_back(msg);
+}
+
+bool RunRecorder::complete() const {
+  const int64_t W = scenario_.warmup_steps, N = scenario_.steps;
+  for (const auto& entry : logs_) {
+    const VariantLog& log = entry.second;
+    for (int64_t k = -W; k <= N; ++k) {
+      if (!log.measurements.count(k)) return false;
+      if (k < N && !log.applied.count(k)) return false;
+    }
+  }
+  return true;
+}
+
+size_t RunRecorder::writeResults(const std::string& dir, const std::string& source) const {
+  const int64_t W = scenario_.warmup_steps, N = scenario_.steps;
+  makeDirectories(dir);
+  std::vector<LoopResult> results;
+  std::vector<RunMetrics> metrics;
+  size_t missing_total = 0;
+  for (const auto& entry : logs_) {
+    const VariantLog& log = entry.second;
+    LoopResult result;
+    result.variant = entry.first;
+    std::vector<AgeRecord> ages;
+    for (int64_t k = -W; k < N; ++k) {
+      const auto m = log.measurements.find(k), next = log.measurements.find(k + 1);
+      const auto a = log.applied.find(k);
+      if (a != log.applied.end()) {
+        ages.push_back({k, a->second.age, a->second.source_k, static_cast<bool>(a->second.held),
+                        static_cast<bool>(a->second.deadline_miss)});
+      }
+      if (k < 0) continue;
+      if (m == log.measurements.end() || next == log.measurements.end() || a == log.applied.end()) {
+        ++missing_total;
+        continue;
+      }
+      StepRecord row;
+      row.k = k;
+      row.setpoint = scenario_.setpoint.at(k);
+      row.x = toVector(m->second.x, scenario_.plant.stateSize());
+      row.y = scenario_.plant.C * row.x;
+      // What the plant actually used over [t_k, t_k+1): the actuator's value unless it missed.
+      row.u = toVector(next->second.u_prev, scenario_.plant.inputSize());
+      row.age = a->second.age;
+      row.source_k = a->second.source_k;
+      row.held = a->second.held;
+      result.rows.push_back(row);
+    }
+    const auto last = log.measurements.find(N);
+    if (last != log.measurements.end()) result.deadline_misses = last->second.deadline_misses;
+    metrics.push_back(computeMetrics(result));
+    writeTrajectory(dir, result, metrics.back());
+    writeAges(dir, result.variant, ages);
+    const std::string vdir = dir + "/" + toString(result.variant);
+    std::ofstream counters(vdir + "/counters.csv", std::ios::trunc);
+    counters << "node,name,value\n";
+    for (const auto& c : log.counters) {
+      for (size_t i = 0; i < c.second.names.size() && i < c.second.values.size(); ++i) {
+        counters << c.first << "," << c.second.names[i] << "," << c.second.values[i] << "\n";
+      }
+    }
+    counters << "run_logger,other_session_messages," << log.other_session_messages << "\n";
+    std::ofstream events(vdir + "/proxy_events.csv", std::ios::trunc);
+    events << "stream,session,sequence,source_k,t_in,state,decision,intended_delay_s,t_out\n";
+    // Each stream has one publisher, whose order the live topic and the bag both keep; how the two
+    // streams interleave depends on who received them, so the file lists them stream by stream.
+    std::vector<ncs_compensation::ProxyEvent> sorted = log.events;
+    std::stable_sort(sorted.begin(), sorted.end(),
+                     [](const auto& a, const auto& b) { return a.stream < b.stream; });
+    for (const auto& e : sorted) {
+      events << e.stream << "," << e.session << "," << e.sequence << "," << e.source_k << ","
+             << stampString(e.t_in) << "," << e.state << "," << e.decision << ","
+             << formatDouble(e.intended_delay_s) << "," << stampString(e.t_out) << "\n";
+    }
+    std::ofstream receipts(vdir + "/receipts.csv", std::ios::trunc);
+    receipts << "stream,session,sequence,source_k,t_received,verdict\n";
+    std::vector<ncs_compensation::PacketReceipt> by_stream = log.receipts;  // one publisher per stream
+    std::stable_sort(by_stream.begin(), by_stream.end(),
+                     [](const auto& a, const auto& b) { return a.stream < b.stream; });
+    for (const auto& r : by_stream) {
+      receipts << r.stream << "," << r.session << "," << r.sequence << "," << r.source_k << ","
+               << stampString(r.t_received) << "," << r.verdict << "\n";
+    }
+    if (!counters || !events || !receipts) {
+      throw std::runtime_error("cannot write " + vdir + "/counters.csv, proxy_events.csv or receipts.csv");
+    }
+    results.push_back(std::move(result));
+  }
+  writeSummary(dir, results, metrics,
+               RunInfo{scenario_.name, scenario_.source, scenario_.seed, scenario_.sampling_period_s, source});
+  return missing_total;
+}
+
+}  // namespace ncs

@@ -1,0 +1,90 @@
+#include "ncs_compensation/ros/node/controller_node.h"
+
+#include "ncs_compensation/ControlPacket.h"
+#include "ncs_compensation/ros/transport/loop_channel.h"
+#include "ncs_compensation/ros/convert/msg_conversions.h"
+#include "ncs_compensation/ros/runtime/node_runner.h"
+#include "ncs_compensation/ros/convert/param_yaml.h"
+
+namespace ncs {
+
+ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : nh_(nh),
+      private_nh_(private_nh),
+      scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
+      predictor_(scenario_.predictor()),
+      filter_(scenario_.plant.stateSize()),
+      session_(newSessionId()) {
+  const YamlReader params = privateParams(private_nh_);
+  params.rejectUnknownKeys(withChannelKeys({}));
+  const ChannelOptions channel = parseChannelOptions(params);
+  control_out_ = std::make_unique<ChannelSender<ncs_compensation::ControlPacket>>(nh_, "control", channel);
+  counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
+  receipts_pub_ = private_nh_.advertise<ncs_compensation::PacketReceipt>("receipts", 1000);
+  measurement_in_ = std::make_unique<ChannelReceiver<ncs_compensation::Measurement>>(
+      nh_, "measurement", &loop_queue_, [this](const auto& m) { onMeasurement(m); }, channel);
+  counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
+    publishCounters();
+  });
+  ROS_INFO("%s: session %lu, H = %d, predicting from %s to %s", ros::this_node::getName().c_str(),
+           static_cast<unsigned long>(session_), predictor_.horizon(), measurement_in_->describe().c_str(),
+           control_out_->describe().c_str());
+}
+
+void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
+  const Eigen::VectorXd x = measurementState(*msg, scenario_.plant.stateSize(), scenario_.plant.inputSize());
+  const StampVerdict stamp = checkSampleStamp(msg->sample_stamp);
+  std::lock_guard<std::mutex> lock(mutex_);
+  const MeasurementVerdict verdict = filter_.offer(msg->plant_session, msg->k, x, stamp);
+  receipts_pub_.publish(receiptMsg("measurement", msg->plant_session, msg->sequence, msg->k, toString(verdict)));
+  if (!isAccepted(verdict)) {
+    ROS_DEBUG("dropped measurement k=%ld: %s", static_cast<long>(msg->k), toString(verdict));
+    return;
+  }
+  if (verdict == MeasurementVerdict::kNewSession) {
+    ROS_INFO("%s: plant session %lu starts at k = %ld", ros::this_node::getName().c_str(),
+             static_cast<unsigned long>(msg->plant_session), static_cast<long>(msg->k));
+  }
+  ControlPacket packet;
+  packet.source_k = msg->k;
+  packet.plant_session = msg->plant_session;
+  packet.controller_session = session_;
+  packet.sequence = sequence_++;
+  packet.u = predictor_.predict(msg->k, x, scenario_.setpoint).u;
+  ncs_compensation::ControlPacket out;
+  toMsg(packet, &out);
+  out.sample_stamp = msg->sample_stamp;  // carried, never rewritten
+  out.send_stamp = ros::Time::now();
+  out.header.stamp = out.send_stamp;
+  control_out_->send(out);
+  ++published_;
+}
+
+void ControllerNode::publishCounters() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  std::vector<std::pair<std::string, uint64_t>> c;
+  for (int v = 0; v < static_cast<int>(MeasurementVerdict::kCount); ++v) {
+    const auto verdict = static_cast<MeasurementVerdict>(v);
+    c.emplace_back(std::string("measurement_") + toString(verdict), filter_.count(verdict));
+  }
+  c.emplace_back("packets_published", published_);
+  c.emplace_back("dds_write_failures", control_out_->writeFailures());
+  c.emplace_back("dds_samples_lost", measurement_in_->samplesLost());
+  c.emplace_back("rejected_bad_layout", rejectedBadLayout());
+  const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), session_, c);
+  // Published outside the lock: this normal-priority thread must not hold what the real-time
+  // loop threads wait for (priority inversion under load).
+  lock.unlock();
+  counters_pub_.publish(msg);
+}
+
+void ControllerNode::spin() {
+  loop_spinner_ = std::make_unique<LoopQueueThread>(&loop_queue_);
+  ros::AsyncSpinner main_spinner(1);  // counters timer
+  main_spinner.start();
+  waitForStop();
+  loop_spinner_->join();
+  publishCounters();
+}
+
+}  // namespace ncs

@@ -1,0 +1,113 @@
+#include "ncs_compensation/ros/node/run_logger_node.h"
+
+#include <std_msgs/String.h>
+
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/ros/transport/loop_subscribe.h"
+#include "ncs_compensation/ros/runtime/node_runner.h"
+#include "ncs_compensation/ros/convert/param_yaml.h"
+
+namespace ncs {
+
+RunLoggerOptions parseRunLoggerOptions(const YamlReader& r) {
+  r.rejectUnknownKeys({"variants", "output_dir", "timeout_s", "exit_when_done"});
+  RunLoggerOptions o;
+  if (r.has("variants")) {
+    o.variants.clear();
+    const YAML::Node list = r.node()["variants"];
+    if (!list.IsSequence() || list.size() == 0) {
+      throw ConfigError(r.where("variants"), "(not a list)", "must list variants, e.g. [delay_free, compensated]");
+    }
+    for (size_t i = 0; i < list.size(); ++i) {
+      o.variants.push_back(parseVariant(list[i].as<std::string>(), r.where("variants") + "[" + std::to_string(i) + "]"));
+    }
+  }
+  o.output_dir = r.getString("output_dir");
+  o.timeout_s = r.getDouble("timeout_s", o.timeout_s);
+  if (o.timeout_s < 0) throw ConfigError(r.where("timeout_s"), std::to_string(o.timeout_s), "must be >= 0 s (0: no timeout)");
+  o.exit_when_done = r.getBool("exit_when_done", o.exit_when_done);
+  return o;
+}
+
+RunLoggerNode::RunLoggerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : options_(parseRunLoggerOptions(privateParams(private_nh))),
+      recorder_(parseScenario(paramsAsYaml(nh, "scenario", true)), options_.variants) {
+  done_pub_ = private_nh.advertise<std_msgs::String>("done", 1, true);
+  for (Variant v : options_.variants) {
+    const std::string ns = "/" + toString(v) + "/";
+    const ros::TransportHints fast = ros::TransportHints().tcpNoDelay();
+    subscribers_.push_back(subscribeBounded<ncs_compensation::Measurement>(
+        nh, ns + "plant/measurement", 1000,
+        [this, v](const ncs_compensation::Measurement::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          recorder_.addMeasurement(v, *m);
+        },
+        nullptr, fast));
+    subscribers_.push_back(subscribeBounded<ncs_compensation::AppliedControl>(
+        nh, ns + "actuator/applied", 1000,
+        [this, v](const ncs_compensation::AppliedControl::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          recorder_.addApplied(v, *m);
+        },
+        nullptr, fast));
+    for (const std::string& node : counterNodes()) {
+      subscribers_.push_back(subscribeBounded<ncs_compensation::Counters>(
+          nh, ns + node + "/counters", 10, [this, v, node](const ncs_compensation::Counters::ConstPtr& m) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            recorder_.addCounters(v, node, *m);
+          }, nullptr, ros::TransportHints()));
+    }
+    for (const std::string& proxy : proxyNodes()) {
+      subscribers_.push_back(subscribeBounded<ncs_compensation::ProxyEvent>(
+          nh, ns + proxy + "/events", 10000, [this, v](const ncs_compensation::ProxyEvent::ConstPtr& m) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            recorder_.addEvent(v, *m);
+          }, nullptr, ros::TransportHints()));
+    }
+    for (const std::string& node : receiptNodes()) {
+      subscribers_.push_back(subscribeBounded<ncs_compensation::PacketReceipt>(
+          nh, ns + node + "/receipts", 10000, [this, v](const ncs_compensation::PacketReceipt::ConstPtr& m) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            recorder_.addReceipt(v, *m);
+          }, nullptr, ros::TransportHints()));
+    }
+  }
+}
+
+bool RunLoggerNode::complete() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return recorder_.complete();
+}
+
+size_t RunLoggerNode::write() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return recorder_.writeResults(options_.output_dir, "ROS loop (run_logger_node)");
+}
+
+void RunLoggerNode::spin() {
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const ros::WallTime start = ros::WallTime::now();
+  bool done = false;
+  while (!stopRequested()) {
+    done = complete();
+    if (done) break;
+    if (options_.timeout_s > 0 && (ros::WallTime::now() - start).toSec() > options_.timeout_s) break;
+    ros::WallDuration(0.05).sleep();
+  }
+  // Counters are published once a second: wait for a fresh set after the run has ended.
+  if (done) ros::WallDuration(1.2).sleep();
+  const size_t missing = write();
+  std_msgs::String msg;
+  msg.data = options_.output_dir;
+  done_pub_.publish(msg);
+  if (missing > 0) {
+    ROS_ERROR("%s: wrote %s with %zu logged instants missing (run incomplete)",
+              ros::this_node::getName().c_str(), options_.output_dir.c_str(), missing);
+  } else {
+    ROS_INFO("%s: wrote %s", ros::this_node::getName().c_str(), options_.output_dir.c_str());
+  }
+  if (!options_.exit_when_done) waitForStop();
+}
+
+}  // namespace ncs

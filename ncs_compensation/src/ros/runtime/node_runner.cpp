@@ -1,0 +1,130 @@
+#include "ncs_compensation/ros/runtime/node_runner.h"
+
+#include <ros/ros.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <pthread.h>
+#include <sched.h>
+
+#include "ncs_compensation/cli/cli_args.h"
+#include "ncs_compensation/common/config_error.h"
+
+namespace ncs {
+namespace {
+
+std::atomic<bool> g_stop{false};
+std::atomic<bool> g_realtime_warned{false};
+std::string g_realtime_note;  // said once ROS logging works
+
+int realtimePriority() {
+  const char* text = std::getenv("NCS_REALTIME_PRIORITY");
+  if (!text) return 50;
+  char* end = nullptr;
+  const long value = std::strtol(text, &end, 10);
+  if (*text == '\0' || *end != '\0' || value < 0 || value > 99) {
+    throw ConfigError("environment NCS_REALTIME_PRIORITY", std::string("'") + text + "'",
+                      "must be 0 (off) or a SCHED_FIFO priority in 1..99");
+  }
+  return static_cast<int>(value);
+}
+
+void onSignal(int) { g_stop = true; }
+
+// roscpp's own threads (the network poll thread that reads every loop message, XML-RPC, the
+// publication queues) carry the loop's traffic; time-shared, they wait behind any other work on
+// the machine: under load 6 the loop's p99 latency was 5.4 ms and 9 % of the 1 kHz steps missed,
+// with every thread at SCHED_FIFO 0.69 ms and none (README "Benchmarks"). So the whole process
+// runs at SCHED_FIFO ten levels below the loop threads, which promoteToRealtime() lifts above it.
+// Set before ros::start() so that every thread roscpp creates inherits it.
+void promoteProcess() {
+  const int priority = realtimePriority();
+  if (priority == 0) return;
+  sched_param param{};
+  param.sched_priority = std::max(1, priority - 10);
+  if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+    g_realtime_warned = true;
+    g_realtime_note = std::string("no real-time priority for this node's threads (") + std::strerror(errno) +
+                      "); running at normal priority";
+  }
+}
+
+// Debian's log4cxx rosconsole backend prints nothing without a config file: a refusal must reach
+// the person who started the node, so it also goes to stderr.
+void reportFatal(const std::string& text) {
+  ROS_FATAL("%s", text.c_str());
+  std::fprintf(stderr, "[FATAL] %s\n", text.c_str());
+}
+
+// With /use_sim_time and no /clock yet, ros::Time::now() is 0: wait, so that nothing the node
+// publishes is stamped 0 and no grid is anchored at t0 = 0.
+void waitForValidTime() {
+  ros::start();  // subscribes /clock; started explicitly, so no NodeHandle lifetime ends the node
+  if (!ros::Time::isSimTime()) return;
+  bool said = false;
+  while (!ros::Time::isValid() && !stopRequested()) {
+    if (!said) ROS_INFO("%s: /use_sim_time is set, waiting for /clock", ros::this_node::getName().c_str());
+    said = true;
+    ros::Time::waitForValid(ros::WallDuration(0.1));
+  }
+}
+
+}  // namespace
+
+bool stopRequested() { return g_stop || !ros::ok(); }
+
+void waitForStop() {
+  while (!stopRequested()) ros::WallDuration(0.02).sleep();
+}
+
+bool promoteToRealtime(const char* what) {
+  const int priority = realtimePriority();
+  if (priority == 0) return false;
+  sched_param param{};
+  param.sched_priority = priority;
+  const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+  if (error != 0) {
+    if (!g_realtime_warned.exchange(true)) {
+      g_realtime_note = std::string("no real-time priority for the ") + what + " thread (" +
+                        std::strerror(error) + "); running at normal priority";
+      if (ros::isInitialized()) ROS_INFO("%s: %s", ros::this_node::getName().c_str(), g_realtime_note.c_str());
+    }
+    return false;
+  }
+  return true;
+}
+
+int runNode(int argc, char** argv, const std::string& name, const std::function<void()>& body,
+            Priority priority) {
+  // roscpp's own handler shuts the node down at once; ours lets the node publish its final
+  // counters first, so that a stopped run still accounts for every packet.
+  ros::init(argc, argv, name, ros::init_options::NoSigintHandler);
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  int code = kExitOk;
+  try {
+    // The run logger only writes files: it must not take CPU from the loop.
+    if (priority == Priority::kNormal) setenv("NCS_REALTIME_PRIORITY", "0", 1);
+    promoteProcess();  // before ros::start() creates roscpp's threads
+    waitForValidTime();
+    if (!g_realtime_note.empty()) ROS_INFO("%s: %s", ros::this_node::getName().c_str(), g_realtime_note.c_str());
+    if (!stopRequested()) body();
+  } catch (const ConfigError& e) {
+    reportFatal(ros::this_node::getName() + ": invalid configuration: " + e.what());
+    code = kExitConfig;
+  } catch (const std::exception& e) {
+    reportFatal(ros::this_node::getName() + ": " + e.what());
+    code = kExitFailure;
+  }
+  // Give the last messages (final counters) a moment on the wire before the sockets close.
+  if (ros::isStarted()) ros::WallDuration(0.2).sleep();
+  ros::shutdown();
+  return code;
+}
+
+}  // namespace ncs

@@ -1,0 +1,253 @@
+#include "ncs_compensation/stability/stability_analysis.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <ostream>
+
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/common/matrix_format.h"
+#include "ncs_compensation/results/results_writer.h"
+#include "ncs_compensation/common/yaml_reader.h"
+
+namespace ncs {
+namespace {
+
+std::string listString(const std::vector<int>& v) {
+  std::string out = "[";
+  for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + std::to_string(v[i]);
+  return out + "]";
+}
+
+void emitDoubles(YAML::Emitter& out, const std::vector<double>& v) {
+  emitVector(out, Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+}
+
+std::string fixed(double v, int digits = 6) {
+  std::ostringstream s;
+  s << std::setprecision(digits) << v;
+  return s.str();
+}
+
+}  // namespace
+
+MarkovChain loadChainFile(const std::string& path) {
+  const YamlReader root = YamlReader::fromFile(path);
+  std::vector<int> states;
+  for (int64_t v : root.getIntList("states")) states.push_back(static_cast<int>(v));
+  const Eigen::MatrixXd P = root.getMatrix("transition_matrix");
+  try {
+    return MarkovChain(states, P, path);
+  } catch (const ConfigError& e) {
+    // MarkovChain names "<prefix>.transition_matrix"; these keys are at the file's top level.
+    std::string where = e.where();
+    if (where.rfind(path + ".", 0) == 0) where = path + ": " + where.substr(path.size() + 1);
+    throw ConfigError(where, e.value(), e.rule());
+  }
+}
+
+void checkChainAgainstModel(const MarkovChain& chain, int m, const std::string& where) {
+  for (int r : chain.states()) {
+    if (r < 0 || r > m) {
+      throw ConfigError(where + ".states", listString(chain.states()),
+                        "every state must be an age in 0..m = 0.." + std::to_string(m) +
+                            " (m from the scenario's controller.m); age " + std::to_string(r) +
+                            " has no mode in the extended model");
+    }
+  }
+  std::string violation;
+  if (!chain.respectsAgeStructure(&violation)) throw ConfigError(where + ".transition_matrix", "(matrix)", violation);
+}
+
+StabilityReport analyseStability(const Scenario& scenario, const MarkovChain& chain,
+                                 const std::string& chain_source, const std::string& certificate_file,
+                                 const StabilityOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  checkChainAgainstModel(chain, scenario.m, chain_source);
+  StabilityReport r;
+  r.scenario_name = scenario.name;
+  // Scenario::source is the YAML location ("file:"); reports want the plain path.
+  r.scenario_file = scenario.source;
+  if (!r.scenario_file.empty() && r.scenario_file.back() == ':') r.scenario_file.pop_back();
+  r.chain_source = chain_source;
+  r.chain = chain;
+  r.formulation = options.formulation;
+  const ExtendedModel model(scenario.plant, scenario.K, scenario.m, options.formulation, r.scenario_file);
+  r.n = model.stateSize();
+  r.q = scenario.plant.inputSize();
+  r.m = model.m();
+  r.N = model.extendedSize();
+  r.nominal = meanSquareStability(nominalModes(model, chain), chain);
+  const LmiData data = makeLmiData(model, chain);
+  r.lmi = solveLmiMargin(data, options.sdp, options.verdict);
+  if (options.robustness) {
+    r.robustness = robustnessMargin(scenario.plant, scenario.K, scenario.m, options.formulation, chain,
+                                    options.sdp, options.robustness_options);
+  }
+  if (!certificate_file.empty()) {
+    r.certificate_file = certificate_file;
+    r.certificate = checkCertificate(data, readCertificate(YamlReader::fromFile(certificate_file)),
+                                     certificate_file, true);
+  }
+  const ExtendedModel loop(scenario.plant, scenario.K, scenario.m, Formulation::kDerived, r.scenario_file);
+  const PlantModel plant = scenario.plantModel();
+  MonteCarloOptions mc = options.monte_carlo;
+  if (chain_source == "scenario delay section") mc.initial_index = scenario.initial_age_index;
+  r.monte_carlo = monteCarloMeanSquare(loop, plant.uncertainty(), chain, mc);
+  r.uncertainty_kind = toString(scenario.uncertainty.kind);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+void writeStabilityYaml(const std::string& path, const StabilityReport& r) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "scenario" << YAML::Value << r.scenario_file;
+  out << YAML::Key << "chain" << YAML::Value << r.chain_source;
+  out << YAML::Key << "formulation" << YAML::Value << toString(r.formulation);
+  out << YAML::Key << "m" << YAML::Value << r.m;
+  out << YAML::Key << "extended_size" << YAML::Value << r.N;
+  out << YAML::Key << "modes" << YAML::Value << YAML::Flow << r.chain.states();
+  out << YAML::Key << "stationary" << YAML::Value;
+  emitVector(out, r.nominal.stationary);
+  out << YAML::Key << "stable" << YAML::Value << r.stable();
+  out << YAML::Key << "ms_radius_nominal" << YAML::Value << formatDouble(r.nominal.radius);
+  out << YAML::Key << "ms_stable_nominal" << YAML::Value << r.nominal.stable();
+  out << YAML::Key << "mode_radii" << YAML::Value;
+  emitDoubles(out, r.nominal.mode_radii);
+
+  out << YAML::Key << "lmi" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "formulation" << YAML::Value << toString(r.formulation);
+  out << YAML::Key << "status" << YAML::Value << r.lmi.status;
+  out << YAML::Key << "margin" << YAML::Value << formatDouble(r.lmi.margin);
+  out << YAML::Key << "margin_lower_bound" << YAML::Value << formatDouble(r.lmi.lower_bound);
+  out << YAML::Key << "robustness_gamma" << YAML::Value;
+  if (r.robustness) out << formatDouble(r.robustness->gamma); else out << YAML::Null;
+  if (r.robustness) {
+    out << YAML::Key << "robustness_gamma_infeasible" << YAML::Value;
+    if (std::isfinite(r.robustness->gamma_infeasible) && r.robustness->nominal_feasible)
+      out << formatDouble(r.robustness->gamma_infeasible);
+    else
+      out << YAML::Null;
+    out << YAML::Key << "robustness_capped" << YAML::Value << r.robustness->capped;
+    out << YAML::Key << "robustness_solves" << YAML::Value << r.robustness->solves;
+  }
+  out << YAML::Key << "solver" << YAML::Value << "CSDP " + csdpVersion();
+  out << YAML::Key << "solver_code" << YAML::Value << r.lmi.solver_code;
+  out << YAML::Key << "solver_status" << YAML::Value << csdpReturnCodeText(r.lmi.solver_code);
+  out << YAML::Key << "variables" << YAML::Value << r.lmi.variables;
+  out << YAML::Key << "solve_time_s" << YAML::Value << formatDouble(r.lmi.seconds);
+  out << YAML::Key << "verified_max_eigenvalues" << YAML::Value;
+  emitDoubles(out, r.lmi.check.max_eigenvalues);
+  out << YAML::EndMap;
+
+  out << YAML::Key << "certificate" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "file" << YAML::Value;
+  if (r.certificate) out << r.certificate_file; else out << YAML::Null;
+  out << YAML::Key << "max_eigenvalues" << YAML::Value;
+  emitDoubles(out, r.certificate ? r.certificate->max_eigenvalues : std::vector<double>{});
+  out << YAML::Key << "satisfied" << YAML::Value;
+  if (r.certificate) out << r.certificate->satisfied; else out << YAML::Null;
+  if (r.certificate) {
+    out << YAML::Key << "min_eigenvalues_P" << YAML::Value;
+    emitDoubles(out, r.certificate->min_eigenvalues_P);
+    out << YAML::Key << "asymmetry" << YAML::Value;
+    emitDoubles(out, r.certificate->asymmetry);
+    out << YAML::Key << "best_epsilon" << YAML::Value;
+    emitDoubles(out, r.certificate->best_epsilon);
+    out << YAML::Key << "best_max_eigenvalues" << YAML::Value;
+    emitDoubles(out, r.certificate->best_max_eigenvalues);
+  }
+  out << YAML::EndMap;
+
+  out << YAML::Key << "monte_carlo" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "paths" << YAML::Value << r.monte_carlo.paths;
+  out << YAML::Key << "steps" << YAML::Value << r.monte_carlo.steps;
+  out << YAML::Key << "final_mean_sq" << YAML::Value << formatDouble(r.monte_carlo.final_mean_sq);
+  out << YAML::Key << "final_max_sq" << YAML::Value << formatDouble(r.monte_carlo.final_max_sq);
+  out << YAML::Key << "seed" << YAML::Value << r.monte_carlo.seed;
+  out << YAML::Key << "uncertainty" << YAML::Value << r.uncertainty_kind;
+  out << YAML::Key << "checkpoints" << YAML::Value << YAML::BeginSeq;
+  for (const auto& c : r.monte_carlo.checkpoints) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "k" << YAML::Value << c.first << YAML::Key
+        << "mean_sq" << YAML::Value << formatDouble(c.second) << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  out << YAML::Key << "note" << YAML::Value
+      << "evidence only: a simulation cannot prove mean-square stability";
+  out << YAML::EndMap;
+  out << YAML::Key << "analysis_time_s" << YAML::Value << formatDouble(r.seconds);
+  out << YAML::EndMap;
+
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) makeDirectories(parent.string());
+  std::ofstream file(path);
+  if (!file) throw std::runtime_error(path + ": cannot be written");
+  file << "# check_stability output (README \"Stability analysis\" describes every key)\n" << out.c_str() << "\n";
+  if (!file) throw std::runtime_error(path + ": write failed");
+}
+
+void printStabilityReport(std::ostream& o, const StabilityReport& r) {
+  const std::vector<int>& ages = r.chain.states();
+  o << "Stability analysis: " << r.scenario_name << "\n"
+    << "  scenario        " << r.scenario_file << "\n"
+    << "  delay chain     " << r.chain_source << ", ages " << listString(ages) << ", stationary [";
+  for (Eigen::Index i = 0; i < r.nominal.stationary.size(); ++i) o << (i ? ", " : "") << fixed(r.nominal.stationary(i), 4);
+  o << "]\n"
+    << "  extended model  Z = [X; e(k|k-m) .. e(k|k-1)], n = " << r.n << ", q = " << r.q << ", m = " << r.m
+    << ", N = " << r.N << ", formulation " << toString(r.formulation) << "\n\n";
+
+  o << "Nominal mean-square stability (exact, dA = dB = 0)\n"
+    << "  rho((P' x I) blockdiag(Pi_i x Pi_i)) = " << fixed(r.nominal.radius) << "  -> "
+    << (r.nominal.stable() ? "mean-square stable" : "NOT mean-square stable") << "\n  per-mode rho(Pi_i):";
+  for (size_t i = 0; i < ages.size(); ++i) {
+    o << "  age " << ages[i] << ": " << fixed(r.nominal.mode_radii[i]);
+    if (r.nominal.stationary(static_cast<Eigen::Index>(i)) == 0.0) o << " (stationary probability 0)";
+  }
+  o << "\n\n";
+
+  o << "Robust LMI (18), CSDP " << csdpVersion() << " (" << r.lmi.variables << " variables, "
+    << fixed(r.lmi.seconds, 3) << " s, " << csdpReturnCodeText(r.lmi.solver_code) << ")\n"
+    << "  margin t* = " << fixed(r.lmi.margin) << " (lower bound " << fixed(r.lmi.lower_bound)
+    << ", t* < 0 <=> (18) strictly feasible)  -> " << r.lmi.status << "\n";
+  if (r.robustness) {
+    const RobustnessResult& g = *r.robustness;
+    o << "  robustness margin: (18) holds with D, E1, E2 scaled by gamma up to ";
+    if (!g.nominal_feasible) {
+      o << "none (not even the nominal plant, gamma = 0)";
+    } else if (g.capped) {
+      o << ">= " << fixed(g.gamma) << " (search limit)";
+    } else {
+      o << "gamma = " << fixed(g.gamma) << " (fails at " << fixed(g.gamma_infeasible) << "); uncertainty x gamma^2 = "
+        << fixed(g.gamma * g.gamma);
+    }
+    o << "  [" << g.solves << " solves, " << fixed(g.seconds, 3) << " s]\n";
+  }
+  o << "\n";
+
+  if (r.certificate) {
+    const CertificateCheck& c = *r.certificate;
+    o << "Certificate " << r.certificate_file << " (formulation " << toString(r.formulation) << ")\n";
+    for (size_t i = 0; i < ages.size(); ++i) {
+      o << "  age " << ages[i] << ": lambda_max(M_i) = " << fixed(c.max_eigenvalues[i])
+        << ", lambda_min(P_i) = " << fixed(c.min_eigenvalues_P[i]) << ", asymmetry " << fixed(c.asymmetry[i])
+        << "; best eps_i " << fixed(c.best_epsilon[i]) << " gives " << fixed(c.best_max_eigenvalues[i]) << "\n";
+    }
+    o << "  -> " << (c.satisfied ? "satisfies (18)" : "does NOT satisfy (18)") << "\n\n";
+  }
+
+  const MonteCarloResult& mc = r.monte_carlo;
+  o << "Monte Carlo E|Z_k|^2 (evidence only: a simulation cannot prove mean-square stability)\n"
+    << "  " << mc.paths << " seeded paths (seed " << mc.seed << ") x " << mc.steps << " steps, F(k) = "
+    << r.uncertainty_kind << ", derived model, |Z_0| = 1:";
+  for (const auto& c : mc.checkpoints) o << "  k=" << c.first << ": " << fixed(c.second, 4);
+  o << "\n  largest |Z_" << mc.steps << "|^2 over the paths: " << fixed(mc.final_max_sq, 4) << "\n\n";
+  o << "Verdict: nominal " << (r.nominal.stable() ? "mean-square stable" : "mean-square UNSTABLE")
+    << "; robust stability " << (r.lmi.status == "feasible" ? "certified by (18)" : "NOT certified by (18) (" + r.lmi.status + ")")
+    << "  [" << fixed(r.seconds, 3) << " s]\n";
+}
+
+}  // namespace ncs

@@ -1,0 +1,99 @@
+#include "ncs_compensation/stability/stability_tool.h"
+
+#include <ostream>
+
+#include "ncs_compensation/cli/cli_args.h"
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/stability/stability_analysis.h"
+
+namespace ncs {
+namespace {
+
+const char* kUsage =
+    "usage: check_stability --scenario FILE [--chain fit.yaml] [--formulation derived|paper]\n"
+    "                       [--certificate FILE] [--output stability.yaml] [--require-stable]\n"
+    "                       [--no-robustness] [--mc-paths N] [--mc-steps N] [--seed N]\n"
+    "                       [--solver-timeout S] [--gamma-max G] [--gamma-tol T]\n"
+    "  --scenario FILE     plant, K, m and delay chain (see config/paper_scenario.yaml)\n"
+    "  --chain FILE        delay chain from FILE (top-level states, transition_matrix; e.g. fit.yaml)\n"
+    "                      instead of the scenario's delay section\n"
+    "  --formulation F     derived (default: Pi(r) proven against the loop simulation) or paper\n"
+    "                      (the printed Gamma(r_k) of eq. (14))\n"
+    "  --certificate FILE  check given P_i, eps_i against (18) (see config/paper_certificate.yaml)\n"
+    "  --output FILE       write the results as YAML (e.g. results/latest/stability.yaml)\n"
+    "  --require-stable    exit 1 unless nominally mean-square stable and (18) feasible\n"
+    "  --no-robustness     skip the robustness-margin bisection over gamma\n"
+    "  --mc-paths N        Monte Carlo paths (default 1000)\n"
+    "  --mc-steps N        Monte Carlo steps per path (default 200)\n"
+    "  --seed N            Monte Carlo seed (default: the scenario's seed)\n"
+    "  --solver-timeout S  seconds per CSDP solve before it is killed (default 300)\n"
+    "  --gamma-max G       robustness search limit (default 1024)\n"
+    "  --gamma-tol T       relative width of the final gamma bracket (default 1e-3)\n"
+    "exit codes: 0 analysed, 1 not stable (--require-stable), 2 usage, 3 config, 4 I/O, 5 solver failure\n";
+
+int run(const CliArgs& args, std::ostream& out) {
+  if (!args.positional().empty()) throw UsageError("unexpected argument '" + args.positional().front() + "'");
+  const std::string scenario_path = args.require("scenario");
+  const Scenario scenario = loadScenario(scenario_path);
+  StabilityOptions options;
+  options.formulation = parseFormulation(args.get("formulation", "derived"), "--formulation");
+  options.robustness = !args.has("no-robustness");
+  options.monte_carlo.paths = args.getInt("mc-paths", 1000);
+  options.monte_carlo.steps = args.getInt("mc-steps", 200);
+  const int64_t seed = args.getInt("seed", static_cast<int64_t>(scenario.seed));
+  if (seed < 0) throw UsageError("--seed: must be >= 0, got " + std::to_string(seed));
+  options.monte_carlo.seed = static_cast<uint64_t>(seed);
+  options.sdp.timeout_s = args.getDouble("solver-timeout", 300.0);
+  if (!(options.sdp.timeout_s > 0.0)) throw UsageError("--solver-timeout: must be > 0 seconds");
+  options.robustness_options.gamma_max = args.getDouble("gamma-max", 1024.0);
+  if (!(options.robustness_options.gamma_max >= 1.0)) throw UsageError("--gamma-max: must be >= 1");
+  options.robustness_options.relative_tol = args.getDouble("gamma-tol", 1e-3);
+  if (!(options.robustness_options.relative_tol > 0.0 && options.robustness_options.relative_tol < 1.0)) {
+    throw UsageError("--gamma-tol: must be in (0, 1)");
+  }
+  MarkovChain chain = scenario.age_chain;
+  std::string chain_source = "scenario delay section";
+  if (args.has("chain")) {
+    chain_source = args.get("chain", "");
+    chain = loadChainFile(chain_source);
+  }
+  const StabilityReport report =
+      analyseStability(scenario, chain, chain_source, args.get("certificate", ""), options);
+  printStabilityReport(out, report);
+  if (args.has("output")) {
+    writeStabilityYaml(args.get("output", ""), report);
+    out << "wrote " << args.get("output", "") << "\n";
+  }
+  if (args.has("require-stable") && !report.stable()) return kExitFailure;
+  return kExitOk;
+}
+
+}  // namespace
+
+int runCheckStability(int argc, char** argv, std::ostream& out, std::ostream& err) {
+  try {
+    const CliArgs args(argc, argv,
+                       {"scenario", "chain", "formulation", "certificate", "output", "mc-paths", "mc-steps",
+                        "seed", "solver-timeout", "gamma-max", "gamma-tol"},
+                       {"require-stable", "no-robustness", "help"});
+    if (args.has("help")) {
+      out << kUsage;
+      return kExitOk;
+    }
+    return run(args, out);
+  } catch (const UsageError& e) {
+    err << "check_stability: " << e.what() << "\n" << kUsage;
+    return kExitUsage;
+  } catch (const ConfigError& e) {
+    err << "check_stability: " << e.what() << "\n";
+    return kExitConfig;
+  } catch (const SolverError& e) {
+    err << "check_stability: solver failure: " << e.what() << "\n";
+    return kExitSolver;
+  } catch (const std::exception& e) {
+    err << "check_stability: " << e.what() << "\n";
+    return kExitIo;
+  }
+}
+
+}  // namespace ncs

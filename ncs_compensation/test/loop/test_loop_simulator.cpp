@@ -1,0 +1,139 @@
+#include <gtest/gtest.h>
+
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/loop/loop_simulator.h"
+#include "ncs_compensation/model/markov_chain.h"
+#include "ncs_compensation/loop/scenario.h"
+
+namespace ncs {
+namespace {
+
+Scenario paper() { return loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml"); }
+
+/// A random age sequence with r_{k+1} <= r_k + 1 and every r <= max_age.
+std::vector<int64_t> randomAges(size_t n, int64_t max_age, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<int64_t> ages(n);
+  int64_t r = 0;
+  for (auto& a : ages) {
+    r = static_cast<int64_t>(rng.uniform() * static_cast<double>(std::min(r + 1, max_age) + 1));
+    a = r;
+  }
+  return ages;
+}
+
+TEST(LoopSimulator, CompensatedEqualsDelayFreeExactlyForTheNominalPlant) {
+  Scenario s = paper();
+  s.uncertainty.kind = UncertaintyKind::kZero;
+  for (int H : {3, 5}) {
+    s.horizon = H;
+    s.warmup_steps = H + 1;
+    const PlantModel plant = s.plantModel();
+    const Predictor predictor = s.predictor();
+    const LoopResult free = simulateLoop(Variant::kDelayFree, plant, predictor, s.setpoint, {},
+                                         s.loopOptions());
+    for (uint64_t seed = 1; seed <= 5; ++seed) {
+      const auto ages = randomAges(static_cast<size_t>(s.warmup_steps + s.steps), H, seed);
+      const LoopResult comp = simulateLoop(Variant::kCompensated, plant, predictor, s.setpoint,
+                                           ages, s.loopOptions());
+      ASSERT_EQ(comp.rows.size(), free.rows.size());
+      for (size_t i = 0; i < comp.rows.size(); ++i) {
+        // The prediction repeats the plant's own arithmetic (A x + B u with F = 0), so the
+        // buffer's U(k|k-r) is bit for bit the delay-free U(k): exact equality, not a tolerance.
+        EXPECT_EQ(comp.rows[i].x, free.rows[i].x) << "k=" << i << " seed=" << seed;
+        EXPECT_EQ(comp.rows[i].u, free.rows[i].u) << "k=" << i << " seed=" << seed;
+        EXPECT_FALSE(comp.rows[i].held);
+      }
+    }
+  }
+}
+
+TEST(LoopSimulator, PredictionsEqualTheTrueStatesForTheNominalPlant) {
+  Scenario s = paper();
+  s.uncertainty.kind = UncertaintyKind::kZero;
+  const PlantModel plant = s.plantModel();
+  const Predictor predictor = s.predictor();
+  const LoopResult free =
+      simulateLoop(Variant::kDelayFree, plant, predictor, s.setpoint, {}, s.loopOptions());
+  for (int64_t src : {0, 50, 97, 150}) {
+    const Prediction p = predictor.predict(src, free.rows[static_cast<size_t>(src)].x, s.setpoint);
+    for (int j = 0; j <= s.horizon; ++j) {
+      EXPECT_LT((p.x.col(j) - free.rows[static_cast<size_t>(src + j)].x).norm(), 1e-12);
+    }
+  }
+}
+
+TEST(LoopSimulator, UncertainPlantMakesThePredictionInexactAndUncompensatedWorse) {
+  const Scenario s = paper();
+  const auto ages = s.sampleAges(s.seed);
+  const PlantModel plant = s.plantModel();
+  const Predictor predictor = s.predictor();
+  const LoopResult comp = simulateLoop(Variant::kCompensated, plant, predictor, s.setpoint, ages,
+                                       s.loopOptions());
+  const LoopResult unc = simulateLoop(Variant::kUncompensated, plant, predictor, s.setpoint, ages,
+                                      s.loopOptions());
+  ASSERT_EQ(comp.rows.size(), 200u);
+  EXPECT_EQ(comp.rows.front().k, 0);
+  EXPECT_LT(comp.rows.front().source_k, 0);  // warm-up packets are in the buffer at k = 0
+  for (size_t i = 0; i < comp.rows.size(); ++i) {
+    EXPECT_EQ(comp.rows[i].age, ages[i + static_cast<size_t>(s.warmup_steps)]);
+    EXPECT_EQ(comp.rows[i].source_k, comp.rows[i].k - comp.rows[i].age);
+    EXPECT_EQ(unc.rows[i].age, comp.rows[i].age);
+  }
+  double diff = 0.0;
+  for (size_t i = 0; i < comp.rows.size(); ++i) diff += (comp.rows[i].u - unc.rows[i].u).norm();
+  EXPECT_GT(diff, 1.0);
+}
+
+TEST(LoopSimulator, AgesBeyondTheHorizonHoldTheLastValue) {
+  Scenario s = paper();
+  s.uncertainty.kind = UncertaintyKind::kZero;
+  std::vector<int64_t> ages(static_cast<size_t>(s.warmup_steps + s.steps), 1);
+  // Network collapse around k = 20: no new packet for 8 steps, the age climbs to 9 > H = 3.
+  const size_t k20 = 20 + static_cast<size_t>(s.warmup_steps);
+  for (size_t i = 0; i < 9; ++i) ages[k20 + i] = 1 + static_cast<int64_t>(i);
+  const LoopResult r = simulateLoop(Variant::kCompensated, s.plantModel(), s.predictor(),
+                                    s.setpoint, ages, s.loopOptions());
+  int held = 0;
+  for (const auto& row : r.rows) {
+    if (row.age > s.horizon) {
+      EXPECT_TRUE(row.held) << row.k;
+      EXPECT_EQ(row.u, r.rows[static_cast<size_t>(row.k - 1)].u);
+      ++held;
+    } else {
+      EXPECT_FALSE(row.held);
+    }
+  }
+  EXPECT_EQ(held, 9 - 3);
+  EXPECT_EQ(r.actuator.held, 6u);
+}
+
+TEST(LoopSimulator, RejectsImpossibleAgeSequencesAndShortWarmup) {
+  Scenario s = paper();
+  std::vector<int64_t> ages(static_cast<size_t>(s.warmup_steps + s.steps), 1);
+  ages[10] = 3;  // jumps from 1 to 3
+  try {
+    simulateLoop(Variant::kCompensated, s.plantModel(), s.predictor(), s.setpoint, ages,
+                 s.loopOptions());
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.where(), "ages[10]");
+    EXPECT_NE(e.rule().find("at most one"), std::string::npos);
+  }
+  ages[10] = -1;
+  EXPECT_THROW(simulateLoop(Variant::kCompensated, s.plantModel(), s.predictor(), s.setpoint,
+                            ages, s.loopOptions()),
+               ConfigError);
+  LoopOptions o = s.loopOptions();
+  o.warmup_steps = s.horizon;
+  EXPECT_THROW(simulateLoop(Variant::kDelayFree, s.plantModel(), s.predictor(), s.setpoint, {}, o),
+               ConfigError);
+}
+
+TEST(LoopSimulator, VariantNamesRoundTrip) {
+  for (Variant v : allVariants()) EXPECT_EQ(parseVariant(toString(v), "v"), v);
+  EXPECT_THROW(parseVariant("fast", "v"), ConfigError);
+}
+
+}  // namespace
+}  // namespace ncs

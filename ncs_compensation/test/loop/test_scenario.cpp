@@ -1,0 +1,132 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/common/yaml_reader.h"
+
+namespace ncs {
+namespace {
+
+std::string paperText() {
+  std::ifstream in(NCS_CONFIG_DIR "/paper_scenario.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Replaces the first occurrence of @p from in the paper scenario text.
+std::string edited(const std::string& from, const std::string& to) {
+  std::string text = paperText();
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+/// Loads @p text and returns the ConfigError it raises (fails the test if it loads).
+ConfigError errorOf(const std::string& text) {
+  try {
+    parseScenario(YamlReader::fromString(text, "bad.yaml"));
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "scenario was accepted";
+  return ConfigError("", "", "");
+}
+
+TEST(Scenario, LoadsThePaperScenario) {
+  const Scenario s = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
+  EXPECT_DOUBLE_EQ(s.sampling_period_s, 0.5);
+  EXPECT_EQ(s.steps, 200);
+  EXPECT_EQ(s.m, 3);
+  EXPECT_EQ(s.horizon, 3);
+  EXPECT_EQ(s.warmup_steps, 4);
+  EXPECT_DOUBLE_EQ(s.plant.A(0, 0), 1.0013);
+  EXPECT_DOUBLE_EQ(s.plant.E1(1, 0), 0.15);
+  EXPECT_DOUBLE_EQ(s.K(0, 1), 3.38);
+  EXPECT_EQ(s.uncertainty.kind, UncertaintyKind::kSin);
+  EXPECT_EQ(s.age_chain.states(), (std::vector<int>{1, 2, 3}));
+  EXPECT_DOUBLE_EQ(s.age_chain.transitionMatrix()(1, 2), 0.5);
+  EXPECT_DOUBLE_EQ(s.setpoint.at(99)(0), 1.0);
+  EXPECT_DOUBLE_EQ(s.setpoint.at(100)(0), 0.0);
+  EXPECT_DOUBLE_EQ(s.setpoint.at(-1)(0), 0.0);
+  EXPECT_TRUE(s.feedforward_auto);
+  const auto ages = s.sampleAges(s.seed);
+  EXPECT_EQ(ages.size(), 204u);
+  EXPECT_EQ(ages, s.sampleAges(s.seed));
+}
+
+struct BadCase {
+  const char* from;
+  const char* to;
+  const char* where;  // expected error location
+  const char* rule;   // expected fragment of the rule
+};
+
+TEST(Scenario, RejectsBadValuesNamingKeyValueAndRule) {
+  const BadCase cases[] = {
+      {"sampling_period_s: 0.5", "sampling_period_s: 0", "bad.yaml: sampling_period_s", "> 0"},
+      {"sampling_period_s: 0.5", "sampling_period_s: -1", "bad.yaml: sampling_period_s", "> 0"},
+      {"sampling_period_s: 0.5", "sampling_period_s: .nan", "bad.yaml: sampling_period_s", "finite"},
+      {"B: [[0.0013], [0.05]]", "B: [[0.0013], [0.05], [1.0]]", "bad.yaml: plant.B", "rows"},
+      {"C: [[0.5, 0.2]]", "C: [[0.5, 0.2, 0.1]]", "bad.yaml: plant.C", "columns"},
+      {"K: [[10.3, 3.38]]", "K: [[10.3]]", "bad.yaml: controller.K", "inputs x states"},
+      {"- [0.2, 0.3, 0.5]", "- [0.2, 0.3, 0.6]", "bad.yaml: delay.transition_matrix[1]", "sum to 1"},
+      {"- [0.4, 0.6, 0.0]", "- [0.4, 0.3, 0.3]", "bad.yaml: delay.transition_matrix", "at most one"},
+      {"states: [1, 2, 3]", "states: [1, 2, 4]", "bad.yaml: delay.states", "0..m"},
+      {"horizon: 3", "horizon: 2", "bad.yaml: controller.horizon", ">= m"},
+      {"m: 3", "m: -1", "bad.yaml: controller.m", ">= 0"},
+      {"warmup_steps: 4", "warmup_steps: 3", "bad.yaml: warmup_steps", "horizon + 1"},
+      {"steps: 200", "steps: 0", "bad.yaml: steps", "> 0"},
+      {"steps: 200", "steps: 2.5", "bad.yaml: steps", "integer"},
+      {"kind: sin", "kind: cosine", "bad.yaml: uncertainty.kind", "one of"},
+      {"{k: 100, value: [0.0]}", "{k: 100, value: [0.0, 1.0]}", "bad.yaml: setpoint.steps[1].value", "one entry per output"},
+      {"{k: 100, value: [0.0]}", "{k: 0, value: [0.0]}", "bad.yaml: setpoint.steps[1].k", "increasing"},
+      {"seed: 1", "sead: 1", "bad.yaml: sead", "not a known key"},
+      {"A: [[1.0013, 0.05], [0.05, 1.0013]]", "A: [[1.0013, 0.05], [0.05]]", "bad.yaml: plant.A[1]", "every row"},
+  };
+  for (const auto& c : cases) {
+    const ConfigError e = errorOf(edited(c.from, c.to));
+    EXPECT_EQ(e.where(), c.where) << c.to << " -> " << e.what();
+    EXPECT_NE(e.rule().find(c.rule), std::string::npos) << c.to << " -> " << e.what();
+    EXPECT_FALSE(e.value().empty()) << c.to;
+  }
+}
+
+TEST(Scenario, MissingFileIsAClearError) {
+  try {
+    loadScenario("/nonexistent/scenario.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/scenario.yaml"), std::string::npos);
+  }
+}
+
+TEST(Scenario, ExplicitFeedforwardAndInitialState) {
+  Scenario s = parseScenario(YamlReader::fromString(
+      edited("feedforward: auto", "feedforward: [[1.0]]") + "\n", "x.yaml"));
+  EXPECT_FALSE(s.feedforward_auto);
+  EXPECT_DOUBLE_EQ(s.N(0, 0), 1.0);
+  s = parseScenario(YamlReader::fromString(edited("# initial_state: 1", "initial_state: 2"), "x.yaml"));
+  EXPECT_EQ(s.initial_age_index, 1);
+  EXPECT_EQ(s.sampleAges(9).front(), 2);
+}
+
+}  // namespace
+}  // namespace ncs
+
+namespace ncs {
+namespace {
+
+TEST(Scenario, ActuatorPhaseMustLieInsideThePeriod) {
+  for (const char* bad : {"actuator_phase: 0", "actuator_phase: 1", "actuator_phase: 1.5"}) {
+    const ConfigError e = errorOf(edited("actuator_phase: 0.5", bad));
+    EXPECT_EQ(e.where(), "bad.yaml: actuator_phase") << bad;
+    EXPECT_NE(e.rule().find("(0, 1)"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ncs
