@@ -13,26 +13,26 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
   set(Python3_EXECUTABLE ${PYTHON_EXECUTABLE})
 endif()
-find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs rosbag)
+find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs rosbag diagnostic_updater)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(CycloneDDS REQUIRED)
 
 add_message_files(FILES Measurement.msg ControlPacket.msg AppliedControl.msg ProxyEvent.msg Counters.msg
-                  PacketReceipt.msg)
+                  PacketReceipt.msg DelayChainEstimate.msg)
 generate_messages(DEPENDENCIES std_msgs)
 
 # One library per folder of src/ (docs/design.md "Source layout"); the ROS-free ones depend on
 # Eigen, yaml-cpp, Ceres (fit) and CSDP (stability) only.
-set(NCS_CORE_LIBRARIES ncs_common ncs_cli ncs_model ncs_loop ncs_results ncs_network ncs_fit
+set(NCS_CORE_LIBRARIES ncs_common ncs_cli ncs_model ncs_loop ncs_results ncs_network ncs_fit ncs_monitor
                        ncs_stability)
 set(NCS_ROS_LIBRARIES ncs_ros_runtime ncs_ros_convert ncs_ros_transport ncs_ros_bag ncs_ros_node)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${NCS_CORE_LIBRARIES} ${NCS_ROS_LIBRARIES}
-  CATKIN_DEPENDS roscpp rosbag message_runtime std_msgs
+  CATKIN_DEPENDS roscpp rosbag message_runtime std_msgs diagnostic_updater
   DEPENDS EIGEN3 YAML_CPP)
 
 # Include directories of the ROS side: the package's headers, roscpp's, and the generated messages.
@@ -55,7 +55,7 @@ function(ncs_add_ros_library name)
   add_dependencies(${name} ${PROJECT_NAME}_generate_messages_cpp)
 endfunction()
 
-foreach(dir common cli model loop results network fit stability
+foreach(dir common cli model loop results network fit monitor stability
             ros/runtime ros/convert ros/transport ros/bag ros/node nodes tools)
   add_subdirectory(src/${dir})
 endforeach()

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "ncs_compensation/common/matrix_format.h"
+#include "ncs_compensation/fit/horizon_advice.h"
 #include "ncs_compensation/common/yaml_reader.h"
 
 namespace ncs {
@@ -111,6 +112,9 @@ void writeFitYaml(const std::string& path, const FitSource& source, const Transi
   if (!out) throw std::runtime_error(path + ": writing failed");
 }
 
+/// The held fraction the horizon advice of the table aims under.
+constexpr double kFitHoldTarget = 0.01;
+
 std::string fitTable(const FitSource& source, const TransitionStatistics& stats, const MarkovFitOptions& options,
                      const MarkovFitResult& result) {
   const auto n = static_cast<Eigen::Index>(result.states.size());
@@ -155,7 +159,10 @@ std::string fitTable(const FitSource& source, const TransitionStatistics& stats,
   if (result.unobserved_rows.empty()) t += "none";
   for (int64_t s : result.unobserved_rows) t += std::to_string(s) + " ";
   if (!result.unobserved_rows.empty()) t += "(no transition starts there: uniform over the allowed entries)";
-  t += "\nlog L       " + formatDouble(result.log_likelihood) + "\nsolver      " + result.solver.termination +
+  // Which packet horizon the fitted network needs (issue 16): the held fraction per H.
+  t += "\n" + horizonAdviceText(horizonAdvice(result.states, result.stationary, stats.n_censored > 0,
+                                             kFitHoldTarget));
+  t += "log L       " + formatDouble(result.log_likelihood) + "\nsolver      " + result.solver.termination +
        " after " + std::to_string(result.solver.iterations) + " iterations, final cost " +
        formatDouble(result.solver.final_cost) + "\n";
   return t;
