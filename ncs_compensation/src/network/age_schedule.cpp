@@ -15,6 +15,14 @@ AgeSchedule::AgeSchedule(MarkovChain chain, int initial_index, uint64_t seed, in
       period_s_(period_s),
       phase_(phase) {}
 
+void AgeSchedule::scheduleSwitch(int64_t switch_k, MarkovChain after) {
+  if (after.states() != chain_.states()) {
+    throw std::invalid_argument("age model: the chain after the switch has other states");
+  }
+  after_ = std::move(after);
+  switch_k_ = switch_k;
+}
+
 int64_t AgeSchedule::drawnAge(int64_t k) {
   if (k < first_k_) {
     throw std::out_of_range("age model: k = " + std::to_string(k) + " is before first_k = " +
@@ -24,9 +32,10 @@ int64_t AgeSchedule::drawnAge(int64_t k) {
   // Exactly the call sequence of MarkovChain::samplePath, one step at a time, so the lazily drawn
   // ages equal the offline simulator's for the same seed.
   while (ages_.size() <= index) {
+    const bool switched = switch_k_ && first_k_ + static_cast<int64_t>(ages_.size()) >= *switch_k_;
     current_index_ = ages_.empty()
                          ? (initial_index_ >= 0 ? initial_index_ : MarkovChain::sampleIndex(chain_.stationary(), rng_))
-                         : chain_.sampleNextIndex(current_index_, rng_);
+                         : (switched ? *after_ : chain_).sampleNextIndex(current_index_, rng_);
     ages_.push_back(chain_.states()[static_cast<size_t>(current_index_)]);
   }
   return ages_[index];

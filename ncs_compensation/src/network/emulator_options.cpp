@@ -63,7 +63,8 @@ DelayOptions parseDelay(const YamlReader& d) {
   static const std::vector<std::string> all = {"model", "delay_s", "delays_s", "probabilities",
                                                "states_periods", "states", "transition_matrix",
                                                "jitter_s", "initial_state", "first_k", "file",
-                                               "at_end", "topic"};
+                                               "at_end", "topic", "switch_at_k",
+                                               "switch_transition_matrix"};
   DelayOptions o;
   const std::string model = d.getString("model");
   o.model = parseDelayModelKind(model, d.where("model"));
@@ -104,7 +105,9 @@ DelayOptions parseDelay(const YamlReader& d) {
     }
     case DelayModelKind::kAge: {
       rejectKeysOfOtherModels(d, "delay", model,
-                              {"model", "states", "transition_matrix", "initial_state", "first_k"}, all);
+                              {"model", "states", "transition_matrix", "initial_state", "first_k",
+                               "switch_at_k", "switch_transition_matrix"},
+                              all);
       std::vector<int> ages;
       for (int64_t age : d.getIntList("states")) {
         if (age < 0 || age > std::numeric_limits<int>::max()) {
@@ -122,6 +125,16 @@ DelayOptions parseDelay(const YamlReader& d) {
         }
       }
       o.first_k = d.getInt("first_k");
+      // A scheduled change of network (issue 16): the same ages, another matrix from k on.
+      if (d.has("switch_at_k") != d.has("switch_transition_matrix")) {
+        throw ConfigError(d.where(d.has("switch_at_k") ? "switch_transition_matrix" : "switch_at_k"),
+                          "(missing)", "switch_at_k and switch_transition_matrix go together");
+      }
+      if (d.has("switch_at_k")) {
+        o.switch_at_k = d.getInt("switch_at_k");
+        o.switch_chain = MarkovChain(ages, d.getMatrix("switch_transition_matrix"),
+                                     d.where("switch_transition_matrix"));
+      }
       break;
     }
     case DelayModelKind::kTrace: {
@@ -241,6 +254,17 @@ void validateDelay(const EmulatorOptions& o, const WhereFunction& where) {
         throw ConfigError(where("delay.transition_matrix"), matrixString(d.chain.transitionMatrix()), violation);
       }
       checkInitialIndex(d, where);
+      if (d.switch_chain.size() > 0) {
+        if (d.switch_chain.states() != d.chain.states()) {
+          throw ConfigError(where("delay.switch_transition_matrix"),
+                            std::to_string(d.switch_chain.size()) + " states",
+                            "the chain after the switch has the states of delay.states");
+        }
+        if (!d.switch_chain.respectsAgeStructure(&violation)) {
+          throw ConfigError(where("delay.switch_transition_matrix"),
+                            matrixString(d.switch_chain.transitionMatrix()), violation);
+        }
+      }
       if (o.loss.model != LossModelKind::kNone) {
         throw ConfigError(where("loss.model"), "'" + toString(o.loss.model) + "'",
                           "must be none with delay model 'age': the age model fixes every release "

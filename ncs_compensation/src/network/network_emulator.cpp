@@ -35,6 +35,7 @@ NetworkEmulator::NetworkEmulator(EmulatorOptions options, std::vector<TraceRecor
   if (d.model == DelayModelKind::kAge) {
     age_ = std::make_unique<AgeSchedule>(d.chain, d.initial_index, options_.seed, d.first_k,
                                          options_.sampling_period_s, options_.actuator_phase);
+    if (d.switch_chain.size() > 0) age_->scheduleSwitch(d.switch_at_k, d.switch_chain);
   }
 }
 

@@ -230,6 +230,42 @@ TEST(AgeModel, DuplicatesDoNotDisturbTheAges) {
             run.counters.duplicated - 4);  // copies of the last packets may still be in flight
 }
 
+// A scheduled switch (issue 16): the ages before it are the unswitched draw, after it they
+// follow the second matrix (a forbidden-by-P pair shows the matrix in use).
+TEST(AgeModel, AScheduledSwitchChangesTheChainFromItsSampleOn) {
+  const std::string yaml =
+      "stream: control\nsampling_period_s: 0.5\nseed: 5\n"
+      "delay: {model: age, states: [1, 2, 3], first_k: -4, "
+      "transition_matrix: [[0.4, 0.6, 0.0], [0.2, 0.3, 0.5], [0.2, 0.3, 0.5]], "
+      "switch_at_k: 1000, switch_transition_matrix: [[0, 1, 0], [0, 0, 1], [0, 0, 1]]}\n";
+  const EmulatorOptions o = parseEmulatorOptions(YamlReader::fromString(yaml, "proxy.yaml"));
+  ASSERT_EQ(o.delay.switch_at_k, 1000);
+  AgeSchedule plain(o.delay.chain, -1, 5, -4, 0.5, 0.5);
+  AgeSchedule switched(o.delay.chain, -1, 5, -4, 0.5, 0.5);
+  switched.scheduleSwitch(o.delay.switch_at_k, o.delay.switch_chain);
+  EXPECT_EQ(*switched.switchK(), 1000);
+  for (int64_t k = -4; k < 1000; ++k) ASSERT_EQ(plain.drawnAge(k), switched.drawnAge(k)) << k;
+  // From 1000 on the ages climb to 3 and stay there: only the second matrix does that.
+  for (int64_t k = 1002; k < 1100; ++k) EXPECT_EQ(switched.drawnAge(k), 3) << k;
+
+  const std::string mismatched =
+      "stream: control\nsampling_period_s: 0.5\n"
+      "delay: {model: age, states: [1, 2, 3], first_k: -4, "
+      "transition_matrix: [[0.4, 0.6, 0.0], [0.2, 0.3, 0.5], [0.2, 0.3, 0.5]], "
+      "switch_at_k: 10, switch_transition_matrix: [[0, 0, 1], [0, 0, 1], [0, 0, 1]]}\n";
+  try {
+    parseEmulatorOptions(YamlReader::fromString(mismatched, "proxy.yaml"));
+    FAIL() << "accepted a switched chain that breaks the age structure";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.where(), "proxy.yaml: delay.switch_transition_matrix");
+  }
+  const std::string alone =
+      "stream: control\nsampling_period_s: 0.5\n"
+      "delay: {model: age, states: [1, 2], first_k: 0, transition_matrix: [[0.5, 0.5], [0.5, 0.5]], "
+      "switch_at_k: 10}\n";
+  EXPECT_THROW(parseEmulatorOptions(YamlReader::fromString(alone, "proxy.yaml")), ConfigError);
+}
+
 TEST(AgeModel, RefusesAChainThatBreaksTheAgeStructure) {
   const std::string yaml =
       "stream: control\nsampling_period_s: 0.5\n"

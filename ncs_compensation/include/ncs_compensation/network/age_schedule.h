@@ -47,6 +47,16 @@ class AgeSchedule {
   AgeSchedule(MarkovChain chain, int initial_index, uint64_t seed, int64_t first_k, double period_s,
               double phase);
 
+  /**
+   * @brief From sample @p k on, the ages are drawn from @p after (same states as the chain): the
+   *        draw r_k for k ≥ switch_k uses after's row of r_{k−1} (a network that changes mid-run,
+   *        issue 16). Call before the first drawnAge()/plan(). @throws std::invalid_argument when
+   *        the states differ
+   */
+  void scheduleSwitch(int64_t switch_k, MarkovChain after);
+  /// The scheduled switch sample, if any (ground truth of the change).
+  std::optional<int64_t> switchK() const { return switch_k_; }
+
   /// Plans packet @p source_k whose sample instant is @p sample_stamp_s. The first call fixes s0.
   AgePlan plan(int64_t source_k, double sample_stamp_s);
 
@@ -62,6 +72,8 @@ class AgeSchedule {
   int64_t appliedSourceAt(size_t index);
 
   MarkovChain chain_;
+  std::optional<MarkovChain> after_;
+  std::optional<int64_t> switch_k_;
   int initial_index_;
   Rng rng_;
   int64_t first_k_;

@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,10 @@ struct DelayOptions {
   int initial_index = -1;               ///< index into chain.states() of the first state; −1 = stationary
   // age
   int64_t first_k = 0;                  ///< sample index of the first drawn age (the run's −W)
+  /// Scheduled switch: ages r_k for k ≥ switch_at_k are drawn from switch_chain (same states);
+  /// switch_chain.size() == 0: no switch.
+  int64_t switch_at_k = std::numeric_limits<int64_t>::max();
+  MarkovChain switch_chain;
   // trace
   std::string file;                     ///< CSV (delay_s[, lost]) or bag of ProxyEvent (.bag)
   std::string topic = "proxy_events";   ///< topic of the ProxyEvent messages in a bag
