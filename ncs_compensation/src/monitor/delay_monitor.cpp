@@ -98,6 +98,7 @@ MonitorRunResult simulateMonitor(const DelayMonitorOptions& options, const Marko
   Rng rng(seed);
   MonitorRunResult r;
   int index = MarkovChain::sampleIndex(before.stationary(), rng);
+  bool alarming = false;
   for (int64_t k = 0; k < samples; ++k) {
     if (k > 0) index = (k < switch_k ? before : after).sampleNextIndex(index, rng);
     const auto test = monitor.add(k, before.states()[static_cast<size_t>(index)]);
@@ -106,6 +107,8 @@ MonitorRunResult simulateMonitor(const DelayMonitorOptions& options, const Marko
     if (k < switch_k) {
       ++r.tests_before_switch;
       if (test->alarm) ++r.alarms_before_switch;
+      if (test->alarm && !alarming) ++r.episodes_before_switch;
+      alarming = test->alarm;
     } else if (test->alarm && !r.first_alarm_after_switch) {
       r.first_alarm_after_switch = k;
     }

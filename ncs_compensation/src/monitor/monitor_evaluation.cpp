@@ -67,22 +67,26 @@ int runEvaluateDelayMonitor(int argc, char** argv, std::ostream& out, std::ostre
         << " transitions, alpha per test " << o.false_alarms_per_hour << "/h -> " << alphaPerTest(o)
         << "\n";
     const auto samples = static_cast<int64_t>(std::llround(hours * 3600.0 / T));
-    int64_t tests = 0, alarms = 0;
+    int64_t tests = 0, alarms = 0, episodes = 0;
     for (int64_t seed = 1; seed <= seeds; ++seed) {
       const MonitorRunResult r = simulateMonitor(o, o.reference, o.reference, samples, samples,
                                                  static_cast<uint64_t>(seed));
       tests += r.tests_before_switch;
       alarms += r.alarms_before_switch;
+      episodes += r.episodes_before_switch;
     }
     const double total_hours = hours * static_cast<double>(seeds);
-    // Poisson 95 % band of the count (alarms are rare events): ±1.96 sqrt(n), 3/h for n = 0.
-    const double rate = static_cast<double>(alarms) / total_hours;
+    // Episodes are nearly independent rare events: Poisson 95 % band ±1.96 sqrt(n), 3 for n = 0.
+    const auto band = [&](int64_t n) {
+      const double d = static_cast<double>(n);
+      return "[" + fixed(std::max(0.0, d - 1.96 * std::sqrt(d)) / total_hours, 4) + ", " +
+             fixed((n == 0 ? 3.0 : d + 1.96 * std::sqrt(d)) / total_hours, 4) + "]";
+    };
     out << "stationary  " << fixed(total_hours, 1) << " h (" << seeds << " seeds x " << hours
-        << " h), " << tests << " tests, " << alarms << " alarming: " << fixed(rate, 4)
-        << " false alarms/h (95 % ~["
-        << fixed(std::max(0.0, alarms - 1.96 * std::sqrt(alarms)) / total_hours, 4) << ", "
-        << fixed((alarms == 0 ? 3.0 : alarms + 1.96 * std::sqrt(alarms)) / total_hours, 4)
-        << "]), target " << o.false_alarms_per_hour << "/h\n";
+        << " h), " << tests << " tests: " << fixed(static_cast<double>(alarms) / total_hours, 4)
+        << " alarming tests/h (target " << o.false_alarms_per_hour << "/h), "
+        << fixed(static_cast<double>(episodes) / total_hours, 4) << " alarm episodes/h ("
+        << episodes << ", 95 % ~" << band(episodes) << ")\n";
     if (args.has("switch-to")) {
       const YamlReader chain_file = YamlReader::fromFile(args.get("switch-to", ""));
       const MarkovChain after(o.reference.states(), chain_file.getMatrix("transition_matrix"),

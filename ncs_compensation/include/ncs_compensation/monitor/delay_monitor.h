@@ -81,6 +81,9 @@ struct MonitorRunResult {
   int64_t tests = 0;
   int64_t alarms_before_switch = 0;  ///< alarming tests at k < switch_k (false alarms)
   int64_t tests_before_switch = 0;
+  /// Alarm episodes before the switch: runs of consecutive alarming tests (overlapping windows
+  /// make one deviation alarm several tests in a row), counted once each.
+  int64_t episodes_before_switch = 0;
   std::optional<int64_t> first_alarm_after_switch;  ///< k of the first alarm at k ≥ switch_k
 };
 
