@@ -23,6 +23,13 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_proxy_models rostest/proxy_models.test rostest/test_proxy_models.cpp)
   target_include_directories(test_proxy_models PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_proxy_models ${catkin_LIBRARIES} ncs_test_support)
+  # The delay monitor on a loop whose network switches chain (docs/monitor.md).
+  add_rostest_gtest(test_delay_monitor_node rostest/delay_monitor.test rostest/test_delay_monitor_node.cpp)
+  target_include_directories(test_delay_monitor_node PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_delay_monitor_node ${catkin_LIBRARIES} yaml-cpp)
+  target_compile_definitions(test_delay_monitor_node PRIVATE
+    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation")
+  add_dependencies(test_delay_monitor_node delay_monitor_node fit_delay_chain)
   # Hostile messages and crafted raw bytes against the running nodes (README "Reliability").
   add_rostest_gtest(test_hostile_input rostest/hostile_input.test rostest/test_hostile_input.cpp)
   target_include_directories(test_hostile_input PRIVATE ${catkin_INCLUDE_DIRS})

@@ -4,7 +4,9 @@
 One compact line per variant, refreshed REFRESH times a second, from the topics of a run (live or
 `rosbag play`): /<variant>/plant/measurement (k, y = C x, deadline misses),
 /<variant>/actuator/applied (age, held) and /<variant>/*/counters (drops: the sum of every
-counter named dropped_* or lost_*). On a terminal the lines are redrawn in place; otherwise
+counter named dropped_* or lost_*), and, when a delay monitor runs (docs/monitor.md),
+/<variant>/delay_monitor/estimate: the change test (ok / CHANGED with its p-value), the advised
+horizon H* and the live mean-square margin. On a terminal the lines are redrawn in place; otherwise
 (a pipe, a log) each refresh is printed as plain lines. Ends on Ctrl-C, or after --count refreshes.
 """
 import argparse
@@ -13,7 +15,7 @@ import threading
 
 import rospy
 import yaml
-from ncs_compensation.msg import AppliedControl, Counters, Measurement
+from ncs_compensation.msg import AppliedControl, Counters, DelayChainEstimate, Measurement
 
 VARIANTS = ["delay_free", "uncompensated", "compensated"]
 COUNTER_NODES = ["plant", "controller", "actuator", "proxy_measurement", "proxy_control"]
@@ -29,6 +31,7 @@ class VariantView:
         self.held = 0
         self.drops = {}  # node -> sum of its dropped_*/lost_* counters
         self.messages = 0
+        self.monitor = None  # the last DelayChainEstimate, when a delay monitor runs
 
     def line(self):
         if self.messages == 0:
@@ -36,7 +39,18 @@ class VariantView:
         y = " ".join(f"{v:+.4f}" for v in self.y) if self.y is not None else "?"
         age = "-" if self.age is None else str(self.age)
         return (f"{self.name:<14} k={self.k:<5} y={y:<9} age={age:<3} held={self.held:<4} "
-                f"drops={sum(self.drops.values()):<4} deadline_misses={self.deadline_misses}")
+                f"drops={sum(self.drops.values()):<4} deadline_misses={self.deadline_misses}"
+                + self.monitor_text())
+
+    def monitor_text(self):
+        m = self.monitor
+        if m is None:
+            return ""
+        test = ("filling" if not m.tested else
+                f"{'CHANGED' if m.alarm else 'ok'} p={m.p_value:.2g}")
+        margin = f"{m.ms_margin:+.3f}" if m.stability_known else "?"
+        advised = str(m.advised_horizon) if m.advised_horizon >= 0 else ">10"
+        return f" chain={test} H*={advised} ms_margin={margin}"
 
 
 def output_matrix():
@@ -85,6 +99,10 @@ def main():
             view.age = msg.age
             view.held += 1 if msg.held else 0
 
+    def on_estimate(msg, view):
+        with lock:
+            view.monitor = msg
+
     def on_counters(msg, args):
         view, node = args
         with lock:
@@ -95,6 +113,8 @@ def main():
     for v, view in views.items():
         subs.append(rospy.Subscriber(f"/{v}/plant/measurement", Measurement, on_measurement, view, queue_size=100))
         subs.append(rospy.Subscriber(f"/{v}/actuator/applied", AppliedControl, on_applied, view, queue_size=100))
+        subs.append(rospy.Subscriber(f"/{v}/delay_monitor/estimate", DelayChainEstimate, on_estimate, view,
+                                     queue_size=2))
         for node in COUNTER_NODES:
             subs.append(rospy.Subscriber(f"/{v}/{node}/counters", Counters, on_counters, (view, node),
                                          queue_size=10))
