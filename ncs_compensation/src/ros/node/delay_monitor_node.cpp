@@ -213,8 +213,10 @@ void DelayMonitorNode::stabilityLoop() {
                  ros::this_node::getName().c_str(), 1.0 - r.radius, config_.stability_margin_warn);
       }
     }
-    wake_.wait_for(lock, std::chrono::duration<double>(config_.stability_period_s),
-                   [this] { return stopping_; });
+    // Until the first verdict, look again every second: the window fills well before the period.
+    const double wait_s =
+        ms_radius_ ? config_.stability_period_s : std::min(1.0, config_.stability_period_s);
+    wake_.wait_for(lock, std::chrono::duration<double>(wait_s), [this] { return stopping_; });
   }
 }
 
