@@ -4,6 +4,7 @@
 
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/rng.h"
+#include "ncs_compensation/fit/fit_report.h"
 #include "ncs_compensation/fit/markov_fit.h"
 #include "ncs_compensation/monitor/delay_monitor.h"
 #include "support/chi_square.h"
@@ -83,6 +84,11 @@ TEST(ChainEstimate, EqualsTheCeresFitOnTheSameWindow) {
   EXPECT_LE((fit.ci_upper - e.ci_upper).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_LE((fit.stationary - e.stationary).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_EQ(e.transitions, 1499);
+  // ncs fit prints the same horizon advice as the monitor publishes.
+  const std::string table =
+      fitTable(FitSource{"window", "csv", "age", true}, stats, fit_options, fit);
+  EXPECT_NE(table.find(horizonAdviceText(monitor.advice(e))), std::string::npos) << table;
+  EXPECT_NE(table.find("smallest H with P(held) <= 0.01: 3"), std::string::npos) << table;
 }
 
 TEST(ChainEstimate, UnobservedRowsAndNeverSeenEntriesGetTheFitsIntervals) {
