@@ -51,8 +51,9 @@ actuator_phase: 0.5
 #                 r_{k+1} <= r_k + 1 (P(i -> j) = 0 for j > i + 1), else the file is refused;
 #               initial_state: one of states, the age at k = first_k; default: stationary draw;
 #               first_k: integer, the run's first sample index (-warmup_steps), required.
-#               switch_at_k: integer sample index; with switch_transition_matrix, a scheduled
-#                 change of network: the ages r_k for k >= switch_at_k are drawn from
+#               switch_at_k: sample index in [first_k, 2^31 - 1]; with
+#                 switch_transition_matrix, a scheduled change of network: the ages r_k for
+#                 k >= switch_at_k are drawn from
 #                 switch_transition_matrix (same states, row of r_{k-1}; it must respect the age
 #                 structure too). Both or neither; default: no switch. The ages before the switch
 #                 are the unswitched draw. Ground truth: the proxy logs the switch and sets its

@@ -132,6 +132,10 @@ DelayOptions parseDelay(const YamlReader& d) {
       }
       if (d.has("switch_at_k")) {
         o.switch_at_k = d.getInt("switch_at_k");
+        if (o.switch_at_k < o.first_k || o.switch_at_k > std::numeric_limits<int32_t>::max()) {
+          throw ConfigError(d.where("switch_at_k"), std::to_string(o.switch_at_k),
+                            "must be in [first_k, 2^31 - 1] (a sample index of the run)");
+        }
         o.switch_chain = MarkovChain(ages, d.getMatrix("switch_transition_matrix"),
                                      d.where("switch_transition_matrix"));
       }
