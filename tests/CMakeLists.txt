@@ -22,7 +22,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_paper_loop ${catkin_LIBRARIES})
   add_rostest_gtest(test_proxy_models rostest/proxy_models.test rostest/test_proxy_models.cpp)
   target_include_directories(test_proxy_models PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_proxy_models ${catkin_LIBRARIES} ncs_test_support)
+  target_link_libraries(test_proxy_models ${catkin_LIBRARIES})
   # The delay monitor on a loop whose network switches chain (docs/monitor.md).
   add_rostest_gtest(test_delay_monitor_node rostest/delay_monitor.test rostest/test_delay_monitor_node.cpp)
   target_include_directories(test_delay_monitor_node PRIVATE ${catkin_INCLUDE_DIRS})

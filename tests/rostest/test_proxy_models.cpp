@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "ncs_compensation/loop/actuator_buffer.h"
-#include "support/chi_square.h"
+#include "ncs_compensation/common/chi_square.h"
 #include "ncs_compensation/loop/measurement_filter.h"
 #include "ncs_compensation/network/network_emulator.h"
 #include "ncs_compensation/ros/convert/param_yaml.h"

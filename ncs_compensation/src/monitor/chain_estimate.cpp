@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "ncs_compensation/common/chi_square.h"
 #include "ncs_compensation/fit/markov_fit.h"
 #include "ncs_compensation/model/markov_chain.h"
 
@@ -97,58 +98,20 @@ ChangeTest likelihoodRatioTest(const Eigen::MatrixXd& counts, const Eigen::Matri
     t.p_value = 0.0;
   } else {
     t.statistic = std::max(0.0, t.statistic);  // rounding of a perfect fit
-    t.p_value = t.dof > 0 ? chiSquareUpperTail(t.statistic, t.dof) : 1.0;
+    t.p_value = t.dof > 0 ? chiSquareSurvival(t.statistic, t.dof) : 1.0;
   }
   t.alarm = t.p_value < alpha;
   return t;
-}
-
-namespace {
-
-// Q(a, x) by the series of P (x < a + 1) or Lentz's continued fraction (otherwise).
-double gammaQ(double a, double x) {
-  if (x <= 0.0) return 1.0;
-  const double log_prefix = a * std::log(x) - x - std::lgamma(a);
-  if (x < a + 1.0) {
-    double term = 1.0 / a, sum = term;
-    for (int n = 1; n < 1000 && std::fabs(term) > 1e-16 * std::fabs(sum); ++n) {
-      term *= x / (a + n);
-      sum += term;
-    }
-    return std::max(0.0, 1.0 - sum * std::exp(log_prefix));
-  }
-  constexpr double kTiny = 1e-300;
-  double b = x + 1.0 - a, c = 1.0 / kTiny, d = 1.0 / b, h = d;
-  for (int n = 1; n < 1000; ++n) {
-    const double an = -n * (n - a);
-    b += 2.0;
-    d = an * d + b;
-    if (std::fabs(d) < kTiny) d = kTiny;
-    c = b + an / c;
-    if (std::fabs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    const double delta = d * c;
-    h *= delta;
-    if (std::fabs(delta - 1.0) < 1e-16) break;
-  }
-  return std::exp(log_prefix) * h;
-}
-
-}  // namespace
-
-double chiSquareUpperTail(double x, double dof) {
-  if (!(dof > 0.0)) throw std::invalid_argument("chi-square: dof must be > 0");
-  return gammaQ(0.5 * dof, 0.5 * x);
 }
 
 double chiSquareThreshold(double alpha, double dof) {
   if (!(alpha > 0.0 && alpha < 1.0))
     throw std::invalid_argument("chi-square: alpha must be in (0, 1)");
   double lo = 0.0, hi = 1.0;
-  while (chiSquareUpperTail(hi, dof) > alpha) hi *= 2.0;
+  while (chiSquareSurvival(hi, dof) > alpha) hi *= 2.0;
   for (int i = 0; i < 200; ++i) {
     const double mid = 0.5 * (lo + hi);
-    (chiSquareUpperTail(mid, dof) > alpha ? lo : hi) = mid;
+    (chiSquareSurvival(mid, dof) > alpha ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
 }

@@ -7,7 +7,7 @@
 #include "ncs_compensation/fit/fit_report.h"
 #include "ncs_compensation/fit/markov_fit.h"
 #include "ncs_compensation/monitor/delay_monitor.h"
-#include "support/chi_square.h"
+#include "ncs_compensation/common/chi_square.h"
 
 namespace ncs {
 namespace {
@@ -103,12 +103,9 @@ TEST(ChainEstimate, UnobservedRowsAndNeverSeenEntriesGetTheFitsIntervals) {
   EXPECT_THROW(estimateAgeChain({1, 2, 3}, C, 0.95), std::invalid_argument);
 }
 
-TEST(ChangeTest, ChiSquareTailMatchesTheTestSupportsAndTheThresholdInvertsIt) {
+TEST(ChangeTest, TheThresholdInvertsTheChiSquareTail) {
   for (double dof : {1.0, 2.0, 4.0, 7.0}) {
-    for (double x : {0.1, 1.0, 3.0, 10.0, 40.0}) {
-      EXPECT_NEAR(chiSquareUpperTail(x, dof), chiSquareSurvival(x, dof), 1e-12) << dof << " " << x;
-    }
-    EXPECT_NEAR(chiSquareUpperTail(chiSquareThreshold(1e-4, dof), dof), 1e-4, 1e-12);
+    EXPECT_NEAR(chiSquareSurvival(chiSquareThreshold(1e-4, dof), dof), 1e-4, 1e-12);
   }
   EXPECT_NEAR(chiSquareThreshold(0.05, 1.0), 3.841458820694124, 1e-9);
 }

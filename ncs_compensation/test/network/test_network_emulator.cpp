@@ -11,7 +11,7 @@
 #include <set>
 
 #include "ncs_compensation/loop/actuator_buffer.h"
-#include "support/chi_square.h"
+#include "ncs_compensation/common/chi_square.h"
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/network/network_emulator.h"
 #include "ncs_compensation/common/yaml_reader.h"

@@ -59,9 +59,8 @@ struct ChangeTest {
 ChangeTest likelihoodRatioTest(const Eigen::MatrixXd& counts, const Eigen::MatrixXd& P0,
                                double alpha);
 
-/// Pr{χ²_ν ≥ x} = Q(ν/2, x/2), the regularized upper incomplete gamma; ν > 0, x ≥ 0.
-double chiSquareUpperTail(double x, double dof);
-/// The x with Pr{χ²_ν ≥ x} = @p alpha (bisection on chiSquareUpperTail), alpha in (0, 1).
+/// The x with Pr{χ²_ν ≥ x} = @p alpha (bisection on chiSquareSurvival of common/chi_square.h),
+/// alpha in (0, 1).
 double chiSquareThreshold(double alpha, double dof);
 
 }  // namespace ncs

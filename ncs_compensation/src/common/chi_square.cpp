@@ -1,4 +1,4 @@
-#include "support/chi_square.h"
+#include "ncs_compensation/common/chi_square.h"
 
 #include <cmath>
 #include <limits>

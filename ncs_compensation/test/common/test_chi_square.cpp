@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "support/chi_square.h"
+#include "ncs_compensation/common/chi_square.h"
 
 namespace ncs {
 namespace {

@@ -1,10 +1,11 @@
 /**
  * @file chi_square.h
- * @brief Pearson chi-square tests for seeded statistical checks of random models.
+ * @brief Pearson chi-square tests and the chi-square distribution's tail.
  *
- * Used by the unit tests of the delay proxy (realized Markov transitions against the configured
- * matrix, i.i.d. table frequencies) and by the ROS-level tests on logged ground truth. The p-value
- * comes from the regularized incomplete gamma function: Pr{χ²_ν ≥ x} = Q(ν/2, x/2).
+ * Used by the delay monitor's change test (docs/monitor.md), by the unit tests of the delay proxy
+ * (realized Markov transitions against the configured matrix, i.i.d. table frequencies) and by the
+ * ROS-level tests on logged ground truth. The p-value comes from the regularized incomplete gamma
+ * function: Pr{χ²_ν ≥ x} = Q(ν/2, x/2).
  */
 #pragma once
 
