@@ -189,7 +189,7 @@ std::string csdpReturnCodeText(int code) {
   }
 }
 
-std::string csdpVersion() { return "6.2.0"; }
+std::string csdpVersion() { return NCS_CSDP_VERSION; }  // from dpkg (CMakeLists.txt)
 
 SdpSolution solveSdp(const SdpProblem& problem, const SdpSettings& settings) {
   if (settings.check_input) problem.validate();

@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -131,6 +132,19 @@ TEST(IsolatedCall, ChildFailuresBecomeClearErrorsAndTheDirectoryIsRemoved) {
 
   EXPECT_TRUE(std::filesystem::is_empty(tmp)) << "temporary directories left behind in " << tmp;
   if (old) setenv("TMPDIR", saved.c_str(), 1); else unsetenv("TMPDIR");
+}
+
+TEST(CsdpVersion, IsTheInstalledPackagesUpstreamVersion) {
+  FILE* pipe = popen("dpkg-query -W -f='${Version}' libsdp-dev", "r");
+  ASSERT_NE(pipe, nullptr);
+  char buffer[128] = {};
+  const size_t read = std::fread(buffer, 1, sizeof buffer - 1, pipe);
+  ASSERT_EQ(pclose(pipe), 0) << "dpkg-query failed";
+  std::string version(buffer, read);  // [epoch:]upstream[-revision], e.g. 6.2.0-4+b1
+  if (version.find(':') != std::string::npos) version.erase(0, version.find(':') + 1);
+  version = version.substr(0, version.find('-'));
+  ASSERT_FALSE(version.empty());
+  EXPECT_EQ(csdpVersion(), version);
 }
 
 }  // namespace

@@ -63,7 +63,7 @@ struct SdpSolution {
 
 /// CSDP's meaning of an easy_sdp() return code.
 std::string csdpReturnCodeText(int code);
-/// The CSDP library version this was built against ("6.2.0").
+/// The CSDP version this was built against: libsdp-dev's upstream version (e.g. "6.2.0").
 std::string csdpVersion();
 
 /**
