@@ -8,4 +8,9 @@
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>ncs_compensation</exec_depend>
   <exec_depend>ncs_plant</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
 </package>

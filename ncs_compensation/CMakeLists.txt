@@ -13,7 +13,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
   set(Python3_EXECUTABLE ${PYTHON_EXECUTABLE})
 endif()
-find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs rosbag)
+find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs rosbag roslib)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Ceres REQUIRED)
@@ -36,6 +36,10 @@ catkin_package(
   DEPENDS EIGEN3 YAML_CPP)
 
 # Include directories of the ROS side: the package's headers, roscpp's, and the generated messages.
+# Given per target (ncs_add_ros_library), never directory-wide, so that the core libraries cannot
+# include a ROS header; catkin_lint sees only include_directories():
+#catkin_lint: ignore unused_catkin_include_dirs
+#catkin_lint: ignore unused_include_path
 set(NCS_ROS_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS}
                          ${CATKIN_DEVEL_PREFIX}/include)
 

@@ -10,15 +10,21 @@
   <maintainer email="ncs@example.org">ncs developers</maintainer>
   <license>BSD-3-Clause</license>
 
+  <!-- rosdep keys of rosdistro's base.yaml; libsdp-dev (CSDP) and cyclonedds-dev have no key
+       there: they are the Debian package names (ncs setup installs them). -->
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>message_generation</build_depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>rosbag</depend>
+  <build_depend>roslib</build_depend>  <!-- bag_to_results finds the package's config at run time -->
+  <exec_depend>roslib</exec_depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>libceres-dev</depend>
   <depend>libsdp-dev</depend>
+  <depend>atlas</depend>  <!-- lapack, blas (CSDP links them): libatlas-base-dev -->
+  <depend>cyclonedds-dev</depend>
   <exec_depend>message_runtime</exec_depend>
   <test_depend>gtest</test_depend>
 </package>

@@ -17,9 +17,10 @@ catkin_package(
   CATKIN_DEPENDS roscpp ncs_compensation
   DEPENDS EIGEN3)
 
+include_directories(include ${catkin_INCLUDE_DIRS})
+
 # ROS-free core (DESIGN.md §4): sampling clock, simulated plant and sensor.
 add_library(ncs_plant_core src/plant_simulator.cpp)
-target_include_directories(ncs_plant_core PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(ncs_plant_core PUBLIC ${catkin_LIBRARIES} Eigen3::Eigen)
 
 # The ROS node: a thin adapter over the core.
@@ -33,6 +34,7 @@ install(TARGETS ncs_plant_core ncs_plant_ros plant_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/ncs_plant/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_plant_simulator test/test_plant_simulator.cpp)

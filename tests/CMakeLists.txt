@@ -3,8 +3,16 @@ project(ncs_tests)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-find_package(catkin REQUIRED COMPONENTS roscpp std_msgs rostest ncs_compensation ncs_plant)
-catkin_package()
+# The tests, benchmarks and their scripts run from the build and source trees (ncs test, ncs
+# bench): none is installed.
+#catkin_lint: ignore uninstalled_target
+#catkin_lint: ignore uninstalled_script
+# Debian's rosbag pulls in ament_cmake generators that must run under Debian's python.
+if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE "${PYTHON_EXECUTABLE}")
+endif()
+find_package(catkin REQUIRED COMPONENTS ncs_compensation ncs_plant rosbag roscpp rostest std_msgs)
+catkin_package(CATKIN_DEPENDS ncs_compensation ncs_plant rosbag roscpp std_msgs)
 
 if(CATKIN_ENABLE_TESTING)
   # Runs the installed tools as a user would, checking files written and exit codes.
@@ -73,18 +81,20 @@ endif()
 
 if(CATKIN_ENABLE_TESTING)
   # fit_delay_chain on CSVs and bags written by the test (rosbag C++ API), every bad input class.
-  # Debian's rosbag pulls in ament_cmake generators that must run under Debian's python.
-  if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
-    set(Python3_EXECUTABLE "${PYTHON_EXECUTABLE}")
-  endif()
-  find_package(rosbag REQUIRED)
-  find_package(std_msgs REQUIRED)
   catkin_add_gtest(test_fit_tool integration/test_fit_tool.cpp)
-  target_include_directories(test_fit_tool PRIVATE ${catkin_INCLUDE_DIRS} ${rosbag_INCLUDE_DIRS}
-                             ${std_msgs_INCLUDE_DIRS})
-  target_link_libraries(test_fit_tool ${catkin_LIBRARIES} ${rosbag_LIBRARIES} gtest_main)
+  target_include_directories(test_fit_tool PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_fit_tool ${catkin_LIBRARIES} gtest_main)
   add_dependencies(test_fit_tool fit_delay_chain simulate_scenario)
   target_compile_definitions(test_fit_tool PRIVATE
+    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
+    NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
+  # Every tool's exit codes and resource bounds (docs/testing.md "Exit codes").
+  catkin_add_gtest(test_tool_exit_codes integration/test_tool_exit_codes.cpp)
+  target_include_directories(test_tool_exit_codes PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_tool_exit_codes ${catkin_LIBRARIES} gtest_main)
+  add_dependencies(test_tool_exit_codes simulate_scenario replay_check check_stability fit_delay_chain
+                   bag_to_results)
+  target_compile_definitions(test_tool_exit_codes PRIVATE
     NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
     NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
 endif()
@@ -123,8 +133,21 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_param_refusal.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/param-refusal.xml"
     DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node
                  simulate_scenario check_stability replay_check)
-  # libFuzzer harnesses (tests/fuzz) built with clang, each run for a fixed number of inputs.
+  # The install space alone: installed to a temporary prefix, paper.launch and fit_delay_chain
+  # run from its setup.bash in a clean environment (docs/testing.md "Install space").
+  catkin_run_tests_target("install" "space" "install-space.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_install_space.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/install-space.xml ${CMAKE_BINARY_DIR}"
+    DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node fit_delay_chain)
+  # catkin_lint over the four packages (docs/testing.md "Lint").
+  catkin_run_tests_target("lint" "catkin_lint" "catkin-lint.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_catkin_lint.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/catkin-lint.xml")
+  # libFuzzer harnesses (tests/fuzz/CMakeLists.txt, clang), each run for a fixed number of inputs.
+  add_subdirectory(fuzz)
+  set(fuzz_dependencies ncs_compensation_generate_messages_cpp)
+  if(TARGET ncs_fuzzers)
+    list(APPEND fuzz_dependencies ncs_fuzzers)
+  endif()
   catkin_run_tests_target("fuzz" "harnesses" "fuzz.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fuzz.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz.xml ${CMAKE_CURRENT_BINARY_DIR}/fuzz ${CATKIN_DEVEL_PREFIX}/include 20000"
-    DEPENDENCIES ncs_compensation_generate_messages_cpp)
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fuzz.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz.xml ${CMAKE_CURRENT_BINARY_DIR}/fuzz 20000"
+    DEPENDENCIES ${fuzz_dependencies})
 endif()

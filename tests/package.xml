@@ -10,7 +10,12 @@
   <depend>ncs_plant</depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
+  <depend>rosbag</depend>
+  <build_depend>benchmark</build_depend>
+  <exec_depend>ncs_launch</exec_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
-  <test_depend>rosbag</test_depend>
+  <test_depend>python3-yaml</test_depend>
+  <test_depend>clang</test_depend>
+  <test_depend>python3-catkin-lint</test_depend>
 </package>

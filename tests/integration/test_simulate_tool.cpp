@@ -62,7 +62,7 @@ TEST(SimulateTool, UsageErrorsExitWithTwo) {
   EXPECT_EQ(runTool("--scenario " + kPaper + " --bogus 1").exit_code, 2);
   EXPECT_EQ(runTool("--scenario " + kPaper + " --seeds x").exit_code, 2);
   const Outcome missing = runTool("--scenario /nonexistent.yaml");
-  EXPECT_EQ(missing.exit_code, 3);
+  EXPECT_EQ(missing.exit_code, 4);  // cannot be read: I/O, not configuration
   EXPECT_NE(missing.output.find("/nonexistent.yaml"), std::string::npos);
 }
 

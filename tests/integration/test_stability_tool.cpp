@@ -101,7 +101,7 @@ TEST(StabilityTool, StrayParamFileHasNoEffectAndASolverTimeoutIsAClearError) {
   EXPECT_EQ(lineWith(slurp(a), "  margin:"), lineWith(slurp(b), "  margin:"));
   EXPECT_FALSE(lineWith(slurp(a), "  margin:").empty());
   const Outcome timeout = runTool("--scenario " + kPaper + " --no-robustness --solver-timeout 0.001" + kFast);
-  EXPECT_EQ(timeout.exit_code, 5) << timeout.output;
+  EXPECT_EQ(timeout.exit_code, 6) << timeout.output;
   EXPECT_NE(timeout.output.find("solver failure"), std::string::npos) << timeout.output;
   EXPECT_NE(timeout.output.find("time limit"), std::string::npos) << timeout.output;
 }

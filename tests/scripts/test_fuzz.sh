@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# libFuzzer harnesses (tests/fuzz): builds them with clang (ASan+UBSan), then runs each for a
-# fixed number of inputs from the committed seed corpus. A crash, a sanitizer report or an
-# exception other than ConfigError fails the case; the reproducer is kept in the work dir.
-# Usage: test_fuzz.sh JUNIT_XML BUILD_DIR DEVEL_INCLUDE_DIR [RUNS]
+# libFuzzer harnesses (tests/fuzz), built by CMake (target ncs_fuzzers, tests/fuzz/CMakeLists.txt,
+# clang with ASan+UBSan): runs each for a fixed number of inputs from the committed seed corpus. A
+# crash, a sanitizer report or an exception other than ConfigError fails the case; the reproducer
+# is kept in the work dir. Usage: test_fuzz.sh JUNIT_XML FUZZ_BUILD_DIR [RUNS]
 set -u
-xml="$1" out="$2" devel_inc="$3" runs="${4:-20000}"
+xml="$1" out="$2" runs="${3:-20000}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 fuzz="$here/../fuzz"
 JUNIT_SUITE=fuzz
@@ -12,7 +12,11 @@ JUNIT_SUITE=fuzz
 source "$here/junit_checks.sh"
 work="$out/work"
 rm -rf "$work"; mkdir -p "$work"
-check build_fuzzers bash -c "'$fuzz/build_fuzzers.sh' '$out' '$devel_inc' > '$out/build.log' 2>&1 || { tail -20 '$out/build.log'; exit 1; }"
+if [ ! -x "$out/fuzz_packet" ]; then
+  skip fuzz_harnesses "not built: clang++ was not found when CMake configured (ncs setup installs clang)"
+  write_junit "$xml" fuzz
+  exit $?
+fi
 run() {  # harness, corpus dirs...
   local h="$1"; shift
   # A scratch copy of the seeds: libFuzzer adds what it finds to the first corpus dir.

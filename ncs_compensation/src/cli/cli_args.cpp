@@ -71,8 +71,11 @@ int64_t CliArgs::getInt(const std::string& name, int64_t fallback) const {
   return v;
 }
 
-std::vector<int64_t> parseIntegerSet(const std::string& spec, const std::string& where) {
-  std::vector<int64_t> out;
+namespace {
+
+// Calls add(lo, hi) for each item of "1-3,5" (a single value: lo == hi).
+template <typename Add>
+void forEachRange(const std::string& spec, const std::string& where, Add add) {
   std::stringstream ss(spec);
   std::string part;
   auto toInt = [&](const std::string& text) {
@@ -86,13 +89,31 @@ std::vector<int64_t> parseIntegerSet(const std::string& spec, const std::string&
   while (std::getline(ss, part, ',')) {
     const size_t dash = part.find('-', 1);
     if (dash == std::string::npos) {
-      out.push_back(toInt(part));
+      const int64_t v = toInt(part);
+      add(v, v);
     } else {
       const int64_t lo = toInt(part.substr(0, dash)), hi = toInt(part.substr(dash + 1));
       if (hi < lo) throw UsageError(where + ": range '" + part + "' must be increasing");
-      for (int64_t v = lo; v <= hi; ++v) out.push_back(v);
+      add(lo, hi);
     }
   }
+}
+
+}  // namespace
+
+double integerSetSize(const std::string& spec, const std::string& where) {
+  double count = 0.0;
+  forEachRange(spec, where, [&](int64_t lo, int64_t hi) {
+    count += static_cast<double>(hi) - static_cast<double>(lo) + 1.0;
+  });
+  return count;
+}
+
+std::vector<int64_t> parseIntegerSet(const std::string& spec, const std::string& where) {
+  std::vector<int64_t> out;
+  forEachRange(spec, where, [&](int64_t lo, int64_t hi) {
+    for (int64_t v = lo; v <= hi; ++v) out.push_back(v);
+  });
   if (out.empty()) throw UsageError(where + ": '" + spec + "' lists no values");
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());

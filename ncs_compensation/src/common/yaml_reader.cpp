@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -54,7 +55,9 @@ int64_t yamlToInt(const YAML::Node& node, const std::string& where) {
 
 YamlReader YamlReader::fromFile(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw ConfigError(path, "(file)", "cannot be opened: check the path");
+  if (!in) {
+    throw IoError(path, std::string("cannot be opened for reading: ") + std::strerror(errno));
+  }
   std::stringstream buffer;
   buffer << in.rdbuf();
   return fromString(buffer.str(), path);

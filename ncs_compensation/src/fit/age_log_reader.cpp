@@ -12,7 +12,7 @@ namespace ncs {
 
 int exitCodeFor(AgeInputProblem problem) {
   switch (problem) {
-    case AgeInputProblem::kMissingFile: return 4;
+    case AgeInputProblem::kMissingFile: return kExitIo;
     case AgeInputProblem::kNotABag: return 10;
     case AgeInputProblem::kUnindexedBag: return 11;
     case AgeInputProblem::kTruncatedBag: return 12;
@@ -25,7 +25,7 @@ int exitCodeFor(AgeInputProblem problem) {
     case AgeInputProblem::kStatesExcludeAges: return 19;
     case AgeInputProblem::kImpossibleTransition: return 20;
   }
-  return 3;
+  return kExitConfig;
 }
 
 void requireReadableFile(const std::string& path) {

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/common/yaml_reader.h"
 
@@ -105,10 +106,10 @@ void writeFitYaml(const std::string& path, const FitSource& source, const Transi
                   const MarkovFitOptions& options, const MarkovFitResult& result) {
   const std::string text = fitYaml(source, stats, options, result);
   std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot be opened for writing (check the directory exists)");
+  if (!out) throw IoError(path, "cannot be opened for writing (check the directory exists)");
   out << text;
   out.close();
-  if (!out) throw std::runtime_error(path + ": writing failed");
+  if (!out) throw IoError(path, "writing failed");
 }
 
 std::string fitTable(const FitSource& source, const TransitionStatistics& stats, const MarkovFitOptions& options,

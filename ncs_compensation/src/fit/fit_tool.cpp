@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "ncs_compensation/cli/cli_args.h"
+#include "ncs_compensation/cli/tool_runner.h"
 #include "ncs_compensation/fit/fit_report.h"
 #include "ncs_compensation/fit/markov_fit.h"
 
@@ -30,7 +31,8 @@ const char* kUsage =
     "  --k-range MIN:MAX   fit only samples with MIN <= k <= MAX (e.g. 0:199, the logged rows of a run\n"
     "                      without warm-up); the others are skipped and counted (default: all)\n"
     "  --progress          show the progress bar even when stderr is not a terminal\n"
-    "exit codes: 0 ok, 2 usage, 4 missing/unreadable input or unwritable output, 10 not a bag,\n"
+    "exit codes: 0 ok, 2 usage, 3 config, 4 missing/unreadable input or unwritable output,\n"
+    "  5 internal, 7 out of memory, 10 not a bag,\n"
     "  11 unindexed bag (rosbag reindex), 12 truncated bag, 13 wrong message type or md5, 14 no matching\n"
     "  topic/column (or several candidates), 15 empty input, 16 negative age, 17 non-integer or NaN value,\n"
     "  18 malformed CSV line or k not increasing, 19 --states excludes observed ages, 20 a transition the\n"
@@ -90,7 +92,11 @@ int run(const CliArgs& args, const BagAgeReader& read_bag) {
   if (!args.positional().empty()) throw UsageError("unexpected argument '" + args.positional().front() + "'");
   MarkovFitOptions options;
   const std::string input = args.require("input");
-  if (args.has("states")) options.states = parseIntegerSet(args.get("states", ""), "--states");
+  if (args.has("states")) {
+    const std::string spec = args.get("states", "");
+    requireFitStatesWithinBound("--states", "'" + spec + "'", integerSetSize(spec, "--states"));
+    options.states = parseIntegerSet(spec, "--states");
+  }
   options.structure = parseChainStructure(args.get("structure", "free"), "--structure");
   options.prior_alpha = args.getDouble("prior", 0.0);
   if (options.prior_alpha < 0.0) throw UsageError("--prior: value '" + args.get("prior", "") + "' must be >= 0");
@@ -149,26 +155,17 @@ int run(const CliArgs& args, const BagAgeReader& read_bag) {
 const char* fitDelayChainUsage() { return kUsage; }
 
 int runFitDelayChain(int argc, char** argv, const BagAgeReader& read_bag) {
-  try {
-    return run(CliArgs(argc, argv, {"input", "topic", "column", "states", "structure", "prior", "confidence", "output", "k-range"},
+  const auto body = [&read_bag](int count, char** values) {
+    return run(CliArgs(count, values,
+                       {"input", "topic", "column", "states", "structure", "prior", "confidence", "output", "k-range"},
                        {"progress", "help"}),
                read_bag);
-  } catch (const UsageError& e) {
-    std::cerr << "fit_delay_chain: " << e.what() << "\n" << kUsage;
-    return kExitUsage;
-  } catch (const AgeInputError& e) {
-    std::cerr << "fit_delay_chain: " << e.what() << "\n";
-    return e.exitCode();
-  } catch (const MarkovFitError& e) {
-    std::cerr << "fit_delay_chain: fit failed: " << e.what() << "\n";
-    return kExitFitFailed;
-  } catch (const ConfigError& e) {
-    std::cerr << "fit_delay_chain: " << e.what() << "\n";
-    return kExitConfig;
-  } catch (const std::exception& e) {
-    std::cerr << "fit_delay_chain: " << e.what() << "\n";
-    return kExitIo;
-  }
+  };
+  return runTool(argc, argv, "fit_delay_chain", kUsage, body, [](const std::exception& e, std::ostream& err) {
+    if (!dynamic_cast<const MarkovFitError*>(&e)) return -1;
+    err << "fit_delay_chain: fit failed: " << e.what() << "\n";
+    return static_cast<int>(kExitFitFailed);
+  });
 }
 
 }  // namespace ncs

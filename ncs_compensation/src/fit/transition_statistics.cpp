@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <limits>
 
-#include "ncs_compensation/fit/age_log_reader.h"
 #include "ncs_compensation/cli/cli_args.h"
+#include "ncs_compensation/common/matrix_format.h"
+#include "ncs_compensation/common/resource_bound.h"
+#include "ncs_compensation/fit/age_log_reader.h"
 #include "ncs_compensation/fit/markov_fit.h"
 
 namespace ncs {
@@ -109,6 +111,13 @@ BoolMatrix allowedEntries(const std::vector<int64_t>& states, ChainStructure str
   return allowed;
 }
 
+void requireFitStatesWithinBound(const std::string& where, const std::string& value,
+                                 double states) {
+  requireMemoryWithinBound(
+      where, value, 2.0 * 8.0 * states * states * states * states,
+      formatDouble(states) + " states: the information of the s(s-1) free probabilities");
+}
+
 namespace {
 
 BoolMatrix booleanProduct(const BoolMatrix& a, const BoolMatrix& b) {
@@ -152,6 +161,10 @@ TransitionStatistics summarize(const AgeTally& tally, const MarkovFitOptions& op
   stats.states = options.states;
   const std::map<int64_t, AgeTally::Entry> ages = tally.ages();
   if (stats.states.empty()) {
+    const int64_t lo = ages.begin()->first, hi = ages.rbegin()->first;
+    requireFitStatesWithinBound(where.source + ": observed ages",
+                                std::to_string(lo) + ".." + std::to_string(hi),
+                                static_cast<double>(hi) - static_cast<double>(lo) + 1.0);
     for (int64_t s = ages.begin()->first; s <= ages.rbegin()->first; ++s) {
       stats.states.push_back(s);
     }

@@ -1,6 +1,7 @@
 #include "ncs_compensation/loop/scenario.h"
 
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/common/resource_bound.h"
 #include "ncs_compensation/common/yaml_reader.h"
 
 namespace ncs {
@@ -79,13 +80,24 @@ Scenario parseScenario(const YamlReader& root) {
     throw ConfigError(c.where("K"), std::to_string(s.K.rows()) + "x" + std::to_string(s.K.cols()),
                       "must be " + std::to_string(q) + "x" + std::to_string(n) + " (inputs x states)");
   }
-  s.m = static_cast<int>(c.getInt("m"));
-  if (s.m < 0) throw ConfigError(c.where("m"), std::to_string(s.m), "must be >= 0");
-  s.horizon = static_cast<int>(c.getInt("horizon", s.m));
-  if (s.horizon < s.m) {
-    throw ConfigError(c.where("horizon"), std::to_string(s.horizon),
-                      "must be >= m = " + std::to_string(s.m) + " (the packet must cover every normal age)");
+  const int64_t m = c.getInt("m");
+  if (m < 0) throw ConfigError(c.where("m"), std::to_string(m), "must be >= 0");
+  const int64_t horizon = c.getInt("horizon", m);
+  if (horizon < m) {
+    throw ConfigError(
+        c.where("horizon"), std::to_string(horizon),
+        "must be >= m = " + std::to_string(m) + " (the packet must cover every normal age)");
   }
+  // Sizes are refused before anything of that size exists (docs/testing.md "Resource bounds"):
+  // m + 2 packets of (H+1) columns of U and X-hat in flight, at least H + 1 warm-up ages.
+  const double horizon_bytes =
+      (static_cast<double>(m) + 2.0) * (static_cast<double>(horizon) + 1.0) * (n + q) * 8.0 +
+      (static_cast<double>(horizon) + 1.0) * 12.0;
+  requireMemoryWithinBound(c.where(c.has("horizon") ? "horizon" : "m"), std::to_string(horizon),
+                           horizon_bytes,
+                           "(m + 2) packets of H + 1 predicted steps and H + 1 warm-up ages");
+  s.m = static_cast<int>(m);
+  s.horizon = static_cast<int>(horizon);
   const std::string ff = c.has("feedforward") && c.node()["feedforward"].IsScalar()
                              ? c.getString("feedforward") : "";
   s.feedforward_auto = !c.has("feedforward") || ff == "auto";
@@ -106,6 +118,14 @@ Scenario parseScenario(const YamlReader& root) {
                       "must be >= horizon + 1 = " + std::to_string(s.horizon + 1) +
                           " so the actuator buffer is full at k = 0");
   }
+  // Three variants' rows (k, h, X, Y, U per step) kept for the results, and the age path.
+  const double row_bytes = sizeof(int64_t) * 4 + 4 * 32.0 + 8.0 * (2 * p + n + q);
+  requireMemoryWithinBound(
+      root.where("steps") + " + warmup_steps",
+      std::to_string(s.steps) + " + " + std::to_string(s.warmup_steps),
+      3.0 * static_cast<double>(s.steps) * row_bytes +
+          12.0 * (static_cast<double>(s.steps) + static_cast<double>(s.warmup_steps)),
+      "3 variants x steps rows of the trajectory and the age path");
 
   const YamlReader d = root.child("delay");
   d.rejectUnknownKeys({"states", "transition_matrix", "initial_state"});

@@ -1,7 +1,9 @@
 #include "ncs_compensation/network/delay_trace.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 
 #include "ncs_compensation/common/config_error.h"
@@ -40,7 +42,10 @@ bool parseNumber(const std::string& text, double* value) {
 
 std::vector<TraceRecord> loadDelayTraceCsv(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw ConfigError(path, "(file)", "cannot be opened: check the path of delay.file");
+  if (!in) {
+    throw IoError(path,
+                  std::string("cannot be opened for reading (delay.file): ") + std::strerror(errno));
+  }
   std::vector<TraceRecord> records;
   std::string line;
   int line_number = 0;

@@ -15,7 +15,7 @@ void writeAges(const std::string& dir, Variant variant, const std::vector<AgeRec
   const std::string variant_dir = dir + "/" + toString(variant);
   makeDirectories(variant_dir);
   std::ofstream out(variant_dir + "/ages.csv", std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot write " + variant_dir + "/ages.csv");
+  if (!out) throw IoError(variant_dir + "/ages.csv", "cannot be opened for writing");
   out << "k,age,source_k,held,deadline_miss\n";
   for (const auto& a : ages) {
     out << a.k << "," << a.age << "," << a.source_k << "," << (a.held ? 1 : 0) << ","
@@ -25,11 +25,12 @@ void writeAges(const std::string& dir, Variant variant, const std::vector<AgeRec
 
 std::vector<AgeRecord> readAges(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
+  if (!in) throw IoError(path, "cannot be opened for reading");
   std::string line;
   std::getline(in, line);
   if (line != "k,age,source_k,held,deadline_miss") {
-    throw std::runtime_error(path + ":1: unexpected header '" + line + "'");
+    throw ConfigError(path + ":1", "header '" + line + "'",
+                      "must be k,age,source_k,held,deadline_miss");
   }
   std::vector<AgeRecord> out;
   int number = 1;
@@ -40,7 +41,8 @@ std::vector<AgeRecord> readAges(const std::string& path) {
     char c1, c2, c3, c4;
     std::istringstream ss(line);
     if (!(ss >> a.k >> c1 >> a.age >> c2 >> a.source_k >> c3 >> held >> c4 >> miss)) {
-      throw std::runtime_error(path + ":" + std::to_string(number) + ": malformed line '" + line + "'");
+      throw ConfigError(path + ":" + std::to_string(number), "'" + line + "'",
+                        "must be five integers k,age,source_k,held,deadline_miss");
     }
     a.held = held != 0;
     a.deadline_miss = miss != 0;

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
 
 namespace ncs {
@@ -17,7 +18,9 @@ namespace {
 
 std::ofstream openForWrite(const std::string& path) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  if (!out) {
+    throw IoError(path, std::string("cannot be opened for writing: ") + std::strerror(errno));
+  }
   return out;
 }
 
@@ -42,13 +45,13 @@ void makeDirectories(const std::string& dir) {
     if (part.empty()) continue;
     partial += part + "/";
     if (mkdir(partial.c_str(), 0755) != 0 && errno != EEXIST) {
-      throw std::runtime_error("cannot create directory " + partial + ": " + std::strerror(errno));
+      throw IoError(partial, std::string("cannot create the directory: ") + std::strerror(errno));
     }
   }
 }
 
 std::string trajectoryHeader(int states, int outputs, int inputs) {
-  const std::string setpoint = outputs == 1 ? "setpoint" : columns("setpoint", outputs).substr(1);
+  const std::string setpoint = outputs <= 1 ? "setpoint" : columns("setpoint", outputs).substr(1);
   return "k," + setpoint + columns("x", states) + columns("y", outputs) + columns("u", inputs) +
          ",age,source_k,held";
 }
@@ -180,14 +183,16 @@ void writeSeedSummary(const std::string& dir, const std::vector<SeedMetrics>& ru
 LoopResult readTrajectory(const std::string& path, Variant variant, int states, int outputs,
                           int inputs) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
+  if (!in) {
+    throw IoError(path, std::string("cannot be opened for reading: ") + std::strerror(errno));
+  }
   LoopResult result;
   result.variant = variant;
   std::string line;
   std::getline(in, line);
   const std::string expected = trajectoryHeader(states, outputs, inputs);
   if (line != expected) {
-    throw std::runtime_error(path + ":1: header '" + line + "' does not match '" + expected + "'");
+    throw ConfigError(path + ":1", "header '" + line + "'", "must be '" + expected + "'");
   }
   int line_number = 1;
   while (std::getline(in, line)) {
@@ -198,9 +203,9 @@ LoopResult readTrajectory(const std::string& path, Variant variant, int states, 
     while (std::getline(ss, cell, ',')) cells.push_back(cell);
     const size_t expected_cells = 1 + outputs + states + outputs + inputs + 3;
     if (cells.size() != expected_cells) {
-      throw std::runtime_error(path + ":" + std::to_string(line_number) + ": " +
-                               std::to_string(cells.size()) + " cells, expected " +
-                               std::to_string(expected_cells));
+      throw ConfigError(path + ":" + std::to_string(line_number),
+                        std::to_string(cells.size()) + " cells",
+                        "must have " + std::to_string(expected_cells) + " cells");
     }
     StepRecord row;
     size_t c = 0;

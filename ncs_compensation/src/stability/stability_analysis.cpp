@@ -185,9 +185,9 @@ void writeStabilityYaml(const std::string& path, const StabilityReport& r) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) makeDirectories(parent.string());
   std::ofstream file(path);
-  if (!file) throw std::runtime_error(path + ": cannot be written");
+  if (!file) throw IoError(path, "cannot be opened for writing");
   file << "# check_stability output (README \"Stability analysis\" describes every key)\n" << out.c_str() << "\n";
-  if (!file) throw std::runtime_error(path + ": write failed");
+  if (!file) throw IoError(path, "writing failed");
 }
 
 void printStabilityReport(std::ostream& o, const StabilityReport& r) {

@@ -1,9 +1,13 @@
 #include "ncs_compensation/stability/stability_tool.h"
 
+#include <algorithm>
 #include <ostream>
 
 #include "ncs_compensation/cli/cli_args.h"
+#include "ncs_compensation/cli/tool_runner.h"
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/common/matrix_format.h"
+#include "ncs_compensation/common/resource_bound.h"
 #include "ncs_compensation/stability/stability_analysis.h"
 
 namespace ncs {
@@ -29,7 +33,25 @@ const char* kUsage =
     "  --solver-timeout S  seconds per CSDP solve before it is killed (default 300)\n"
     "  --gamma-max G       robustness search limit (default 1024)\n"
     "  --gamma-tol T       relative width of the final gamma bracket (default 1e-3)\n"
-    "exit codes: 0 analysed, 1 not stable (--require-stable), 2 usage, 3 config, 4 I/O, 5 solver failure\n";
+    "exit codes: 0 analysed, 1 not stable (--require-stable), 2 usage, 3 config, 4 I/O,\n"
+    "  5 internal, 6 solver failure, 7 out of memory\n";
+
+// The extended state Z has N = n(m+1) entries (eq. 12); the mean-square test builds the operator
+// of the second moments, (modes N^2) x (modes N^2), and CSDP's Schur complement is the square of
+// the number of LMI unknowns, modes N(N+1)/2: refused before either is allocated.
+void requireStabilitySizes(const Scenario& scenario, const MarkovChain& chain) {
+  const double n = scenario.plant.stateSize(), modes = chain.size();
+  const double N = n * (scenario.m + 1.0);
+  const double operator_side = modes * N * N, unknowns = modes * N * (N + 1.0) / 2.0;
+  const double bytes =
+      std::max(2.0 * 8.0 * operator_side * operator_side, 8.0 * unknowns * unknowns);
+  std::string where = scenario.source;
+  if (!where.empty() && where.back() == ':') where.pop_back();
+  requireMemoryWithinBound(where + ": controller.m", std::to_string(scenario.m), bytes,
+                           "extended size N = n(m+1) = " + formatDouble(N) + " with " +
+                               formatDouble(modes) +
+                               " modes: the mean-square operator and the LMI's Schur complement");
+}
 
 int run(const CliArgs& args, std::ostream& out) {
   if (!args.positional().empty()) throw UsageError("unexpected argument '" + args.positional().front() + "'");
@@ -57,6 +79,7 @@ int run(const CliArgs& args, std::ostream& out) {
     chain_source = args.get("chain", "");
     chain = loadChainFile(chain_source);
   }
+  requireStabilitySizes(scenario, chain);
   const StabilityReport report =
       analyseStability(scenario, chain, chain_source, args.get("certificate", ""), options);
   printStabilityReport(out, report);
@@ -71,29 +94,23 @@ int run(const CliArgs& args, std::ostream& out) {
 }  // namespace
 
 int runCheckStability(int argc, char** argv, std::ostream& out, std::ostream& err) {
-  try {
-    const CliArgs args(argc, argv,
-                       {"scenario", "chain", "formulation", "certificate", "output", "mc-paths", "mc-steps",
-                        "seed", "solver-timeout", "gamma-max", "gamma-tol"},
+  const auto body = [&out](int count, char** values) {
+    const CliArgs args(count, values,
+                       {"scenario", "chain", "formulation", "certificate", "output", "mc-paths",
+                        "mc-steps", "seed", "solver-timeout", "gamma-max", "gamma-tol"},
                        {"require-stable", "no-robustness", "help"});
     if (args.has("help")) {
       out << kUsage;
-      return kExitOk;
+      return static_cast<int>(kExitOk);
     }
     return run(args, out);
-  } catch (const UsageError& e) {
-    err << "check_stability: " << e.what() << "\n" << kUsage;
-    return kExitUsage;
-  } catch (const ConfigError& e) {
-    err << "check_stability: " << e.what() << "\n";
-    return kExitConfig;
-  } catch (const SolverError& e) {
-    err << "check_stability: solver failure: " << e.what() << "\n";
-    return kExitSolver;
-  } catch (const std::exception& e) {
-    err << "check_stability: " << e.what() << "\n";
-    return kExitIo;
-  }
+  };
+  return runTool(argc, argv, "check_stability", kUsage, body, err,
+                 [](const std::exception& e, std::ostream& to) {
+                   if (!dynamic_cast<const SolverError*>(&e)) return -1;
+                   to << "check_stability: solver failure: " << e.what() << "\n";
+                   return static_cast<int>(kExitSolver);
+                 });
 }
 
 }  // namespace ncs

@@ -9,6 +9,5 @@ add_executable(fit_delay_chain fit_delay_chain_main.cpp)
 target_link_libraries(fit_delay_chain ncs_ros_bag)
 add_executable(bag_to_results bag_to_results_main.cpp)
 target_link_libraries(bag_to_results ncs_ros_bag)
-target_compile_definitions(bag_to_results PRIVATE NCS_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 install(TARGETS simulate_scenario replay_check check_stability fit_delay_chain bag_to_results
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

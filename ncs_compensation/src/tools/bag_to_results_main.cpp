@@ -1,5 +1,6 @@
 // bag_to_results: a recorded run (ncs.bag) turned into the results contract by the same
 // RunRecorder as run_logger_node (README, "Reports and plots").
+#include <ros/package.h>
 #include <rosbag/bag.h>
 #include <rosbag/exceptions.h>
 #include <rosbag/view.h>
@@ -8,6 +9,7 @@
 #include <iostream>
 
 #include "ncs_compensation/cli/cli_args.h"
+#include "ncs_compensation/cli/tool_runner.h"
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/ros/bag/run_recorder.h"
 
@@ -24,7 +26,8 @@ const char* kUsage =
     "  --settle S           like run_logger_node, keep counters and events received up to S seconds\n"
     "                       (bag time) after the run was complete (default 1.2; -1: keep all)\n"
     "  --quiet              no progress on stderr\n"
-    "exit codes: 0 written, 1 written but instants missing, 2 usage, 3 config, 4 bag unreadable\n";
+    "exit codes: 0 written, 1 written but instants missing, 2 usage, 3 config,\n"
+    "  4 I/O (bag unreadable), 5 internal, 7 out of memory\n";
 
 // The variant of a topic "/<variant>/<rest>", or false for a topic outside the loops.
 bool splitTopic(const std::string& topic, Variant* variant, std::string* rest) {
@@ -41,15 +44,33 @@ bool splitTopic(const std::string& topic, Variant* variant, std::string* rest) {
   return false;
 }
 
+// The paper scenario of the package as found at run time (source tree or install space), so that
+// no path of the build machine is compiled in.
+std::string paperScenario() {
+  const std::string share = ros::package::getPath("ncs_compensation");
+  if (share.empty()) {
+    throw IoError("package ncs_compensation",
+                  "not found (ROS_PACKAGE_PATH): source setup.bash or give --scenario");
+  }
+  return share + "/config/paper_scenario.yaml";
+}
+
 // A message on a loop topic whose type is not the expected one: the bag is not of this project.
 [[noreturn]] void wrongType(const std::string& bag, const rosbag::MessageInstance& m, const char* expected) {
   throw ConfigError(bag + ": topic " + m.getTopic(), m.getDataType(), std::string("must be of type ") + expected);
 }
 
-int run(const CliArgs& args) {
+int run(int argc, char** argv) {
+  const CliArgs args(argc, argv, {"bag", "output", "scenario", "sampling-period", "settle"},
+                     {"quiet", "help"});
+  if (args.has("help")) {
+    std::cout << kUsage;
+    return kExitOk;
+  }
   if (!args.positional().empty()) throw UsageError("unexpected argument '" + args.positional().front() + "'");
   const std::string bag_path = args.require("bag"), out = args.require("output");
-  const std::string scenario_path = args.get("scenario", NCS_CONFIG_DIR "/paper_scenario.yaml");
+  const std::string scenario_path =
+      args.has("scenario") ? args.get("scenario", "") : paperScenario();
   const double period = args.getDouble("sampling-period", 0.02);
   if (!(period > 0.0)) throw UsageError("--sampling-period: must be > 0 seconds, got " + args.get("sampling-period", ""));
   const double settle = args.getDouble("settle", 1.2);
@@ -62,8 +83,7 @@ int run(const CliArgs& args) {
   try {
     bag.open(bag_path, rosbag::bagmode::Read);
   } catch (const rosbag::BagException& e) {
-    std::cerr << "bag_to_results: cannot read " << bag_path << ": " << e.what() << "\n";
-    return kExitIo;
+    throw IoError(bag_path, std::string("cannot be opened as a bag: ") + e.what());
   }
   rosbag::View view(bag);
   const size_t total = view.size();
@@ -135,24 +155,11 @@ int run(const CliArgs& args) {
 }  // namespace ncs
 
 int main(int argc, char** argv) {
-  try {
-    const ncs::CliArgs args(argc, argv, {"bag", "output", "scenario", "sampling-period", "settle"}, {"quiet", "help"});
-    if (args.has("help")) {
-      std::cout << ncs::kUsage;
-      return ncs::kExitOk;
-    }
-    return ncs::run(args);
-  } catch (const ncs::UsageError& e) {
-    std::cerr << "bag_to_results: " << e.what() << "\n" << ncs::kUsage;
-    return ncs::kExitUsage;
-  } catch (const ncs::ConfigError& e) {
-    std::cerr << "bag_to_results: " << e.what() << "\n";
-    return ncs::kExitConfig;
-  } catch (const rosbag::BagException& e) {
-    std::cerr << "bag_to_results: bag unreadable: " << e.what() << "\n";
-    return ncs::kExitIo;
-  } catch (const std::exception& e) {
-    std::cerr << "bag_to_results: " << e.what() << "\n";
-    return ncs::kExitIo;
-  }
+  return ncs::runTool(argc, argv, "bag_to_results", ncs::kUsage, ncs::run,
+                      [](const std::exception& e, std::ostream& err) {
+                        // Reading the records: the file ends early or a chunk is corrupt.
+                        if (!dynamic_cast<const rosbag::BagException*>(&e)) return -1;
+                        err << "bag_to_results: bag unreadable: " << e.what() << "\n";
+                        return static_cast<int>(ncs::kExitIo);
+                      });
 }

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "ncs_compensation/cli/cli_args.h"
+#include "ncs_compensation/cli/tool_runner.h"
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/results/replay.h"
 
@@ -12,9 +13,11 @@ const char* kUsage =
     "usage: replay_check --scenario FILE --results DIR [--tolerance 1e-9] [--variants LIST]\n"
     "  Replays DIR/<variant>/{trajectory,ages}.csv through the loop simulator and prints the\n"
     "  largest relative differences. Exit 0 when every variant is within the tolerance and\n"
-    "  applied the same ages, 1 otherwise.\n";
+    "  applied the same ages, 1 otherwise.\n"
+    "exit codes: 0 matches, 1 differs, 2 usage, 3 config, 4 I/O, 5 internal, 7 out of memory\n";
 
-int run(const ncs::CliArgs& args) {
+int run(int argc, char** argv) {
+  const ncs::CliArgs args(argc, argv, {"scenario", "results", "tolerance", "variants"}, {});
   const ncs::Scenario scenario = ncs::loadScenario(args.require("scenario"));
   const std::string dir = args.require("results");
   const double tolerance = args.getDouble("tolerance", 1e-9);
@@ -42,16 +45,5 @@ int run(const ncs::CliArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(ncs::CliArgs(argc, argv, {"scenario", "results", "tolerance", "variants"}, {}));
-  } catch (const ncs::UsageError& e) {
-    std::cerr << "replay_check: " << e.what() << "\n" << kUsage;
-    return ncs::kExitUsage;
-  } catch (const ncs::ConfigError& e) {
-    std::cerr << "replay_check: " << e.what() << "\n";
-    return ncs::kExitConfig;
-  } catch (const std::exception& e) {
-    std::cerr << "replay_check: " << e.what() << "\n";
-    return ncs::kExitIo;
-  }
+  return ncs::runTool(argc, argv, "replay_check", kUsage, run);
 }

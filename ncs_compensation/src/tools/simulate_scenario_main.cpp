@@ -2,10 +2,11 @@
 #include <iostream>
 
 #include "ncs_compensation/cli/cli_args.h"
+#include "ncs_compensation/cli/tool_runner.h"
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/results/metrics.h"
 #include "ncs_compensation/results/results_writer.h"
-#include "ncs_compensation/loop/scenario.h"
 
 namespace {
 
@@ -14,9 +15,11 @@ const char* kUsage =
     "  --scenario FILE  scenario YAML (see config/paper_scenario.yaml)\n"
     "  --out DIR        results directory (default results/latest)\n"
     "  --seed N         seed of the age sequence (default: the scenario's seed)\n"
-    "  --seeds SPEC     also run these seeds (e.g. 1-20) and write seeds_summary.{csv,md}\n";
+    "  --seeds SPEC     also run these seeds (e.g. 1-20) and write seeds_summary.{csv,md}\n"
+    "exit codes: 0 written, 2 usage, 3 config, 4 I/O, 5 internal, 7 out of memory\n";
 
-int run(const ncs::CliArgs& args) {
+int run(int argc, char** argv) {
+  const ncs::CliArgs args(argc, argv, {"scenario", "out", "seed", "seeds"}, {});
   const ncs::Scenario scenario = ncs::loadScenario(args.require("scenario"));
   const std::string out = args.get("out", "results/latest");
   const auto seed = static_cast<uint64_t>(args.getInt("seed", static_cast<int64_t>(scenario.seed)));
@@ -61,16 +64,5 @@ int run(const ncs::CliArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(ncs::CliArgs(argc, argv, {"scenario", "out", "seed", "seeds"}, {}));
-  } catch (const ncs::UsageError& e) {
-    std::cerr << "simulate_scenario: " << e.what() << "\n" << kUsage;
-    return ncs::kExitUsage;
-  } catch (const ncs::ConfigError& e) {
-    std::cerr << "simulate_scenario: " << e.what() << "\n";
-    return ncs::kExitConfig;
-  } catch (const std::exception& e) {
-    std::cerr << "simulate_scenario: " << e.what() << "\n";
-    return ncs::kExitIo;
-  }
+  return ncs::runTool(argc, argv, "simulate_scenario", kUsage, run);
 }

@@ -95,12 +95,14 @@ TEST(Scenario, RejectsBadValuesNamingKeyValueAndRule) {
   }
 }
 
-TEST(Scenario, MissingFileIsAClearError) {
+TEST(Scenario, MissingFileIsAnIoErrorNotAConfigError) {
   try {
     loadScenario("/nonexistent/scenario.yaml");
     FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/scenario.yaml"), std::string::npos);
+  } catch (const IoError& e) {
+    EXPECT_EQ(
+        std::string(e.what()),
+        "/nonexistent/scenario.yaml: cannot be opened for reading: No such file or directory");
   }
 }
 

@@ -509,7 +509,7 @@ TEST(NetworkEmulator, MalformedTraceLinesNameFileAndLine) {
       EXPECT_NE(e.rule().find(cases[i].rule), std::string::npos) << i << ": " << e.what();
     }
   }
-  EXPECT_THROW(loadDelayTraceCsv("/nonexistent/trace.csv"), ConfigError);
+  EXPECT_THROW(loadDelayTraceCsv("/nonexistent/trace.csv"), IoError);
 }
 
 }  // namespace

@@ -60,6 +60,19 @@ TEST(ResultsWriter, WritesTheContractAndReadsItBackExactly) {
 namespace ncs {
 namespace {
 
+// A run that logged no instant (bag_to_results on a bag without the loops' topics): a header,
+// no rows, instead of an exception from an empty column list.
+TEST(ResultsWriter, AnEmptyRunIsAHeaderOnly) {
+  EXPECT_EQ(trajectoryHeader(0, 0, 0), "k,setpoint,age,source_k,held");
+  const std::string dir = ::testing::TempDir() + "/ncs_results_empty";
+  LoopResult empty;
+  ASSERT_NO_THROW(writeTrajectory(dir, empty, computeMetrics(empty)));
+  std::ifstream in(dir + "/compensated/trajectory.csv");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), "k,setpoint,age,source_k,held\n");
+}
+
 TEST(MatrixFormat, ShortestRoundTripWithIntegersAsIntegers) {
   EXPECT_EQ(formatDouble(20.0), "20");
   EXPECT_EQ(formatDouble(-0.0), "0");

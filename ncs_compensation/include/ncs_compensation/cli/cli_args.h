@@ -14,21 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "ncs_compensation/common/exit_codes.h"
+
 namespace ncs {
 
 /// A usage error: the tool prints it with its usage text and exits with kExitUsage.
 class UsageError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
-};
-
-/// Exit codes shared by the tools.
-enum ExitCode : int {
-  kExitOk = 0,
-  kExitFailure = 1,  ///< the tool ran and the answer is negative (e.g. test failed)
-  kExitUsage = 2,    ///< bad command line
-  kExitConfig = 3,   ///< bad configuration or input data (ConfigError)
-  kExitIo = 4,       ///< file cannot be read or written
 };
 
 class CliArgs {
@@ -53,6 +46,10 @@ class CliArgs {
   std::set<std::string> flags_;
   std::vector<std::string> positional_;
 };
+
+/// The number of values "1-3,5" lists (duplicates counted), without expanding it: to refuse a
+/// range too large before it is allocated.
+double integerSetSize(const std::string& spec, const std::string& where);
 
 /// Parses "1-3", "0,1,2,3" or "1-3,5" into a sorted list of distinct integers.
 std::vector<int64_t> parseIntegerSet(const std::string& spec, const std::string& where);

@@ -1,6 +1,7 @@
 /**
  * @file config_error.h
- * @brief The one exception type for invalid configuration and input data.
+ * @brief The exception types for invalid configuration and input data (ConfigError, exit 3) and
+ *        for files that cannot be opened, read or written (IoError, exit 4).
  *
  * Every refusal names where the value came from (file and key, or parameter and namespace), the
  * offending value and the rule it breaks, so that the user can fix it without reading code.
@@ -9,6 +10,8 @@
 
 #include <stdexcept>
 #include <string>
+
+#include "ncs_compensation/common/exit_codes.h"
 
 namespace ncs {
 
@@ -26,6 +29,10 @@ class ConfigError : public std::runtime_error {
         value_(value),
         rule_(rule) {}
 
+  virtual ~ConfigError() = default;
+  /// The tool's exit code for this refusal (kExitConfig; finer classes override it).
+  virtual int exitCode() const { return kExitConfig; }
+
   const std::string& where() const { return where_; }
   const std::string& value() const { return value_; }
   const std::string& rule() const { return rule_; }
@@ -34,6 +41,22 @@ class ConfigError : public std::runtime_error {
   std::string where_;
   std::string value_;
   std::string rule_;
+};
+
+/// Thrown where a file cannot be opened, read, written or created: what is wrong is the file
+/// system (path, permissions, space), not the file's content (that is a ConfigError).
+class IoError : public std::runtime_error {
+ public:
+  /**
+   * @param path    the file or directory
+   * @param problem what failed, e.g. "cannot be opened for reading: No such file or directory"
+   */
+  IoError(const std::string& path, const std::string& problem)
+      : std::runtime_error(path + ": " + problem), path_(path) {}
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
 };
 
 }  // namespace ncs

@@ -16,7 +16,8 @@
 
 namespace ncs {
 
-/// Classes of bad input; each has its own exit code (exitCodeFor()).
+/// Classes of bad input; each has its own exit code (exitCodeFor(), within kExitFitInputFirst..
+/// kExitFitInputLast of common/exit_codes.h, except kMissingFile: kExitIo).
 enum class AgeInputProblem {
   kMissingFile,           ///< 4: input file does not exist or cannot be read
   kNotABag,               ///< 10: a .bag that does not start with "#ROSBAG V2.0"
@@ -33,8 +34,6 @@ enum class AgeInputProblem {
 };
 
 int exitCodeFor(AgeInputProblem problem);
-/// Exit code when Ceres does not converge or the information is singular (MarkovFitError).
-constexpr int kExitFitFailed = 21;
 
 class AgeInputError : public ConfigError {
  public:
@@ -42,7 +41,7 @@ class AgeInputError : public ConfigError {
                 const std::string& rule)
       : ConfigError(where, value, rule), problem_(problem) {}
   AgeInputProblem problem() const { return problem_; }
-  int exitCode() const { return exitCodeFor(problem_); }
+  int exitCode() const override { return exitCodeFor(problem_); }
 
  private:
   AgeInputProblem problem_;

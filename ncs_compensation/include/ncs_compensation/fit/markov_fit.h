@@ -194,6 +194,13 @@ struct MarkovFitResult {
 };
 
 /// Thrown when Ceres does not report CONVERGENCE or the intervals cannot be computed.
+/**
+ * @brief Refuses (ConfigError naming @p where and @p value) a chain of @p states states whose fit
+ *        would exceed the memory bound (common/resource_bound.h): the observed information of the
+ *        s(s-1) free probabilities and its inverse, 2 x 8 s^4 bytes (about 100 states at most).
+ */
+void requireFitStatesWithinBound(const std::string& where, const std::string& value, double states);
+
 class MarkovFitError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -4,15 +4,14 @@
  *
  * Exit codes: 0 analysed (whatever the verdict), 1 with --require-stable when the verdict is not
  * "nominally mean-square stable and (18) feasible", 2 usage, 3 bad configuration or input data,
- * 4 file I/O, 5 solver failure (CSDP exit, crash, timeout or a failing return code).
+ * 4 file I/O, 5 internal error, 6 solver failure (CSDP exit, crash, timeout or a failing return
+ * code), 7 out of memory (common/exit_codes.h).
  */
 #pragma once
 
 #include <iosfwd>
 
 namespace ncs {
-
-constexpr int kExitSolver = 5;  ///< CSDP did not deliver a usable result
 
 /// The tool's main: parses @p argv, runs the analysis, prints to @p out / @p err.
 int runCheckStability(int argc, char** argv, std::ostream& out, std::ostream& err);

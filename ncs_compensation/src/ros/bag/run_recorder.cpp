@@ -5,6 +5,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/results/metrics.h"
 #include "ncs_compensation/results/replay.h"
@@ -152,7 +153,7 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
                << stampString(r.t_received) << "," << r.verdict << "\n";
     }
     if (!counters || !events || !receipts) {
-      throw std::runtime_error("cannot write " + vdir + "/counters.csv, proxy_events.csv or receipts.csv");
+      throw IoError(vdir, "cannot write counters.csv, proxy_events.csv or receipts.csv");
     }
     results.push_back(std::move(result));
   }

@@ -117,9 +117,12 @@ int runNode(int argc, char** argv, const std::string& name, const std::function<
   } catch (const ConfigError& e) {
     reportFatal(ros::this_node::getName() + ": invalid configuration: " + e.what());
     code = kExitConfig;
-  } catch (const std::exception& e) {
+  } catch (const IoError& e) {
     reportFatal(ros::this_node::getName() + ": " + e.what());
-    code = kExitFailure;
+    code = kExitIo;
+  } catch (const std::exception& e) {
+    reportFatal(ros::this_node::getName() + ": internal error (please report): " + e.what());
+    code = kExitInternal;
   }
   // Give the last messages (final counters) a moment on the wire before the sockets close.
   if (ros::isStarted()) ros::WallDuration(0.2).sleep();

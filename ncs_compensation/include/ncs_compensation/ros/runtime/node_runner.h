@@ -16,7 +16,8 @@ enum class Priority { kRealtime, kNormal };
 /**
  * @brief ros::init (without roscpp's SIGINT handler); under /use_sim_time a wait until /clock gave
  *        a valid time (so nothing is stamped 0); then @p body. A ConfigError is reported with
- *        ROS_FATAL and on stderr, exit code kExitConfig (3); any other exception: kExitFailure (1).
+ *        ROS_FATAL and on stderr, exit code kExitConfig (3); an IoError kExitIo (4); any other
+ *        exception kExitInternal (5), "internal error (please report)" (common/exit_codes.h).
  *        With Priority::kRealtime the whole process (every roscpp thread) runs at SCHED_FIFO
  *        NCS_REALTIME_PRIORITY − 10 (at least 1), below the threads promoteToRealtime() lifts;
  *        with Priority::kNormal neither happens in this process.
