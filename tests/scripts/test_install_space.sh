@@ -32,7 +32,9 @@ check packages_resolve_into_the_prefix clean "
   for p in ncs_compensation ncs_plant ncs_launch; do
     [ \"\$(rospack find \$p)\" = '$prefix/share/'\$p ] || { echo \"\$p: \$(rospack find \$p)\"; exit 1; }
   done
-  case \":\$ROS_PACKAGE_PATH:\$LD_LIBRARY_PATH:\$PATH:\" in *'$src'*) echo 'source tree on a path'; exit 1 ;; esac"
+  for v in ROS_PACKAGE_PATH LD_LIBRARY_PATH PATH CMAKE_PREFIX_PATH PYTHONPATH; do
+    case \":\${!v}:\" in *'$src'*) echo \"\$v names the source tree: \${!v}\"; exit 1 ;; esac
+  done"
 # The paper scenario, 20 steps: a run of well under a minute.
 sed 's/^steps: 200$/steps: 20/' "$prefix/share/ncs_compensation/config/paper_scenario.yaml" > "$work/short.yaml"
 check short_scenario grep -q '^steps: 20$' "$work/short.yaml"
