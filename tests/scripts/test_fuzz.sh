@@ -4,7 +4,7 @@
 # crash, a sanitizer report or an exception other than ConfigError fails the case; the reproducer
 # is kept in the work dir. Usage: test_fuzz.sh JUNIT_XML FUZZ_BUILD_DIR [RUNS]
 set -u
-xml="$1" out="$2" runs="${3:-20000}"
+xml="$1" out="$(realpath -m "$2")" runs="${3:-20000}"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 fuzz="$here/../fuzz"
 JUNIT_SUITE=fuzz
