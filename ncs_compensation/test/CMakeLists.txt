@@ -8,6 +8,7 @@ function(ncs_add_test folder name library)
 endfunction()
 
 
+ncs_add_test(cli tool_runner ncs_cli)
 foreach(name markov_chain plant_model predictor)
   ncs_add_test(model ${name} ncs_model)
 endforeach()
@@ -29,7 +30,6 @@ foreach(name csdp_solver extended_model lmi_condition ms_stability stability_ana
 endforeach()
 foreach(name delay_trace_bag serialized_layout)
   ncs_add_test(ros ${name} ncs_ros_bag)
-  target_include_directories(test_${name} PRIVATE ${NCS_ROS_INCLUDE_DIRS})
   target_link_libraries(test_${name} ncs_ros_transport)
   add_dependencies(test_${name} ${PROJECT_NAME}_generate_messages_cpp)
 endforeach()
