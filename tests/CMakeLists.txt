@@ -123,6 +123,10 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_param_refusal.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/param-refusal.xml"
     DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node
                  simulate_scenario check_stability replay_check)
+  # count_results.py (the last line of `ncs test`) on hand-made result trees: rostest wrappers
+  # add no passes, their failures count.
+  catkin_run_tests_target("count" "results" "count-results.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_count_results.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/count-results.xml")
   # libFuzzer harnesses (tests/fuzz) built with clang, each run for a fixed number of inputs.
   catkin_run_tests_target("fuzz" "harnesses" "fuzz.xml"
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fuzz.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz.xml ${CMAKE_CURRENT_BINARY_DIR}/fuzz ${CATKIN_DEVEL_PREFIX}/include 20000"

@@ -4,10 +4,21 @@
 Usage: count_results.py RESULTS_DIR [TEST_LOG [RUN_TESTS_STATUS]]
 Exit status 1 when any test failed or errored, when a test binary left no result (catkin writes a
 MISSING-RESULT failure for it), or when no test ran at all.
+
+Only real test cases count. rostest writes two files per .test: the test node's own gtest XML
+(rosunit-<test>.xml, one case per TEST) and its wrapper (rostest-<file>.xml, one case per <test>
+tag, which passes whenever the test node ran and wrote results, whatever they say). A passing
+wrapper case is not a test of its own and is not counted; a failing or erroring one is (the test
+node crashed, timed out, wrote no results, or a fixture node failed to launch).
 """
 import os
 import sys
 import xml.etree.ElementTree as ET
+
+
+def is_rostest_wrapper(name):
+    """The wrapper XML of a rostest: catkin's add_rostest names it rostest-<path>.xml."""
+    return name.startswith("rostest-")
 
 
 def main():
@@ -31,6 +42,7 @@ def main():
                 failed += 1
                 failures.append("%s: unreadable result (%s)" % (path, error))
                 continue
+            wrapper = is_rostest_wrapper(name)
             cases = tree.getroot().iter("testcase")
             for case in cases:
                 label = "%s.%s" % (case.get("classname", "?"), case.get("name", "?"))
@@ -41,6 +53,8 @@ def main():
                         node = case.find("error")
                     text = (node.get("message") or node.text or "").strip().splitlines()
                     failures.append("%s (%s): %s" % (label, name, text[0] if text else ""))
+                elif wrapper:
+                    continue  # its test node's own XML holds the cases
                 elif case.find("skipped") is not None or case.get("status") == "notrun":
                     skipped += 1
                 else:
