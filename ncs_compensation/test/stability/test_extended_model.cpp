@@ -182,15 +182,25 @@ TEST(ExtendedModel, PrintedGammaFailsTheSimulationByBKeInTheLastBlock) {
   }
 }
 
-// Erratum: §5 prints Ê1 with three block columns and calls it 8×4; Z has m+1 = 4 blocks of n = 2,
-// so D̂F̂Ê1 Z = [ΔA X; …; ΔA X] needs 8×8 with four block columns ([E1 0 0 0] per block row).
+// Erratum: §5 prints Ê1 with four block rows [E1 0 0] (three block columns: 8×6 with E1 2×2)
+// and labels it 8×4, the size of Ê2(r_k) printed below it. Z has m+1 = 4 blocks of n = 2, so
+// D̂F̂Ê1 Z = [ΔA X; …; ΔA X] needs 8×8: the code's Ê1 is the printed matrix, entry for entry, with
+// one more zero block column, as the general §4 form [E1 0 … 0] (m+1 block columns) reads.
 TEST(ExtendedModel, E1hatHasOneBlockColumnPerBlockOfZ) {
   const Scenario s = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
   const ExtendedModel model(s.plant, s.K, 3, Formulation::kDerived, "paper");
-  EXPECT_EQ(model.E1hat().rows(), 8);
-  EXPECT_EQ(model.E1hat().cols(), 8);
-  const Eigen::MatrixXd printed_shape = Eigen::MatrixXd::Zero(8, 6);  // [E1 0 0] per block row
-  EXPECT_NE(printed_shape.cols(), model.extendedSize());
+  // §5 as printed: E1 = [0.02 0.17; 0.15 0.12], Ê1 = [E1 0 0] in each of the four block rows.
+  Eigen::MatrixXd E1(2, 2);
+  E1 << 0.02, 0.17, 0.15, 0.12;
+  ASSERT_EQ(s.plant.E1, E1);  // the scenario carries the printed E1
+  Eigen::MatrixXd printed = Eigen::MatrixXd::Zero(8, 6);
+  for (int b = 0; b < 4; ++b) printed.block(2 * b, 0, 2, 2) = E1;
+  const Eigen::MatrixXd& E1hat = model.E1hat();
+  ASSERT_EQ(E1hat.rows(), printed.rows());
+  ASSERT_EQ(E1hat.cols(), printed.cols() + 2);
+  EXPECT_EQ(Eigen::MatrixXd(E1hat.leftCols(6)), printed);
+  EXPECT_TRUE(E1hat.rightCols(2).isZero());
+  EXPECT_EQ(E1hat.cols(), model.extendedSize());
   Rng rng(3);
   const Eigen::VectorXd z = randomMatrix(8, 1, rng);
   const Eigen::MatrixXd F = s.plantModel().uncertainty().at(1);
