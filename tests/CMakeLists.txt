@@ -61,6 +61,12 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_multihost_dds.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/multihost-dds.xml"
     DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node replay_check)
 
+  # Every shipped config/*.yaml through the reader of the component that loads it.
+  catkin_add_gtest(test_shipped_configs integration/test_shipped_configs.cpp)
+  target_include_directories(test_shipped_configs PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_shipped_configs ncs_plant_ros ${catkin_LIBRARIES} gtest_main)
+  target_compile_definitions(test_shipped_configs PRIVATE NCS_SOURCE_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/..")
+
   # check_stability (README "Stability analysis").
   catkin_add_gtest(test_stability_tool integration/test_stability_tool.cpp)
   target_include_directories(test_stability_tool PRIVATE ${catkin_INCLUDE_DIRS})
