@@ -21,51 +21,61 @@ master=$!
 trap 'kill $master 2>/dev/null; wait $master 2>/dev/null; rm -rf "$work"' EXIT
 for _ in $(seq 50); do rosparam list >/dev/null 2>&1 && break; sleep 0.2; done
 
-# expect_refusal NODE_PATH PATTERN...: the node exits 3 and its stderr matches every pattern.
+# expect_refusal MESSAGE COMMAND...: the command exits 3 and its stderr contains MESSAGE, the
+# exact text naming the parameter, the value and the rule (a fixed string, not a pattern).
 expect_refusal() {
-  local exe="$1"; shift
+  local message="$1"; shift
   local err rc=0
-  err="$(timeout 30 "$exe" 2>&1 >/dev/null)" || rc=$?
+  err="$(timeout 60 "$@" 2>&1 >/dev/null)" || rc=$?
   [ "$rc" -eq 3 ] || { echo "exit code $rc, expected 3; stderr: $err"; return 1; }
-  local p; for p in "$@"; do
-    echo "$err" | grep -qE -- "$p" || { echo "message lacks /$p/: $err"; return 1; }
-  done
+  echo "$err" | grep -qF -- "$message" || { echo "message lacks '$message': $err"; return 1; }
 }
-# node_case CASE KEY VALUE PATTERN...: /scenario from the paper's file, KEY set to VALUE, then
-# every node must refuse it.
+# node_case CASE KEY VALUE MESSAGE: /scenario from the paper's file, KEY set to VALUE, then every
+# node must refuse it with "invalid configuration: param /scenario: MESSAGE".
 nodes=("$plant_bin/plant_node" "$bin/controller_node" "$bin/actuator_node" "$bin/delay_proxy_node" "$bin/run_logger_node")
 node_case() {
-  local name="$1" key="$2" value="$3"; shift 3
+  local name="$1" key="$2" value="$3" message="$4"
   local exe
   for exe in "${nodes[@]}"; do
     rosparam delete /scenario >/dev/null 2>&1
     rosparam load "$scenario" /scenario
     rosparam set "/scenario/$key" -- "$value"
     rosparam set /run_logger/output_dir "$work/out"
-    check "$(basename "$exe")_refuses_$name" expect_refusal "$exe" "$@"
+    check "$(basename "$exe")_refuses_$name" expect_refusal \
+      "invalid configuration: param /scenario: $message" "$exe"
   done
 }
-node_case dimension_mismatch plant/B "[[0.0013], [0.05], [1.0]]" "plant/B|B" "rows|dimension|must"
-node_case non_stochastic delay/transition_matrix "[[0.4, 0.7, 0.0], [0.2, 0.3, 0.5], [0.2, 0.3, 0.5]]" "transition_matrix" "0\.4|1\.1" "sum"
-node_case period_not_positive sampling_period_s "0.0" "sampling_period_s" "0" "> 0|positive"
-node_case m_negative controller/m "-1" "controller.*m" "-1" ">= 0|>= 1|non-negative"
-node_case horizon_below_m controller/horizon "1" "horizon" "1" "m|>="
-node_case nan_gain controller/K "[[10.3, .nan]]" "K" "nan" "finite"
+node_case dimension_mismatch plant/B "[[0.0013], [0.05], [1.0]]" \
+  "plant.B: value 3x1 is invalid: must be 2x1 (rows = rows of A)"
+node_case non_stochastic delay/transition_matrix "[[0.4, 0.7, 0.0], [0.2, 0.3, 0.5], [0.2, 0.3, 0.5]]" \
+  "delay.transition_matrix[0]: value [0.4, 0.7, 0] is invalid: row sums to 1.1; each row must sum to 1"
+node_case period_not_positive sampling_period_s "0.0" \
+  "sampling_period_s: value 0.000000 is invalid: must be > 0 (seconds)"
+node_case m_negative controller/m "-1" "controller.m: value -1 is invalid: must be >= 0"
+node_case horizon_below_m controller/horizon "1" \
+  "controller.horizon: value 1 is invalid: must be >= m = 3 (the packet must cover every normal age)"
+node_case nan_gain controller/K "[[10.3, .nan]]" "controller.K[0][1]: value 'nan' is invalid: must be finite"
 rosparam delete /scenario >/dev/null 2>&1; rosparam load "$scenario" /scenario
 
 # Node-private parameters, each with its own rule.
-private_case() {  # name, exe, param, value, patterns...
-  local name="$1" exe="$2" param="$3" value="$4"; shift 4
+private_case() {  # name, exe, param, value, message after "param <node ns>: "
+  local name="$1" exe="$2" param="$3" value="$4" message="$5"
   rosparam set "$param" -- "$value"
-  check "$(basename "$exe")_refuses_$name" expect_refusal "$exe" "$@"
+  check "$(basename "$exe")_refuses_$name" expect_refusal \
+    "invalid configuration: param ${param%/*}: $message" "$exe"
   rosparam delete "$param" >/dev/null 2>&1
 }
-private_case start_delay_negative "$plant_bin/plant_node" /plant/start_delay_s "-1.0" "start_delay_s" "-1" ">= 0"
-private_case connection_timeout_zero "$plant_bin/plant_node" /plant/connection_timeout_s "0.0" "connection_timeout_s" "> 0"
-private_case mode_unknown "$bin/actuator_node" /actuator/mode "bogus" "mode" "bogus" "compensated"
-private_case silence_below_one "$bin/actuator_node" /actuator/plant_silence_periods "0.5" "plant_silence_periods" "0.5" ">= 1"
+private_case start_delay_negative "$plant_bin/plant_node" /plant/start_delay_s "-1.0" \
+  "start_delay_s: value -1.000000 is invalid: must be >= 0 s"
+private_case connection_timeout_zero "$plant_bin/plant_node" /plant/connection_timeout_s "0.0" \
+  "connection_timeout_s: value 0.000000 is invalid: must be > 0 s"
+private_case mode_unknown "$bin/actuator_node" /actuator/mode "bogus" \
+  "mode: value 'bogus' is invalid: must be compensated or uncompensated"
+private_case silence_below_one "$bin/actuator_node" /actuator/plant_silence_periods "0.5" \
+  "plant_silence_periods: value 0.500000 is invalid: must be >= 1"
 rosparam set /run_logger/output_dir "$work/out"
-private_case timeout_negative "$bin/run_logger_node" /run_logger/timeout_s "-2.0" "timeout_s" "-2" ">= 0"
+private_case timeout_negative "$bin/run_logger_node" /run_logger/timeout_s "-2.0" \
+  "timeout_s: value -2.000000 is invalid: must be >= 0 s (0: no timeout)"
 
 # The tools, given the same classes of bad scenario files.
 make_bad() {  # name, sed expression
@@ -77,17 +87,24 @@ make_bad period_not_positive 's/^sampling_period_s: 0.5/sampling_period_s: -0.5/
 make_bad nan_gain 's/K: \[\[10.3, 3.38\]\]/K: [[10.3, .nan]]/'
 make_bad m_negative 's/^  m: 3/  m: -1/'
 make_bad dimension_mismatch 's/B: \[\[0.0013\], \[0.05\]\]/B: [[0.0013], [0.05], [1.0]]/'
-tool_refuses() {  # exe, args...; exit 3 and the file named in the message
-  local err rc=0
-  err="$(timeout 60 "$@" 2>&1 >/dev/null)" || rc=$?
-  [ "$rc" -eq 3 ] || { echo "exit code $rc, expected 3; stderr: $err"; return 1; }
-  echo "$err" | grep -q "\.yaml" || { echo "message does not name the file: $err"; return 1; }
-}
+# The tools name the file, then key, value and rule as the nodes do (the value as written there).
+declare -A tool_message=(
+  [non_stochastic]="delay.transition_matrix[0]: value [0.4, 0.7, 0] is invalid: row sums to 1.1; each row must sum to 1"
+  [horizon_below_m]="controller.horizon: value 1 is invalid: must be >= m = 3 (the packet must cover every normal age)"
+  [period_not_positive]="sampling_period_s: value -0.500000 is invalid: must be > 0 (seconds)"
+  [nan_gain]="controller.K[0][1]: value '.nan' is invalid: must be finite"
+  [m_negative]="controller.m: value -1 is invalid: must be >= 0"
+  [dimension_mismatch]="plant.B: value 3x1 is invalid: must be 2x1 (rows = rows of A)"
+)
 for bad in non_stochastic horizon_below_m period_not_positive nan_gain m_negative dimension_mismatch; do
   cmp -s "$scenario" "$work/$bad.yaml" && { check "sed_changed_$bad" false; continue; }
-  check "simulate_scenario_refuses_$bad" tool_refuses "$bin/simulate_scenario" --scenario "$work/$bad.yaml" --out "$work/sim_$bad"
-  check "check_stability_refuses_$bad" tool_refuses "$bin/check_stability" --scenario "$work/$bad.yaml"
-  check "replay_check_refuses_$bad" tool_refuses "$bin/replay_check" --scenario "$work/$bad.yaml" --results "$work"
+  file="$work/$bad.yaml" message="${tool_message[$bad]}"
+  check "simulate_scenario_refuses_$bad" expect_refusal "simulate_scenario: $file: $message" \
+    "$bin/simulate_scenario" --scenario "$file" --out "$work/sim_$bad"
+  check "check_stability_refuses_$bad" expect_refusal "check_stability: $file: $message" \
+    "$bin/check_stability" --scenario "$file"
+  check "replay_check_refuses_$bad" expect_refusal "replay_check: $file: $message" \
+    "$bin/replay_check" --scenario "$file" --results "$work"
 done
 
 # Sim time: /use_sim_time with no /clock yet -> the plant waits and publishes nothing.
