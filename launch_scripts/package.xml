@@ -8,4 +8,6 @@
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>ncs_compensation</exec_depend>
   <exec_depend>ncs_plant</exec_depend>
+  <!-- rosbag record / play nodes in paper.launch, dds_*_host.launch, replay_bag.launch -->
+  <exec_depend>rosbag</exec_depend>
 </package>

@@ -129,6 +129,11 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_param_refusal.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/param-refusal.xml"
     DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node
                  simulate_scenario check_stability replay_check)
+  # Every launch and rostest file: `roslaunch --nodes` resolves it, roslaunch-check validates it.
+  catkin_run_tests_target("launch" "files" "launch-files.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_launch_files.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/launch-files.xml ${CMAKE_CURRENT_SOURCE_DIR}/.."
+    DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node
+                 test_paper_loop test_proxy_models test_hostile_input test_lifecycle test_network_faults)
   # count_results.py (the last line of `ncs test`) on hand-made result trees: rostest wrappers
   # add no passes, their failures count.
   catkin_run_tests_target("count" "results" "count-results.xml"

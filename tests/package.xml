@@ -13,4 +13,7 @@
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosbag</test_depend>
+  <!-- the rostests and bench/bench_loop.launch include ncs_launch's launch files -->
+  <exec_depend>ncs_launch</exec_depend>
+  <test_depend>roslaunch</test_depend>
 </package>
