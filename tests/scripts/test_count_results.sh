@@ -13,12 +13,12 @@ work="$(mktemp -d /tmp/ncs_count_results.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 count="$here/count_results.py"
 
-# A rostest wrapper as rostest writes it: one case per <test> tag, optionally failed.
+# A rostest wrapper as rostest writes it (rostest-*.xml, one case per <test> tag), optionally failed.
 wrapper() {  # file, failure message or ""
   local body=""
   [ -n "$2" ] && body="<failure message=\"$2\" type=\"\"/>"
   cat > "$1" <<XML
-<?xml version="1.0" encoding="utf-8"?><testsuite errors="0" failures="$([ -n "$2" ] && echo 1 || echo 0)" name="unittest.suite.TestSuite" tests="1" time="1.0"><testcase classname="ncs_tests.rostest-rostest_x.RosTest" name="testtest_x" time="1.0">$body</testcase></testsuite>
+<?xml version="1.0" encoding="utf-8"?><testsuite errors="0" failures="$([ -n "$2" ] && echo 1 || echo 0)" name="unittest.suite.TestSuite" tests="1" time="1.0"><testcase classname="rostest.runner.RosTest" name="testx" time="1.0">$body</testcase></testsuite>
 XML
 }
 gtest_xml() {  # file, passed, failed

@@ -1,6 +1,6 @@
 // Delay, loss, duplication and reordering mechanisms of the network emulator, its release
 // semantics and trace replay. Options validation: test_emulator_options.cpp; age model:
-// test_age_model.cpp.
+// test_age_schedule.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
