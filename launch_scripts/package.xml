@@ -9,6 +9,7 @@
   <exec_depend>ncs_compensation</exec_depend>
   <exec_depend>ncs_plant</exec_depend>
   <exec_depend>roslaunch</exec_depend>
+  <!-- rosbag record / play nodes in paper.launch, dds_*_host.launch, replay_bag.launch -->
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

@@ -76,6 +76,12 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_multihost_dds.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/multihost-dds.xml"
     DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node replay_check)
 
+  # Every shipped config/*.yaml through the reader of the component that loads it.
+  catkin_add_gtest(test_shipped_configs integration/test_shipped_configs.cpp)
+  target_include_directories(test_shipped_configs PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_shipped_configs ncs_plant_ros ${catkin_LIBRARIES} gtest_main)
+  target_compile_definitions(test_shipped_configs PRIVATE NCS_SOURCE_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/..")
+
   # check_stability (README "Stability analysis").
   catkin_add_gtest(test_stability_tool integration/test_stability_tool.cpp)
   target_include_directories(test_stability_tool PRIVATE ${catkin_INCLUDE_DIRS})
@@ -154,6 +160,15 @@ if(CATKIN_ENABLE_TESTING)
   if(TARGET ncs_fuzzers)
     list(APPEND fuzz_dependencies ncs_fuzzers)
   endif()
+  # Every launch and rostest file: `roslaunch --nodes` resolves it, roslaunch-check validates it.
+  catkin_run_tests_target("launch" "files" "launch-files.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_launch_files.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/launch-files.xml ${CMAKE_CURRENT_SOURCE_DIR}/.."
+    DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node
+                 test_paper_loop test_proxy_models test_hostile_input test_lifecycle test_network_faults)
+  # count_results.py (the last line of `ncs test`) on hand-made result trees: rostest wrappers
+  # add no passes, their failures count.
+  catkin_run_tests_target("count" "results" "count-results.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_count_results.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/count-results.xml")
   catkin_run_tests_target("fuzz" "harnesses" "fuzz.xml"
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fuzz.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz.xml ${CMAKE_CURRENT_BINARY_DIR}/fuzz 20000"
     DEPENDENCIES ${fuzz_dependencies})

@@ -18,4 +18,5 @@
   <test_depend>python3-yaml</test_depend>
   <test_depend>clang</test_depend>
   <test_depend>python3-catkin-lint</test_depend>
+  <test_depend>roslaunch</test_depend>
 </package>
