@@ -6,12 +6,14 @@
 # Free text, written into summary.md.
 name: "paper scenario (Sec. 5): square wave, F(k) = sin(k), P^r over ages {1,2,3}"
 
-# Sampling period T in seconds, > 0. The discrete results do not depend on it; the ROS loop
-# runs at this period unless --sampling-period overrides it.
+# Sampling period T in seconds, > 0. The results of a discrete plant do not depend on it; the ROS
+# loop runs at this period unless --sampling-period overrides it. A continuous plant
+# (plant.continuous) is discretized for the period actually used, the override included.
 sampling_period_s: 0.5
 
 # Actuator phase θ, in (0, 1), default 0.5: the actuator applies U(k) at t_k + θT, the plant
-# steps at t_k+1. Used by the ROS loop (actuator, delay proxy's age model); no effect offline.
+# steps at t_k+1. Used by the ROS loop (actuator, delay proxy's age model); no effect offline
+# for a discrete plant. A continuous plant is discretized with it (offline too): see plant.
 actuator_phase: 0.5
 
 # Logged samples N, integer > 0: rows and metrics cover k = 0..N-1.
@@ -25,9 +27,17 @@ warmup_steps: 4
 seed: 1
 
 # Plant, eq. (1) and (3): X(k+1) = (A + D F(k) E1) X(k) + (B + D F(k) E2) U(k), Y = C X.
+# Either the discrete pair A, B (as here), or `continuous: {A: <n x n>, B: <n x q>}` for
+# dx/dt = A x + B u instead of A and B (giving both is refused). A continuous pair is discretized
+# exactly for the T the run uses (sampling_period_s, after any override) and actuator_phase θ:
+# zero-order hold for θ = 0; for θ > 0 the input switches from U(k-1) to U(k) at t_k + θT and the
+# model state becomes X = [x; U(k-1)] (n + q entries): A = [[Phi, Gamma1], [0, 0]],
+# B = [[Gamma0], [I]], C = [C 0]; the uncertainty acts on x: D = [D; 0], E1 = [E1 0], E2 = E2.
+# C, D, E1, E2 are always given on the physical state x. docs/lab_model.md has the details.
 plant:
   A: [[1.0013, 0.05], [0.05, 1.0013]]   # n x n nominal state matrix (the controller's model)
   B: [[0.0013], [0.05]]                 # n x q nominal input matrix
+  # continuous: {A: [[0.0, 1.0], [0.0, 0.0]], B: [[0.0], [1.0]]}   # instead of A, B
   C: [[0.5, 0.2]]                       # p x n output matrix
   D: [[0.1, 0.0], [0.0, 0.1]]           # n x s1 uncertainty structure, eq. (3)
   E1: [[0.02, 0.17], [0.15, 0.12]]      # s2 x n uncertainty structure, eq. (3)
@@ -43,7 +53,8 @@ uncertainty:
   seed: 7                                # only for kind: random; integer >= 0, default 1
 
 controller:
-  # q x n state feedback, U = N h - K X, designed without the network.
+  # q x n state feedback, U = N h - K X, designed without the network. With plant.continuous
+  # and actuator_phase > 0 also q x (n+q) on [x; U(k-1)]; a q x n gain is used as [K 0].
   K: [[10.3, 3.38]]
   # Set-point feed-forward N (q x p): "auto" (default) = unit DC gain from h to y of the nominal
   # closed loop, N = (C (I - A + BK)^-1 B)^+; or a matrix. The paper's plain h(k) is N = [[1]],

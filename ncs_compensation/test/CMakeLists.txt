@@ -12,7 +12,7 @@ add_library(ncs_test_support support/chi_square.cpp)
 target_include_directories(ncs_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ncs_test_support PUBLIC Eigen3::Eigen)
 
-foreach(name markov_chain plant_model predictor)
+foreach(name discretization markov_chain plant_model predictor)
   ncs_add_test(model ${name} ncs_model)
 endforeach()
 foreach(name actuator_buffer loop_simulator measurement_filter scenario)

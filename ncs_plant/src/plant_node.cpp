@@ -136,7 +136,7 @@ void PlantNode::run() {
       msg.plant_session = session_;
       msg.sequence = s.sequence;
       msg.k = s.k;
-      msg.x = toStd(s.x);
+      msg.x = toStd(s.x.head(scenario_.measuredStates()));  // augmented model: x without u(k-1)
       msg.deadline_misses = sim_->deadlineMisses() + sim_->rejectedInputs();
     }
     msg.sample_stamp = t_k;

@@ -1,16 +1,35 @@
 #include "ncs_compensation/loop/scenario.h"
 
+#include <cmath>
+
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/model/discretization.h"
 
 namespace ncs {
 namespace {
 
-PlantMatrices parsePlant(const YamlReader& r) {
-  r.rejectUnknownKeys({"A", "B", "C", "D", "E1", "E2"});
+// A continuous plant is returned with its continuous (A, B); Scenario::discretize() derives the
+// discrete model once T and θ are known.
+PlantMatrices parsePlant(const YamlReader& r, bool* continuous) {
+  r.rejectUnknownKeys({"A", "B", "continuous", "C", "D", "E1", "E2"});
   PlantMatrices p;
-  p.A = r.getMatrix("A");
-  p.B = r.getMatrix("B");
+  *continuous = r.has("continuous");
+  if (*continuous) {
+    if (r.has("A") || r.has("B")) {
+      throw ConfigError(r.where(r.has("A") ? "A" : "B"), "(given with plant.continuous)",
+                        "give either the discrete pair A, B or plant.continuous: {A, B}, not both");
+    }
+    const YamlReader c = r.child("continuous");
+    c.rejectUnknownKeys({"A", "B"});
+    p.A = c.getMatrix("A");
+    p.B = c.getMatrix("B");
+    validateContinuousPair(p.A, p.B, c.location());
+  } else {
+    p.A = r.getMatrix("A");
+    p.B = r.getMatrix("B");
+  }
   p.C = r.getMatrix("C");
   p.D = r.getMatrix("D");
   p.E1 = r.getMatrix("E1");
@@ -65,7 +84,9 @@ Scenario parseScenario(const YamlReader& root) {
   s.steps = root.getInt("steps");
   if (s.steps <= 0) throw ConfigError(root.where("steps"), std::to_string(s.steps), "must be > 0");
   s.seed = root.getUnsigned("seed");
-  s.plant = parsePlant(root.child("plant"));
+  bool continuous = false;
+  s.plant = parsePlant(root.child("plant"), &continuous);
+  if (continuous) s.continuous = s.plant;
   const int n = s.plant.stateSize(), q = s.plant.inputSize(), p = s.plant.outputSize();
   s.uncertainty = parseUncertainty(root.child("uncertainty"));
   // Validates the constant F against D and E1.
@@ -74,10 +95,15 @@ Scenario parseScenario(const YamlReader& root) {
 
   const YamlReader c = root.child("controller");
   c.rejectUnknownKeys({"K", "feedforward", "m", "horizon"});
-  s.K = c.getMatrix("K");
-  if (s.K.rows() != q || s.K.cols() != n) {
+  s.K = s.K_given = c.getMatrix("K");
+  const bool augmented_k = continuous && s.K.rows() == q && s.K.cols() == n + q;
+  if (s.K.rows() != q || (s.K.cols() != n && !augmented_k)) {
     throw ConfigError(c.where("K"), std::to_string(s.K.rows()) + "x" + std::to_string(s.K.cols()),
-                      "must be " + std::to_string(q) + "x" + std::to_string(n) + " (inputs x states)");
+                      "must be " + std::to_string(q) + "x" + std::to_string(n) +
+                          " (inputs x states)" +
+                          (continuous ? " or " + std::to_string(q) + "x" + std::to_string(n + q) +
+                                            " (on the augmented state [x; u(k-1)])"
+                                      : std::string()));
   }
   s.m = static_cast<int>(c.getInt("m"));
   if (s.m < 0) throw ConfigError(c.where("m"), std::to_string(s.m), "must be >= 0");
@@ -89,8 +115,13 @@ Scenario parseScenario(const YamlReader& root) {
   const std::string ff = c.has("feedforward") && c.node()["feedforward"].IsScalar()
                              ? c.getString("feedforward") : "";
   s.feedforward_auto = !c.has("feedforward") || ff == "auto";
+  if (continuous) {
+    if (!s.feedforward_auto) s.N = c.getMatrix("feedforward");
+    s.discretize(c.where("feedforward"));
+  }
   if (s.feedforward_auto) {
-    s.N = computeFeedforward(s.plant.A, s.plant.B, s.plant.C, s.K, c.where("feedforward"));
+    if (!continuous)
+      s.N = computeFeedforward(s.plant.A, s.plant.B, s.plant.C, s.K, c.where("feedforward"));
   } else {
     s.N = c.getMatrix("feedforward");
     if (s.N.rows() != q || s.N.cols() != p) {
@@ -135,9 +166,68 @@ Scenario parseScenario(const YamlReader& root) {
 
 Scenario loadScenario(const std::string& path) { return parseScenario(YamlReader::fromFile(path)); }
 
+void Scenario::discretize(const std::string& where) {
+  if (!isContinuous()) return;
+  const int n = continuous.stateSize(), q = continuous.inputSize();
+  const std::string at = source + ": plant.continuous (T = " + formatDouble(sampling_period_s) +
+                         " s, actuator_phase = " + formatDouble(actuator_phase) + ")";
+  const DelayedInputDiscretization d =
+      discretizeDelayedInput(continuous.A, continuous.B, sampling_period_s, actuator_phase, at);
+  plant = continuous;
+  if (actuator_phase == 0.0) {
+    plant.A = d.Phi;
+    plant.B = d.Gamma0;
+  } else {
+    // U(k−1) acts during [t_k, t_k + θT): it becomes part of the state, eq. (1) stays exact.
+    const AugmentedPair a = augment(d);
+    plant.A = a.A;
+    plant.B = a.B;
+    plant.C = Eigen::MatrixXd::Zero(continuous.outputSize(), n + q);
+    plant.C.leftCols(n) = continuous.C;
+    plant.D = Eigen::MatrixXd::Zero(n + q, continuous.uncertaintyRows());
+    plant.D.topRows(n) = continuous.D;
+    plant.E1 = Eigen::MatrixXd::Zero(continuous.uncertaintyCols(), n + q);
+    plant.E1.leftCols(n) = continuous.E1;
+  }
+  K = K_given;
+  if (K.cols() != plant.stateSize()) {
+    if (K.cols() != n) {
+      throw ConfigError(source + ": controller.K", shapeString(K),
+                        "must be " + std::to_string(q) + "x" + std::to_string(n) + " or " +
+                            std::to_string(q) + "x" + std::to_string(plant.stateSize()) +
+                            " for actuator_phase " + formatDouble(actuator_phase));
+    }
+    // A gain on x alone acts as [K 0] on [x; U(k−1)].
+    K = Eigen::MatrixXd::Zero(q, plant.stateSize());
+    K.leftCols(n) = K_given;
+  }
+  if (feedforward_auto) N = computeFeedforward(plant.A, plant.B, plant.C, K, where);
+}
+
+void Scenario::setSamplingPeriod(double period_s, const std::string& where) {
+  if (!(period_s > 0.0) || !std::isfinite(period_s)) {
+    throw ConfigError(where, formatDouble(period_s), "must be > 0 (seconds)");
+  }
+  sampling_period_s = period_s;
+  discretize(where);
+}
+
+Eigen::VectorXd Scenario::modelState(const Eigen::VectorXd& x,
+                                     const Eigen::VectorXd& u_prev) const {
+  if (!isAugmented() || x.size() != continuous.stateSize()) return x;
+  const int n = continuous.stateSize(), q = continuous.inputSize();
+  Eigen::VectorXd X = Eigen::VectorXd::Zero(n + q);
+  X.head(n) = x;
+  if (u_prev.size() == q) X.tail(q) = u_prev;
+  return X;
+}
+
 PlantModel Scenario::plantModel() const {
-  return PlantModel(plant, Uncertainty(uncertainty, plant.uncertaintyRows(), plant.uncertaintyCols(),
-                                       source + " uncertainty"));
+  Uncertainty f(uncertainty, plant.uncertaintyRows(), plant.uncertaintyCols(),
+                source + " uncertainty");
+  if (!isContinuous()) return PlantModel(plant, std::move(f));
+  return PlantModel(plant, std::move(f),
+                    ContinuousPlant{continuous.A, continuous.B, sampling_period_s, actuator_phase});
 }
 
 Predictor Scenario::predictor() const {

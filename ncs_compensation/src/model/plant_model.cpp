@@ -5,6 +5,7 @@
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/common/rng.h"
+#include "ncs_compensation/model/discretization.h"
 
 namespace ncs {
 namespace {
@@ -100,10 +101,31 @@ Eigen::MatrixXd Uncertainty::at(int64_t k) const {
 PlantModel::PlantModel(PlantMatrices matrices, Uncertainty uncertainty)
     : m_(std::move(matrices)), uncertainty_(std::move(uncertainty)) {}
 
+PlantModel::PlantModel(PlantMatrices matrices, Uncertainty uncertainty, const ContinuousPlant& c)
+    : PlantModel(std::move(matrices), std::move(uncertainty)) {
+  continuous_ = true;
+  const ZohPair early = zeroOrderHold(c.A, c.B, c.theta * c.period_s, "plant early interval");
+  const ZohPair late = zeroOrderHold(c.A, c.B, (1.0 - c.theta) * c.period_s, "plant late interval");
+  early_Ad_ = early.Ad;
+  early_Bd_ = early.Bd;
+  late_Ad_ = late.Ad;
+  late_Bd_ = late.Bd;
+}
+
 Eigen::VectorXd PlantModel::step(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
                                  int64_t k) const {
   const Eigen::MatrixXd df = m_.D * uncertainty_.at(k);
-  return (m_.A + df * m_.E1) * x + (m_.B + df * m_.E2) * u;
+  if (!continuous_) return (m_.A + df * m_.E1) * x + (m_.B + df * m_.E2) * u;
+  // Integrated in two pieces, not through the augmented (A, B): the simulated plant is an
+  // independent check of the model the controller predicts with.
+  const Eigen::Index n = late_Ad_.rows(), q = late_Bd_.cols();
+  const bool augmented = x.size() == n + q;
+  const Eigen::VectorXd u_prev = augmented ? Eigen::VectorXd(x.tail(q)) : Eigen::VectorXd::Zero(q);
+  const Eigen::VectorXd x_theta = early_Ad_ * x.head(n) + early_Bd_ * u_prev;
+  Eigen::VectorXd next(x.size());
+  next.head(n) = late_Ad_ * x_theta + late_Bd_ * u + (df * (m_.E1 * x + m_.E2 * u)).head(n);
+  if (augmented) next.tail(q) = u;
+  return next;
 }
 
 }  // namespace ncs

@@ -55,7 +55,8 @@ int run(const CliArgs& args) {
   const double settle = args.getDouble("settle", 1.2);
   const bool quiet = args.has("quiet");
   Scenario scenario = loadScenario(scenario_path);
-  scenario.sampling_period_s = period;
+  scenario.setSamplingPeriod(period,
+                             "--sampling-period");  // a continuous plant is discretized for it
   RunRecorder recorder(scenario, allVariants());
 
   rosbag::Bag bag;

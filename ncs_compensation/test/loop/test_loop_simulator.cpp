@@ -1,9 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <iostream>
+
+#include "loop/continuous_scenario.h"
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/common/yaml_reader.h"
 #include "ncs_compensation/loop/loop_simulator.h"
-#include "ncs_compensation/model/markov_chain.h"
 #include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/model/discretization.h"
+#include "ncs_compensation/model/markov_chain.h"
 
 namespace ncs {
 namespace {
@@ -133,6 +138,86 @@ TEST(LoopSimulator, RejectsImpossibleAgeSequencesAndShortWarmup) {
 TEST(LoopSimulator, VariantNamesRoundTrip) {
   for (Variant v : allVariants()) EXPECT_EQ(parseVariant(toString(v), "v"), v);
   EXPECT_THROW(parseVariant("fast", "v"), ConfigError);
+}
+
+Scenario continuousNominal() {
+  Scenario s = parseScenario(YamlReader::fromString(continuousScenarioText(), "c.yaml"));
+  s.uncertainty.kind = UncertaintyKind::kZero;
+  return s;
+}
+
+double maxDiff(const LoopResult& a, const LoopResult& b) {
+  double d = 0.0;
+  for (size_t i = 0; i < a.rows.size(); ++i) {
+    d = std::max(d, (a.rows[i].x - b.rows[i].x).cwiseAbs().maxCoeff());
+    d = std::max(d, (a.rows[i].u - b.rows[i].u).cwiseAbs().maxCoeff());
+  }
+  return d;
+}
+
+TEST(LoopSimulator, ContinuousPlantWithPhaseHalfCompensatedEqualsDelayFree) {
+  const Scenario s = continuousNominal();
+  ASSERT_DOUBLE_EQ(s.actuator_phase, 0.5);
+  // The loop is a real one: the nominal closed loop is stable and y tracks h = 1.
+  const Eigen::MatrixXd closed = s.plant.A - s.plant.B * s.K;
+  EXPECT_LT(closed.eigenvalues().cwiseAbs().maxCoeff(), 1.0);
+  const PlantModel plant = s.plantModel();    // integrates the continuous plant, u(k-1) then u(k)
+  const Predictor predictor = s.predictor();  // predicts on [x; u(k-1)]
+  const LoopResult free =
+      simulateLoop(Variant::kDelayFree, plant, predictor, s.setpoint, {}, s.loopOptions());
+  EXPECT_NEAR(free.rows[99].y(0), 1.0, 1e-3);
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto ages = randomAges(static_cast<size_t>(s.warmup_steps + s.steps), s.horizon, seed);
+    const LoopResult comp =
+        simulateLoop(Variant::kCompensated, plant, predictor, s.setpoint, ages, s.loopOptions());
+    ASSERT_EQ(comp.rows.size(), free.rows.size());
+    // The plant is integrated in two pieces, the prediction uses [[Phi, Gamma1], [0, 0]]: equal
+    // to rounding, not bit for bit.
+    EXPECT_LE(maxDiff(comp, free), 1e-12) << "seed " << seed;
+    std::cout << "continuous plant, theta 0.5, seed " << seed << ": max |compensated - delay-free| "
+              << maxDiff(comp, free) << "\n";
+    const LoopResult unc =
+        simulateLoop(Variant::kUncompensated, plant, predictor, s.setpoint, ages, s.loopOptions());
+    EXPECT_GT(maxDiff(unc, free), 1e-2) << "seed " << seed;  // the delay does matter
+  }
+}
+
+TEST(LoopSimulator, ContinuousPredictionWithoutThePhaseDelayIsNotExact) {
+  // Predicting with the plain ZOH pair (as if U(k) acted from t_k) on the same plant breaks the
+  // equality: the test above would catch a plant or model that ignored θ.
+  const Scenario s = continuousNominal();
+  const ZohPair zoh = zeroOrderHold(s.continuous.A, s.continuous.B, s.sampling_period_s, "test");
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3, 3), B = Eigen::MatrixXd::Zero(3, 1);
+  A.topLeftCorner(2, 2) = zoh.Ad;
+  B.topRows(2) = zoh.Bd;
+  B(2, 0) = 1.0;
+  const Predictor naive(PredictorOptions{A, B, s.K, s.N, s.horizon}, "naive");
+  const PlantModel plant = s.plantModel();
+  const auto ages = randomAges(static_cast<size_t>(s.warmup_steps + s.steps), s.horizon, 1);
+  const LoopResult free =
+      simulateLoop(Variant::kDelayFree, plant, naive, s.setpoint, {}, s.loopOptions());
+  const LoopResult comp =
+      simulateLoop(Variant::kCompensated, plant, naive, s.setpoint, ages, s.loopOptions());
+  EXPECT_GT(maxDiff(comp, free), 1e-4);
+}
+
+TEST(LoopSimulator, AugmentedPredictionEqualsTheContinuousPlantsStates) {
+  const Scenario s = continuousNominal();
+  const PlantModel plant = s.plantModel();
+  const Predictor predictor = s.predictor();
+  const LoopResult free =
+      simulateLoop(Variant::kDelayFree, plant, predictor, s.setpoint, {}, s.loopOptions());
+  for (int64_t src : {0, 50, 97, 150}) {
+    // X(s) = [x(s); u(s-1)], as the controller builds it from a Measurement's x and u_prev.
+    const StepRecord& row = free.rows[static_cast<size_t>(src)];
+    const Eigen::VectorXd X = s.modelState(row.x.head(2), row.x.tail(1));
+    const Prediction p = predictor.predict(src, X, s.setpoint);
+    for (int j = 0; j <= s.horizon; ++j) {
+      const StepRecord& later = free.rows[static_cast<size_t>(src + j)];
+      EXPECT_LE((p.x.col(j) - later.x).cwiseAbs().maxCoeff(), 1e-12) << "s=" << src << " j=" << j;
+      EXPECT_LE((p.u.col(j) - later.u).cwiseAbs().maxCoeff(), 1e-12) << "s=" << src << " j=" << j;
+    }
+  }
 }
 
 }  // namespace

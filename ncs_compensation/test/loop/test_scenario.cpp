@@ -3,9 +3,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "loop/continuous_scenario.h"
 #include "ncs_compensation/common/config_error.h"
-#include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/model/discretization.h"
 
 namespace ncs {
 namespace {
@@ -126,6 +128,82 @@ TEST(Scenario, ActuatorPhaseMustLieInsideThePeriod) {
     EXPECT_EQ(e.where(), "bad.yaml: actuator_phase") << bad;
     EXPECT_NE(e.rule().find("(0, 1)"), std::string::npos);
   }
+}
+
+TEST(Scenario, ContinuousPlantIsDiscretizedWithTheActuatorPhase) {
+  const Scenario s = parseScenario(YamlReader::fromString(continuousScenarioText(), "c.yaml"));
+  ASSERT_TRUE(s.isContinuous());
+  ASSERT_TRUE(s.isAugmented());
+  EXPECT_EQ(s.measuredStates(), 2);
+  ASSERT_EQ(s.plant.stateSize(), 3);  // [x1; x2; u(k-1)]
+  const DelayedInputDiscretization d =
+      discretizeDelayedInput(s.continuous.A, s.continuous.B, 0.5, 0.5, "test");
+  EXPECT_EQ(Eigen::MatrixXd(s.plant.A.topLeftCorner(2, 2)), d.Phi);
+  EXPECT_EQ(Eigen::MatrixXd(s.plant.A.topRightCorner(2, 1)), d.Gamma1);
+  EXPECT_EQ(Eigen::MatrixXd(s.plant.B.topRows(2)), d.Gamma0);
+  EXPECT_EQ(s.plant.A.row(2), Eigen::RowVectorXd::Zero(3));
+  EXPECT_EQ(s.plant.B(2, 0), 1.0);
+  EXPECT_EQ(s.K, (Eigen::MatrixXd(1, 3) << 0.5, 0.5, 0.0).finished());  // [K 0]
+  EXPECT_EQ(s.plant.C, (Eigen::MatrixXd(1, 3) << 0.5, 0.2, 0.0).finished());
+  EXPECT_EQ(s.plant.D.rows(), 3);
+  EXPECT_EQ(s.plant.D.row(2), Eigen::RowVectorXd::Zero(2));
+  EXPECT_EQ(s.plant.E1.col(2), Eigen::VectorXd::Zero(2));
+  // N = auto gives unit DC gain on the augmented model.
+  const Eigen::MatrixXd closed = Eigen::MatrixXd::Identity(3, 3) - s.plant.A + s.plant.B * s.K;
+  EXPECT_NEAR((s.plant.C * closed.inverse() * s.plant.B * s.N)(0, 0), 1.0, 1e-12);
+  // The measurement's x and u_prev make the model state.
+  const Eigen::VectorXd X =
+      s.modelState(Eigen::Vector2d(1.0, 2.0), Eigen::VectorXd::Constant(1, 3.0));
+  EXPECT_EQ(X, Eigen::Vector3d(1.0, 2.0, 3.0));
+  EXPECT_EQ(s.modelState(Eigen::Vector2d(1.0, 2.0), Eigen::VectorXd()),
+            Eigen::Vector3d(1.0, 2.0, 0.0));
+}
+
+TEST(Scenario, ContinuousPlantFollowsTheSamplingPeriodActuallyUsed) {
+  Scenario s = parseScenario(YamlReader::fromString(continuousScenarioText(), "c.yaml"));
+  s.setSamplingPeriod(0.02, "sampling_period_s");
+  const DelayedInputDiscretization d =
+      discretizeDelayedInput(s.continuous.A, s.continuous.B, 0.02, 0.5, "test");
+  EXPECT_EQ(Eigen::MatrixXd(s.plant.A.topLeftCorner(2, 2)), d.Phi);
+  EXPECT_EQ(Eigen::MatrixXd(s.plant.B.topRows(2)), d.Gamma0);
+  // The ROS run's T reaches the scenario as the parameter sampling_period_s: same result.
+  const Scenario ros = parseScenario(YamlReader::fromString(
+      continuousScenarioText("sampling_period_s: 0.5", "sampling_period_s: 0.02"), "c.yaml"));
+  EXPECT_EQ(ros.plant.A, s.plant.A);
+  EXPECT_EQ(ros.N, s.N);
+  // A discrete scenario does not depend on T.
+  Scenario paper = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
+  const Eigen::MatrixXd A = paper.plant.A;
+  paper.setSamplingPeriod(0.02, "sampling_period_s");
+  EXPECT_EQ(paper.plant.A, A);
+  EXPECT_THROW(paper.setSamplingPeriod(0.0, "sampling_period_s"), ConfigError);
+}
+
+TEST(Scenario, ContinuousGainMayCoverTheAugmentedState) {
+  const Scenario s = parseScenario(YamlReader::fromString(
+      continuousScenarioText("K: [[0.5, 0.5]]", "K: [[0.5, 0.5, 0.1]]"), "c.yaml"));
+  EXPECT_EQ(s.K, (Eigen::MatrixXd(1, 3) << 0.5, 0.5, 0.1).finished());
+}
+
+TEST(Scenario, ContinuousPlantRefusals) {
+  const auto message = [](const std::string& text) { return std::string(errorOf(text).what()); };
+  // Both the discrete and the continuous pair.
+  const std::string both = message(continuousScenarioText(
+      "  C: [[0.5, 0.2]]", "  A: [[1.0, 0.0], [0.0, 1.0]]\n  C: [[0.5, 0.2]]"));
+  EXPECT_NE(both.find("not both"), std::string::npos) << both;
+  // A gain of the wrong size names both admissible sizes.
+  const std::string k =
+      message(continuousScenarioText("K: [[0.5, 0.5]]", "K: [[0.5, 0.5, 0.1, 0.2]]"));
+  EXPECT_NE(k.find("1x2"), std::string::npos) << k;
+  EXPECT_NE(k.find("1x3"), std::string::npos) << k;
+  // A continuous B that does not match A.
+  const std::string b =
+      message(continuousScenarioText("B: [[0.0], [1.0]]", "B: [[0.0], [1.0], [2.0]]"));
+  EXPECT_NE(b.find("continuous.B"), std::string::npos) << b;
+  // An unknown key under continuous.
+  const std::string extra =
+      message(continuousScenarioText("B: [[0.0], [1.0]]}", "B: [[0.0], [1.0]], Ts: 1}"));
+  EXPECT_NE(extra.find("Ts"), std::string::npos) << extra;
 }
 
 }  // namespace

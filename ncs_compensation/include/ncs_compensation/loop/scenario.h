@@ -30,9 +30,16 @@ struct Scenario {
   int64_t steps = 200;              ///< N > 0 logged samples k = 0..N−1
   int64_t warmup_steps = 4;         ///< W ≥ H + 1
   uint64_t seed = 1;                ///< seed of the age sequence
+  /// The discrete model of eq. (1) the controller, the simulators and the stability test use.
+  /// For `plant.continuous` it is derived for T and θ (docs/lab_model.md): ZOH for θ = 0, else
+  /// the augmented pair on X = [x; U(k−1)] with C = [C 0], D = [D; 0], E1 = [E1 0], E2 = E2.
   PlantMatrices plant;
+  /// The plant as written when it is given as `plant.continuous` (A, B continuous; C, D, E1, E2 on
+  /// the physical state x); A is empty for a discrete scenario.
+  PlantMatrices continuous;
   UncertaintyOptions uncertainty;
-  Eigen::MatrixXd K;                ///< q×n state feedback
+  Eigen::MatrixXd K;                ///< q×n state feedback on the model state (resolved)
+  Eigen::MatrixXd K_given;          ///< K as written: q×n, or q×(n+q) on the augmented state
   bool feedforward_auto = true;     ///< N = unit DC gain (computeFeedforward)
   Eigen::MatrixXd N;                ///< q×p feed-forward gain (resolved when auto)
   int m = 3;                        ///< largest age under normal network conditions
@@ -40,6 +47,21 @@ struct Scenario {
   MarkovChain age_chain;            ///< P^r over ages, eq. (6)
   int initial_age_index = -1;       ///< index into age_chain.states(); −1 = stationary draw
   SetpointSchedule setpoint;
+
+  bool isContinuous() const { return continuous.A.size() > 0; }
+  /// True when the model state is the augmented X = [x; U(k−1)] (continuous plant, θ > 0).
+  bool isAugmented() const { return isContinuous() && plant.stateSize() != continuous.stateSize(); }
+  /// Size of the measured state x (the Measurement's x): n, also when the model is augmented.
+  int measuredStates() const { return isContinuous() ? continuous.stateSize() : plant.stateSize(); }
+  /// The model state from a measurement: x, or [x; u_prev] when augmented (u_prev empty: at rest).
+  Eigen::VectorXd modelState(const Eigen::VectorXd& x, const Eigen::VectorXd& u_prev) const;
+  /**
+   * @brief Sets T; a continuous plant is discretized again for it (and N = auto recomputed).
+   * @throws ConfigError naming @p where when T ≤ 0 or the model cannot be derived.
+   */
+  void setSamplingPeriod(double period_s, const std::string& where);
+  /// Derives plant, K and N from continuous/K_given for the current T and θ (no-op if discrete).
+  void discretize(const std::string& where);
 
   PlantModel plantModel() const;
   Predictor predictor() const;

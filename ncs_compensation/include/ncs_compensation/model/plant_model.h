@@ -79,13 +79,28 @@ class Uncertainty {
   int cols_ = 0;
 };
 
+/// A continuous plant ẋ = A x + B u sampled with period T, its input applied at t_k + θT.
+struct ContinuousPlant {
+  Eigen::MatrixXd A;    ///< n×n
+  Eigen::MatrixXd B;    ///< n×q
+  double period_s = 0;  ///< T > 0
+  double theta = 0;     ///< actuator phase θ ∈ [0, 1)
+};
+
 /// The true (uncertain) plant: eq. (1) with (3).
 class PlantModel {
  public:
   PlantModel() = default;
   PlantModel(PlantMatrices matrices, Uncertainty uncertainty);
+  /**
+   * @brief A continuous plant integrated exactly over each period, the input switching from
+   *        U(k−1) to U(k) at t_k + θT. @p matrices is its discrete model (discretization.h): the
+   *        state is X = [x; U(k−1)] when θ > 0, x otherwise; D F(k) (E1 X + E2 U) is added to x
+   *        at each sample (the uncertainty acts on the discrete model, as eq. 3).
+   */
+  PlantModel(PlantMatrices matrices, Uncertainty uncertainty, const ContinuousPlant& continuous);
 
-  /// X(k+1) = (A + D F(k) E1) X(k) + (B + D F(k) E2) U(k).
+  /// X(k+1) = (A + D F(k) E1) X(k) + (B + D F(k) E2) U(k); a continuous plant is integrated.
   Eigen::VectorXd step(const Eigen::VectorXd& x, const Eigen::VectorXd& u, int64_t k) const;
   /// Y(k) = C X(k).
   Eigen::VectorXd output(const Eigen::VectorXd& x) const { return m_.C * x; }
@@ -96,6 +111,9 @@ class PlantModel {
  private:
   PlantMatrices m_;
   Uncertainty uncertainty_;
+  bool continuous_ = false;
+  // The exact flow over [t_k, t_k + θT) with U(k−1) and over [t_k + θT, t_k+1) with U(k).
+  Eigen::MatrixXd early_Ad_, early_Bd_, late_Ad_, late_Bd_;
 };
 
 }  // namespace ncs

@@ -107,7 +107,8 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
       StepRecord row;
       row.k = k;
       row.setpoint = scenario_.setpoint.at(k);
-      row.x = toVector(m->second.x, scenario_.plant.stateSize());
+      row.x = scenario_.modelState(toVector(m->second.x, scenario_.measuredStates()),
+                                   toVector(m->second.u_prev, scenario_.plant.inputSize()));
       row.y = scenario_.plant.C * row.x;
       // What the plant actually used over [t_k, t_k+1): the actuator's value unless it missed.
       row.u = toVector(next->second.u_prev, scenario_.plant.inputSize());

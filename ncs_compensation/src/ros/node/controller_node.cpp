@@ -32,7 +32,13 @@ ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
 }
 
 void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
-  const Eigen::VectorXd x = measurementState(*msg, scenario_.plant.stateSize(), scenario_.plant.inputSize());
+  // A continuous plant discretized with θ > 0 predicts on [x; u(k-1)]: u_prev completes the state.
+  const Eigen::VectorXd measured =
+      measurementState(*msg, scenario_.measuredStates(), scenario_.plant.inputSize());
+  const Eigen::VectorXd x =
+      measured.size() == 0
+          ? measured
+          : scenario_.modelState(measured, toVector(msg->u_prev, scenario_.plant.inputSize()));
   const StampVerdict stamp = checkSampleStamp(msg->sample_stamp);
   std::lock_guard<std::mutex> lock(mutex_);
   const MeasurementVerdict verdict = filter_.offer(msg->plant_session, msg->k, x, stamp);
