@@ -20,7 +20,7 @@ find_package(Ceres REQUIRED)
 find_package(CycloneDDS REQUIRED)
 
 add_message_files(FILES Measurement.msg ControlPacket.msg AppliedControl.msg ProxyEvent.msg Counters.msg
-                  PacketReceipt.msg)
+                  PacketReceipt.msg SetpointChange.msg)
 generate_messages(DEPENDENCIES std_msgs)
 
 # One library per folder of src/ (docs/design.md "Source layout"); the ROS-free ones depend on

@@ -27,6 +27,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_hostile_input rostest/hostile_input.test rostest/test_hostile_input.cpp)
   target_include_directories(test_hostile_input PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_hostile_input ${catkin_LIBRARIES})
+  # The controller's set-point topic (docs/lab_model.md).
+  add_rostest_gtest(test_setpoint_topic rostest/setpoint_topic.test rostest/test_setpoint_topic.cpp)
+  target_include_directories(test_setpoint_topic PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_setpoint_topic ${catkin_LIBRARIES})
 
   # Lifecycle faults (README "Reliability"): the test starts, kills (by pid) and restarts the
   # nodes itself (rostest/loop_harness.h).

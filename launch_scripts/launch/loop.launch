@@ -2,7 +2,8 @@
      proxy on each channel. The scenario must be loaded at /scenario (or /<variant>/scenario)
      by the including launch file. Topics inside the namespace:
        plant/measurement -> [proxy_measurement] -> controller/measurement
-       controller/control -> [proxy_control] -> actuator/control ; actuator/applied -> plant -->
+       controller/control -> [proxy_control] -> actuator/control ; actuator/applied -> plant
+       controller/setpoint (set-point topic) ; controller/setpoint_used (what the controller used) -->
 <launch>
   <arg name="variant" default="compensated"/>            <!-- delay_free | uncompensated | compensated -->
   <arg name="mode" default="compensated"/>               <!-- actuator mode -->
@@ -34,6 +35,7 @@
       <remap from="measurement" to="controller/measurement" if="$(arg proxy)"/>
       <remap from="measurement" to="plant/measurement" unless="$(arg proxy)"/>
       <remap from="control" to="controller/control"/>
+      <remap from="setpoint" to="controller/setpoint"/>  <!-- std_msgs/Float64MultiArray, docs/lab_model.md -->
     </node>
 
     <node if="$(arg plant_side)" pkg="ncs_compensation" type="actuator_node" name="actuator" output="$(arg output)">

@@ -7,6 +7,15 @@
 # stale_session / zero_stamp / future_stamp / past_stamp (stamp_check.h), packets published,
 # rejected_bad_layout: crafted bytes refused before deserialization) and `~receipts`
 # (PacketReceipt per measurement received, with its verdict; README "Results contract").
+# Set-point topic (docs/lab_model.md "Set-point from a topic"): subscribes `setpoint`
+# (std_msgs/Float64MultiArray, exactly p finite entries; loop.launch remaps it to
+# controller/setpoint). A value is used from the next measurement s on, h(t) = value for all
+# t >= s, replacing the scenario's schedule (its later steps too) until the next message; before
+# the first message the scenario's setpoint.steps apply. Each change is published latched on
+# `~setpoint_used` (SetpointChange: from_k, value), which the run logger puts into trajectory.csv.
+# ~counters: setpoint_accepted / setpoint_wrong_length / setpoint_non_finite.
+# A continuous plant (scenario plant.continuous, actuator_phase > 0) is predicted on the augmented
+# state [x; u_prev]: the Measurement's x (n entries) and u_prev (docs/lab_model.md).
 # The loop channel (README "Cyclone DDS between hosts"; set by loop.launch's arg `transport`):
 #   transport: ros | dds (default ros). ros: TCPROS with tcpNoDelay, one machine or a shared
 #     master. dds: Cyclone DDS, best-effort UDP between hosts, no shared master needed; the ROS

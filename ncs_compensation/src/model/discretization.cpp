@@ -35,6 +35,14 @@ ZohPair zeroOrderHold(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double
   Eigen::MatrixXd block = Eigen::MatrixXd::Zero(n + q, n + q);
   block.topLeftCorner(n, n) = A * tau_s;
   block.topRightCorner(n, q) = B * tau_s;
+  // Scaling and squaring halves the norm once per squaring: an infinite or absurd norm would
+  // loop or overflow, so it is refused before (1e12: 40 squarings).
+  const double norm = block.cwiseAbs().rowwise().sum().maxCoeff();
+  if (!(norm < 1e12)) {
+    throw ConfigError(where, formatDouble(tau_s),
+                      "||[A B] * T||_inf = " + formatDouble(norm) +
+                          " must be < 1e12 to discretize (check the units of A, B and T)");
+  }
   const Eigen::MatrixXd e = block.exp();
   ZohPair z{e.topLeftCorner(n, n), e.topRightCorner(n, q)};
   if (!z.Ad.allFinite() || !z.Bd.allFinite()) {

@@ -34,7 +34,30 @@ SetpointSchedule SetpointSchedule::squareWave(double high, int64_t back_at_k) {
                           1, "square wave");
 }
 
+SetpointSchedule::ValueCheck SetpointSchedule::check(const Eigen::VectorXd& value) const {
+  if (value.size() != outputs_) return ValueCheck::kWrongLength;
+  if (!value.allFinite()) return ValueCheck::kNonFinite;
+  return ValueCheck::kOk;
+}
+
+void SetpointSchedule::holdFrom(int64_t k, const Eigen::VectorXd& value, const std::string& where,
+                                bool keep_earlier) {
+  switch (check(value)) {
+    case ValueCheck::kWrongLength:
+      throw ConfigError(where, vectorString(value),
+                        "must have one entry per output (" + std::to_string(outputs_) + ")");
+    case ValueCheck::kNonFinite:
+      throw ConfigError(where, vectorString(value), "entries must be finite");
+    case ValueCheck::kOk:
+      break;
+  }
+  holds_.erase(keep_earlier ? holds_.lower_bound(k) : holds_.begin(), holds_.end());
+  holds_[k] = value;
+}
+
 Eigen::VectorXd SetpointSchedule::at(int64_t k) const {
+  const auto hold = holds_.upper_bound(k);
+  if (hold != holds_.begin()) return std::prev(hold)->second;
   Eigen::VectorXd value = Eigen::VectorXd::Zero(outputs_);
   for (const auto& step : steps_) {
     if (step.k > k) break;

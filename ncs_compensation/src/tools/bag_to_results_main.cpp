@@ -90,6 +90,10 @@ int run(const CliArgs& args) {
       const auto msg = m.instantiate<ncs_compensation::Measurement>();
       if (!msg) wrongType(bag_path, m, "ncs_compensation/Measurement");
       recorder.addMeasurement(v, *msg);
+    } else if (rest == "controller/setpoint_used") {
+      const auto msg = m.instantiate<ncs_compensation::SetpointChange>();
+      if (!msg) wrongType(bag_path, m, "ncs_compensation/SetpointChange");
+      recorder.addSetpointChange(v, *msg);
     } else if (rest == "actuator/applied") {
       const auto msg = m.instantiate<ncs_compensation::AppliedControl>();
       if (!msg) wrongType(bag_path, m, "ncs_compensation/AppliedControl");

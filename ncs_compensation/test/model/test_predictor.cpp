@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/model/predictor.h"
 
@@ -82,6 +84,41 @@ TEST(Predictor, RejectsInconsistentDimensions) {
   EXPECT_THROW(Predictor(o, "c"), ConfigError);
   o = paperOptions(-1);
   EXPECT_THROW(Predictor(o, "c"), ConfigError);
+}
+
+TEST(Predictor, HoldsATopicSetpointForEveryLaterInstant) {
+  // The scenario steps to 2 at k = 10 and back to 0 at k = 20; a run-time value 0.5 held from
+  // k = 12 replaces both the step in force and the later one (docs/lab_model.md).
+  SetpointSchedule h({{10, Eigen::VectorXd::Constant(1, 2.0)}, {20, Eigen::VectorXd::Zero(1)}}, 1,
+                     "h");
+  h.holdFrom(12, Eigen::VectorXd::Constant(1, 0.5), "setpoint");
+  EXPECT_EQ(h.at(11)(0), 2.0);
+  for (int64_t k : {12, 19, 20, 1000}) EXPECT_EQ(h.at(k)(0), 0.5) << k;
+  Predictor predictor(paperOptions(3), "test");
+  const Prediction p = predictor.predict(11, Eigen::VectorXd::Zero(2), h);
+  EXPECT_EQ(p.u(0, 0), 2.0);  // t = 11: the schedule
+  const Prediction q = predictor.predict(18, Eigen::VectorXd::Zero(2), h);
+  EXPECT_EQ(q.u(0, 0), 0.5);  // t = 18..21 all at the held value, across the schedule's step at 20
+  const SetpointSchedule constant({{0, Eigen::VectorXd::Constant(1, 0.5)}}, 1, "c");
+  EXPECT_EQ(q.u, predictor.predict(18, Eigen::VectorXd::Zero(2), constant).u);
+  // A later value replaces it from its own index; with keep_earlier = false older holds go.
+  h.holdFrom(15, Eigen::VectorXd::Constant(1, -1.0), "setpoint");
+  EXPECT_EQ(h.at(14)(0), 0.5);
+  EXPECT_EQ(h.at(15)(0), -1.0);
+  h.holdFrom(16, Eigen::VectorXd::Constant(1, 3.0), "setpoint", false);
+  EXPECT_EQ(h.at(14)(0), 2.0);  // the hold from 12 is forgotten: the schedule again
+  EXPECT_EQ(h.at(16)(0), 3.0);
+}
+
+TEST(Predictor, RunTimeSetpointsAreCheckedByReason) {
+  SetpointSchedule h({{0, Eigen::VectorXd::Constant(2, 1.0)}}, 2, "h");
+  EXPECT_EQ(h.check(Eigen::VectorXd::Zero(2)), SetpointSchedule::ValueCheck::kOk);
+  EXPECT_EQ(h.check(Eigen::VectorXd::Zero(1)), SetpointSchedule::ValueCheck::kWrongLength);
+  EXPECT_EQ(h.check(Eigen::VectorXd()), SetpointSchedule::ValueCheck::kWrongLength);
+  EXPECT_EQ(h.check(Eigen::Vector2d(1.0, std::nan(""))), SetpointSchedule::ValueCheck::kNonFinite);
+  EXPECT_THROW(h.holdFrom(3, Eigen::VectorXd::Zero(3), "setpoint"), ConfigError);
+  EXPECT_THROW(h.holdFrom(3, Eigen::Vector2d(1.0, INFINITY), "setpoint"), ConfigError);
+  EXPECT_EQ(h.at(5), Eigen::VectorXd::Constant(2, 1.0));  // a refused value changes nothing
 }
 
 }  // namespace

@@ -4,11 +4,14 @@
  *
  * Piecewise constant: h(k) is the value of the last step whose start index is ≤ k, and 0 before
  * the first step (in particular during warm-up, k < 0, the paper's "initially at a steady state").
+ * A set-point received at run time (controller_node's `setpoint` topic) is a hold: from its
+ * index on it replaces the schedule, later steps included (docs/lab_model.md).
  */
 #pragma once
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -32,13 +35,28 @@ class SetpointSchedule {
   /// The square wave of the paper's §5: @p high from k = 0, back to 0 at @p back_at_k.
   static SetpointSchedule squareWave(double high, int64_t back_at_k);
 
-  /// h(k); zero before the first step.
+  /// Why a run-time set-point is refused: kOk, or the drop reason.
+  enum class ValueCheck { kOk, kWrongLength, kNonFinite };
+  /// Checks a run-time set-point: exactly outputs() entries, all finite.
+  ValueCheck check(const Eigen::VectorXd& value) const;
+
+  /**
+   * @brief h(t) = @p value for every t ≥ @p k, replacing the steps and any earlier hold from k on.
+   * @param keep_earlier false forgets the holds before k (a controller never predicts before its
+   *        newest measurement, so it keeps one hold and its memory stays bounded)
+   * @throws ConfigError naming @p where when check(@p value) fails.
+   */
+  void holdFrom(int64_t k, const Eigen::VectorXd& value, const std::string& where,
+                bool keep_earlier = true);
+
+  /// h(k): the latest hold at or before k, else the steps' value (zero before the first step).
   Eigen::VectorXd at(int64_t k) const;
   const std::vector<SetpointStep>& steps() const { return steps_; }
   int outputs() const { return outputs_; }
 
  private:
   std::vector<SetpointStep> steps_;
+  std::map<int64_t, Eigen::VectorXd> holds_;  // run-time set-points by first index
   int outputs_ = 1;
 };
 

@@ -69,6 +69,10 @@ void RunRecorder::addReceipt(Variant v, const ncs_compensation::PacketReceipt& m
   logs_[v].receipts.push_back(msg);
 }
 
+void RunRecorder::addSetpointChange(Variant v, const ncs_compensation::SetpointChange& msg) {
+  logs_[v].setpoint_changes[msg.from_k] = msg.value;
+}
+
 bool RunRecorder::complete() const {
   const int64_t W = scenario_.warmup_steps, N = scenario_.steps;
   for (const auto& entry : logs_) {
@@ -91,6 +95,13 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
     const VariantLog& log = entry.second;
     LoopResult result;
     result.variant = entry.first;
+    SetpointSchedule h = scenario_.setpoint;
+    for (const auto& change : log.setpoint_changes) {
+      const Eigen::VectorXd value = toVector(change.second, h.outputs());
+      // The controller only sends values it checked; anything else is not of this project.
+      if (h.check(value) == SetpointSchedule::ValueCheck::kOk)
+        h.holdFrom(change.first, value, "setpoint_used");
+    }
     std::vector<AgeRecord> ages;
     for (int64_t k = -W; k < N; ++k) {
       const auto m = log.measurements.find(k), next = log.measurements.find(k + 1);
@@ -106,7 +117,7 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
       }
       StepRecord row;
       row.k = k;
-      row.setpoint = scenario_.setpoint.at(k);
+      row.setpoint = h.at(k);
       row.x = scenario_.modelState(toVector(m->second.x, scenario_.measuredStates()),
                                    toVector(m->second.u_prev, scenario_.plant.inputSize()));
       row.y = scenario_.plant.C * row.x;

@@ -1,6 +1,7 @@
 #include "ncs_compensation/ros/node/controller_node.h"
 
 #include "ncs_compensation/ControlPacket.h"
+#include "ncs_compensation/SetpointChange.h"
 #include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/ros/convert/msg_conversions.h"
 #include "ncs_compensation/ros/runtime/node_runner.h"
@@ -14,13 +15,19 @@ ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       predictor_(scenario_.predictor()),
       filter_(scenario_.plant.stateSize()),
-      session_(newSessionId()) {
+      session_(newSessionId()),
+      setpoint_(scenario_.setpoint) {
   const YamlReader params = privateParams(private_nh_);
   params.rejectUnknownKeys(withChannelKeys({}));
   const ChannelOptions channel = parseChannelOptions(params);
   control_out_ = std::make_unique<ChannelSender<ncs_compensation::ControlPacket>>(nh_, "control", channel);
   counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
   receipts_pub_ = private_nh_.advertise<ncs_compensation::PacketReceipt>("receipts", 1000);
+  setpoint_used_pub_ =
+      private_nh_.advertise<ncs_compensation::SetpointChange>("setpoint_used", 100, true);
+  // On the main queue: a set-point is not time-critical, the loop thread only reads it.
+  setpoint_sub_ = nh_.subscribe<std_msgs::Float64MultiArray>(
+      "setpoint", 10, [this](const std_msgs::Float64MultiArray::ConstPtr& m) { onSetpoint(m); });
   measurement_in_ = std::make_unique<ChannelReceiver<ncs_compensation::Measurement>>(
       nh_, "measurement", &loop_queue_, [this](const auto& m) { onMeasurement(m); }, channel);
   counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
@@ -51,12 +58,23 @@ void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr
     ROS_INFO("%s: plant session %lu starts at k = %ld", ros::this_node::getName().c_str(),
              static_cast<unsigned long>(msg->plant_session), static_cast<long>(msg->k));
   }
+  if (pending_setpoint_) {
+    // Held from this prediction on: h(t) = value for t >= s (earlier holds are never needed again).
+    setpoint_.holdFrom(msg->k, *pending_setpoint_, "setpoint", false);
+    ncs_compensation::SetpointChange change;
+    change.header.stamp = ros::Time::now();
+    change.controller_session = session_;
+    change.from_k = msg->k;
+    change.value = toStd(*pending_setpoint_);
+    setpoint_used_pub_.publish(change);
+    pending_setpoint_.reset();
+  }
   ControlPacket packet;
   packet.source_k = msg->k;
   packet.plant_session = msg->plant_session;
   packet.controller_session = session_;
   packet.sequence = sequence_++;
-  packet.u = predictor_.predict(msg->k, x, scenario_.setpoint).u;
+  packet.u = predictor_.predict(msg->k, x, setpoint_).u;
   ncs_compensation::ControlPacket out;
   toMsg(packet, &out);
   out.sample_stamp = msg->sample_stamp;  // carried, never rewritten
@@ -64,6 +82,28 @@ void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr
   out.header.stamp = out.send_stamp;
   control_out_->send(out);
   ++published_;
+}
+
+void ControllerNode::onSetpoint(const std_msgs::Float64MultiArray::ConstPtr& msg) {
+  const Eigen::VectorXd value = Eigen::Map<const Eigen::VectorXd>(
+      msg->data.data(), static_cast<Eigen::Index>(msg->data.size()));
+  std::lock_guard<std::mutex> lock(mutex_);
+  switch (setpoint_.check(value)) {
+    case SetpointSchedule::ValueCheck::kWrongLength:
+      ++setpoint_wrong_length_;
+      ROS_WARN_THROTTLE(1.0, "%s: setpoint dropped: %zu entries, need %d (one per output)",
+                        ros::this_node::getName().c_str(), msg->data.size(), setpoint_.outputs());
+      return;
+    case SetpointSchedule::ValueCheck::kNonFinite:
+      ++setpoint_non_finite_;
+      ROS_WARN_THROTTLE(1.0, "%s: setpoint dropped: non-finite entry",
+                        ros::this_node::getName().c_str());
+      return;
+    case SetpointSchedule::ValueCheck::kOk:
+      break;
+  }
+  ++setpoint_accepted_;
+  pending_setpoint_ = value;
 }
 
 void ControllerNode::publishCounters() {
@@ -74,6 +114,9 @@ void ControllerNode::publishCounters() {
     c.emplace_back(std::string("measurement_") + toString(verdict), filter_.count(verdict));
   }
   c.emplace_back("packets_published", published_);
+  c.emplace_back("setpoint_accepted", setpoint_accepted_);
+  c.emplace_back("setpoint_wrong_length", setpoint_wrong_length_);
+  c.emplace_back("setpoint_non_finite", setpoint_non_finite_);
   c.emplace_back("dds_write_failures", control_out_->writeFailures());
   c.emplace_back("dds_samples_lost", measurement_in_->samplesLost());
   c.emplace_back("rejected_bad_layout", rejectedBadLayout());

@@ -50,6 +50,13 @@ RunLoggerNode::RunLoggerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
           recorder_.addApplied(v, *m);
         },
         nullptr, fast));
+    subscribers_.push_back(subscribeBounded<ncs_compensation::SetpointChange>(
+        nh, ns + "controller/setpoint_used", 100,
+        [this, v](const ncs_compensation::SetpointChange::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          recorder_.addSetpointChange(v, *m);
+        },
+        nullptr, ros::TransportHints()));
     for (const std::string& node : counterNodes()) {
       subscribers_.push_back(subscribeBounded<ncs_compensation::Counters>(
           nh, ns + node + "/counters", 10, [this, v, node](const ncs_compensation::Counters::ConstPtr& m) {

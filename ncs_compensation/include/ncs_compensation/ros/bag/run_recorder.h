@@ -23,6 +23,7 @@
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/PacketReceipt.h"
 #include "ncs_compensation/ProxyEvent.h"
+#include "ncs_compensation/SetpointChange.h"
 #include "ncs_compensation/loop/loop_simulator.h"
 #include "ncs_compensation/loop/scenario.h"
 
@@ -45,6 +46,9 @@ class RunRecorder {
   void addCounters(Variant v, const std::string& node, const ncs_compensation::Counters& msg);
   void addEvent(Variant v, const ncs_compensation::ProxyEvent& msg);
   void addReceipt(Variant v, const ncs_compensation::PacketReceipt& msg);
+  /// A set-point the controller took from its topic (`controller/setpoint_used`): the h column
+  /// of trajectory.csv (and IAE/ISE) use it from msg.from_k on (docs/lab_model.md).
+  void addSetpointChange(Variant v, const ncs_compensation::SetpointChange& msg);
 
   /// True once every instant k = −W..N has a measurement and k = −W..N−1 an applied control.
   bool complete() const;
@@ -64,6 +68,7 @@ class RunRecorder {
     std::map<std::string, ncs_compensation::Counters> counters;  // latest per node
     std::vector<ncs_compensation::ProxyEvent> events;
     std::vector<ncs_compensation::PacketReceipt> receipts;
+    std::map<int64_t, std::vector<double>> setpoint_changes;  // from_k -> value
     uint64_t other_session_messages = 0;
   };
   /// False (and counted) for a message of another plant session than the first one seen.

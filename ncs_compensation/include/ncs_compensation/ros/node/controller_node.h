@@ -6,6 +6,9 @@
  * (ncs_compensation/ControlPacket), `~counters` and `~receipts` (PacketReceipt, one per measurement
  * received, with the filter's verdict). Parameters: the scenario under `scenario`
  * (searched upwards from the node's namespace); see config/controller.yaml.
+ * Subscribes `setpoint` (std_msgs/Float64MultiArray, p finite entries): held from the next
+ * measurement on (SetpointSchedule::holdFrom), reported latched on `~setpoint_used`
+ * (SetpointChange); docs/lab_model.md "Set-point from a topic".
  */
 #pragma once
 
@@ -14,7 +17,10 @@
 
 #include "ncs_compensation/ros/transport/loop_subscribe.h"
 
+#include <std_msgs/Float64MultiArray.h>
+
 #include <memory>
+#include <optional>
 
 #include "ncs_compensation/ControlPacket.h"
 #include "ncs_compensation/Measurement.h"
@@ -32,6 +38,7 @@ class ControllerNode {
 
  private:
   void onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg);
+  void onSetpoint(const std_msgs::Float64MultiArray::ConstPtr& msg);
   void publishCounters();
 
   ros::NodeHandle nh_;
@@ -42,6 +49,11 @@ class ControllerNode {
   uint64_t session_;
   uint64_t sequence_ = 0;
   uint64_t published_ = 0;
+  SetpointSchedule setpoint_;                        // the scenario's, with the topic's latest hold
+  std::optional<Eigen::VectorXd> pending_setpoint_;  // received, used from the next measurement
+  uint64_t setpoint_accepted_ = 0, setpoint_wrong_length_ = 0, setpoint_non_finite_ = 0;
+  ros::Subscriber setpoint_sub_;
+  ros::Publisher setpoint_used_pub_;
   ros::CallbackQueue loop_queue_;  // the time-critical path, served by its own spinner
   std::unique_ptr<LoopQueueThread> loop_spinner_;
   ros::Publisher counters_pub_, receipts_pub_;
