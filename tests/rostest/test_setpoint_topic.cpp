@@ -123,7 +123,8 @@ int main(int argc, char** argv) {
       [](const ncs_compensation::SetpointChange::ConstPtr& c) {
         std::lock_guard<std::mutex> lock(ncs::g_mutex);
         ncs::g_changes.push_back(*c);
-      });
+      },
+      ros::VoidConstPtr(), ros::TransportHints());
   ros::Publisher pub =
       nh.advertise<std_msgs::Float64MultiArray>(ncs::kNs + "controller/setpoint", 10);
   ros::AsyncSpinner spinner(2);

@@ -55,7 +55,7 @@ ActuatorNode::~ActuatorNode() {
 }
 
 void ActuatorNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
-  const Eigen::VectorXd x = measurementState(*msg, scenario_.plant.stateSize(), scenario_.plant.inputSize());
+  const Eigen::VectorXd x = measurementState(*msg, scenario_.measuredStates(), scenario_.plant.inputSize());
   const StampVerdict stamp = checkSampleStamp(msg->sample_stamp);
   // kT and t_0 = t_k - kT must fit ros::Duration and ros::Time (an absurd k would throw in the
   // callback).
