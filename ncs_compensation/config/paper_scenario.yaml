@@ -80,6 +80,8 @@ delay:
   # initial_state: 1
 
 # Set-point h(k), piecewise constant, known ahead; 0 before the first step and during warm-up.
+# The default: a value on controller_node's `setpoint` topic replaces it at run time from the
+# next measurement on (config/controller.yaml, docs/lab_model.md).
 setpoint:
   # k: first sample index with the new value (>= 0, strictly increasing); value: one per output.
   steps:
