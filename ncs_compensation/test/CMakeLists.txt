@@ -8,7 +8,7 @@ function(ncs_add_test folder name library)
 endfunction()
 
 ncs_add_test(cli tool_runner ncs_cli)
-foreach(name markov_chain plant_model predictor)
+foreach(name discretization markov_chain plant_model predictor)
   ncs_add_test(model ${name} ncs_model)
 endforeach()
 foreach(name actuator_buffer loop_simulator measurement_filter scenario)

@@ -76,7 +76,8 @@ int run(int argc, char** argv) {
   const double settle = args.getDouble("settle", 1.2);
   const bool quiet = args.has("quiet");
   Scenario scenario = loadScenario(scenario_path);
-  scenario.sampling_period_s = period;
+  scenario.setSamplingPeriod(period,
+                             "--sampling-period");  // a continuous plant is discretized for it
   RunRecorder recorder(scenario, allVariants());
 
   rosbag::Bag bag;
@@ -109,6 +110,10 @@ int run(int argc, char** argv) {
       const auto msg = m.instantiate<ncs_compensation::Measurement>();
       if (!msg) wrongType(bag_path, m, "ncs_compensation/Measurement");
       recorder.addMeasurement(v, *msg);
+    } else if (rest == "controller/setpoint_used") {
+      const auto msg = m.instantiate<ncs_compensation::SetpointChange>();
+      if (!msg) wrongType(bag_path, m, "ncs_compensation/SetpointChange");
+      recorder.addSetpointChange(v, *msg);
     } else if (rest == "actuator/applied") {
       const auto msg = m.instantiate<ncs_compensation::AppliedControl>();
       if (!msg) wrongType(bag_path, m, "ncs_compensation/AppliedControl");
