@@ -7,6 +7,7 @@
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/stability/lmi_compact.h"
 
 namespace ncs {
 namespace {
@@ -247,7 +248,16 @@ Certificate decodeMarginPoint(const LmiData& d, const Eigen::VectorXd& y, double
   return c;
 }
 
+std::string toString(LmiForm form) { return form == LmiForm::kReference ? "reference" : "compact"; }
+
+LmiForm parseLmiForm(const std::string& text, const std::string& where) {
+  if (text == "compact") return LmiForm::kCompact;
+  if (text == "reference") return LmiForm::kReference;
+  throw ConfigError(where, "'" + text + "'", "must be 'compact' or 'reference'");
+}
+
 LmiSolution solveLmiMargin(const LmiData& d, const SdpSettings& settings, const LmiVerdictOptions& verdict) {
+  if (verdict.form == LmiForm::kCompact) return solveCompactMargin(d, settings, verdict);
   const int s = d.modes();
   const SdpProblem problem = buildMarginSdp(d);
   const SdpSolution sol = solveSdp(problem, settings);
@@ -290,7 +300,7 @@ RobustnessResult robustnessMargin(const std::function<LmiData(double)>& data_at,
                                   const SdpSettings& settings, const RobustnessOptions& options) {
   RobustnessResult out;
   auto feasible = [&](double gamma) {
-    const LmiSolution s = solveLmiMargin(data_at(gamma), settings);
+    const LmiSolution s = solveLmiMargin(data_at(gamma), settings, options.verdict);
     ++out.solves;
     out.seconds += s.seconds;
     return s.status == "feasible";

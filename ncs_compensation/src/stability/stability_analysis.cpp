@@ -80,12 +80,15 @@ StabilityReport analyseStability(const Scenario& scenario, const MarkovChain& ch
   r.q = scenario.plant.inputSize();
   r.m = model.m();
   r.N = model.extendedSize();
-  r.nominal = meanSquareStability(nominalModes(model, chain), chain);
+  r.nominal = meanSquareStability(nominalModes(model, chain), chain, options.ms_method);
   const LmiData data = makeLmiData(model, chain);
   r.lmi = solveLmiMargin(data, options.sdp, options.verdict);
+  r.lmi_form = options.verdict.form;
   if (options.robustness) {
+    RobustnessOptions robustness = options.robustness_options;
+    robustness.verdict = options.verdict;
     r.robustness = robustnessMargin(scenario.plant, scenario.K, scenario.m, options.formulation, chain,
-                                    options.sdp, options.robustness_options);
+                                    options.sdp, robustness);
   }
   if (!certificate_file.empty()) {
     r.certificate_file = certificate_file;
@@ -121,6 +124,7 @@ void writeStabilityYaml(const std::string& path, const StabilityReport& r) {
 
   out << YAML::Key << "lmi" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "formulation" << YAML::Value << toString(r.formulation);
+  out << YAML::Key << "form" << YAML::Value << toString(r.lmi_form);
   out << YAML::Key << "status" << YAML::Value << r.lmi.status;
   out << YAML::Key << "margin" << YAML::Value << formatDouble(r.lmi.margin);
   out << YAML::Key << "margin_lower_bound" << YAML::Value << formatDouble(r.lmi.lower_bound);
@@ -209,7 +213,7 @@ void printStabilityReport(std::ostream& o, const StabilityReport& r) {
   }
   o << "\n\n";
 
-  o << "Robust LMI (18), CSDP " << csdpVersion() << " (" << r.lmi.variables << " variables, "
+  o << "Robust LMI (18), " << toString(r.lmi_form) << " form, CSDP " << csdpVersion() << " (" << r.lmi.variables << " variables, "
     << fixed(r.lmi.seconds, 3) << " s, " << csdpReturnCodeText(r.lmi.solver_code) << ")\n"
     << "  margin t* = " << fixed(r.lmi.margin) << " (lower bound " << fixed(r.lmi.lower_bound)
     << ", t* < 0 <=> (18) strictly feasible)  -> " << r.lmi.status << "\n";

@@ -14,6 +14,7 @@ const char* kUsage =
     "                       [--certificate FILE] [--output stability.yaml] [--require-stable]\n"
     "                       [--no-robustness] [--mc-paths N] [--mc-steps N] [--seed N]\n"
     "                       [--solver-timeout S] [--gamma-max G] [--gamma-tol T]\n"
+    "                       [--lmi-form compact|reference] [--ms-method krylov|dense]\n"
     "  --scenario FILE     plant, K, m and delay chain (see config/paper_scenario.yaml)\n"
     "  --chain FILE        delay chain from FILE (top-level states, transition_matrix; e.g. fit.yaml)\n"
     "                      instead of the scenario's delay section\n"
@@ -29,6 +30,9 @@ const char* kUsage =
     "  --solver-timeout S  seconds per CSDP solve before it is killed (default 300)\n"
     "  --gamma-max G       robustness search limit (default 1024)\n"
     "  --gamma-tol T       relative width of the final gamma bracket (default 1e-3)\n"
+    "  --lmi-form F        compact (default: same verdict and gamma as (18), smaller SDP) or\n"
+    "                      reference ((18) itself in P_i, eps_i; slow for m >= 5)\n"
+    "  --ms-method M       krylov (default: matrix-free) or dense (the s N^2 operator, reference)\n"
     "exit codes: 0 analysed, 1 not stable (--require-stable), 2 usage, 3 config, 4 I/O, 5 solver failure\n";
 
 int run(const CliArgs& args, std::ostream& out) {
@@ -38,6 +42,8 @@ int run(const CliArgs& args, std::ostream& out) {
   StabilityOptions options;
   options.formulation = parseFormulation(args.get("formulation", "derived"), "--formulation");
   options.robustness = !args.has("no-robustness");
+  options.verdict.form = parseLmiForm(args.get("lmi-form", "compact"), "--lmi-form");
+  options.ms_method = parseMsMethod(args.get("ms-method", "krylov"), "--ms-method");
   options.monte_carlo.paths = args.getInt("mc-paths", 1000);
   options.monte_carlo.steps = args.getInt("mc-steps", 200);
   const int64_t seed = args.getInt("seed", static_cast<int64_t>(scenario.seed));
@@ -74,7 +80,7 @@ int runCheckStability(int argc, char** argv, std::ostream& out, std::ostream& er
   try {
     const CliArgs args(argc, argv,
                        {"scenario", "chain", "formulation", "certificate", "output", "mc-paths", "mc-steps",
-                        "seed", "solver-timeout", "gamma-max", "gamma-tol"},
+                        "seed", "solver-timeout", "gamma-max", "gamma-tol", "lmi-form", "ms-method"},
                        {"require-stable", "no-robustness", "help"});
     if (args.has("help")) {
       out << kUsage;

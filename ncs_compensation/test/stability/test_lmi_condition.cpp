@@ -118,6 +118,58 @@ TEST(LmiCondition, NominalLmiIsFeasibleExactlyWhenTheJumpSystemIsMeanSquareStabl
   }
 }
 
+TEST(LmiCondition, CompactFormGivesTheVerdictOfTheReferenceForm) {
+  // Both SDPs decide the same robust decrease (lmi_compact.h): same verdict at every γ, and the
+  // compact point, mapped to P_i = S_i⁻¹, ε_i = 1/λ_i, satisfies (18) itself.
+  LmiVerdictOptions reference;
+  reference.form = LmiForm::kReference;
+  for (Formulation f : {Formulation::kDerived, Formulation::kPaper}) {
+    for (double gamma : {0.0, 0.3, 0.6, 0.7, 0.73, 1.0}) {
+      const LmiData d = paperData(gamma, f);
+      const LmiSolution compact = solveLmiMargin(d, SdpSettings{});
+      const LmiSolution full = solveLmiMargin(d, SdpSettings{}, reference);
+      EXPECT_EQ(compact.status, full.status) << toString(f) << " gamma " << gamma;
+      if (compact.status == "feasible") {
+        EXPECT_TRUE(compact.check.satisfied) << toString(f) << " gamma " << gamma;
+      }
+    }
+  }
+  // Random modes and chains without uncertainty: both equal the exact mean-square verdict.
+  Rng rng(3);
+  for (int trial = 0; trial < 6; ++trial) {
+    Eigen::MatrixXd P(3, 3);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) P(i, j) = rng.uniform(0.0, 1.0);
+      P.row(i) /= P.row(i).sum();
+    }
+    const MarkovChain chain({1, 2, 3}, P, "test");
+    std::vector<Eigen::MatrixXd> modes = {randomMatrix(3, 3, rng), randomMatrix(3, 3, rng), randomMatrix(3, 3, rng)};
+    const double c = std::sqrt((trial % 2 ? 1.2 : 0.85) / meanSquareStability(modes, chain).radius);
+    LmiData d;
+    d.states = {1, 2, 3};
+    d.P = P;
+    for (const auto& M : modes) d.nominal.push_back(c * M);
+    d.output.assign(3, 0.1 * randomMatrix(2, 3, rng));
+    d.Dhat = Eigen::MatrixXd::Zero(3, 2);
+    const std::string expected = trial % 2 ? "infeasible" : "feasible";
+    EXPECT_EQ(solveLmiMargin(d, SdpSettings{}).status, expected) << "trial " << trial;
+    EXPECT_EQ(solveLmiMargin(d, SdpSettings{}, reference).status, expected) << "trial " << trial;
+  }
+}
+
+TEST(LmiCondition, CompactFormRobustnessMarginEqualsTheReference) {
+  const Scenario s = paper();
+  RobustnessOptions options;
+  options.gamma_max = 4.0;
+  const RobustnessResult compact =
+      robustnessMargin(s.plant, s.K, s.m, Formulation::kDerived, s.age_chain, SdpSettings{}, options);
+  options.verdict.form = LmiForm::kReference;
+  const RobustnessResult full =
+      robustnessMargin(s.plant, s.K, s.m, Formulation::kDerived, s.age_chain, SdpSettings{}, options);
+  EXPECT_NEAR(compact.gamma, full.gamma, 1e-3);
+  EXPECT_NEAR(compact.gamma, 0.714, 1e-3);
+}
+
 TEST(LmiCondition, PaperPlantIsFeasibleWithSmallUncertaintyNotWithScaledUpUncertainty) {
   for (Formulation f : {Formulation::kDerived, Formulation::kPaper}) {
     const LmiSolution nominal = solveLmiMargin(paperData(0.0, f), SdpSettings{});

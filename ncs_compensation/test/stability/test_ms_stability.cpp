@@ -3,6 +3,7 @@
 
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
+#include "ncs_compensation/common/rng.h"
 #include "ncs_compensation/stability/ms_stability.h"
 #include "ncs_compensation/loop/scenario.h"
 
@@ -108,6 +109,60 @@ TEST(MeanSquare, PaperScenarioIsMeanSquareStableNominally) {
   EXPECT_GE(r.radius, spectralRadius(closed) * spectralRadius(closed) - 1e-12);
   EXPECT_LT(r.radius, 1.0);
   ASSERT_EQ(r.mode_radii.size(), 3u);
+}
+
+TEST(MeanSquare, RadiusIsNotAlwaysTheClosedLoopRadiusSquared) {
+  // Π(r) is block triangular (X row over the error rows), so ρ(T) = max(ρ(A − BK)², the error
+  // block's radius); the paper's K makes the first win, a faster K on the same plant and chain
+  // lets the error block dominate: ρ(A − BK)² = 0.536 but ρ(T) = 0.846.
+  const Scenario s = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
+  Eigen::MatrixXd K(1, 2);
+  K << 30.0, 10.0;
+  const ExtendedModel model(s.plant, K, s.m, Formulation::kDerived, "fast gain");
+  const double closed = spectralRadius(s.plant.A - s.plant.B * K);
+  for (MsMethod method : {MsMethod::kKrylov, MsMethod::kDense}) {
+    const MeanSquareResult r = meanSquareStability(nominalModes(model, s.age_chain), s.age_chain, method);
+    EXPECT_NEAR(closed * closed, 0.5360510, 1e-6);
+    EXPECT_NEAR(r.radius, 0.8464233, 1e-6) << toString(method);
+    EXPECT_GT(r.radius, closed * closed + 0.3);
+  }
+  // The paper's K: equal, a property of this example.
+  const ExtendedModel paper(s.plant, s.K, s.m, Formulation::kDerived, "paper");
+  const double paper_closed = spectralRadius(s.plant.A - s.plant.B * s.K);
+  EXPECT_NEAR(meanSquareStability(nominalModes(paper, s.age_chain), s.age_chain).radius,
+              paper_closed * paper_closed, 1e-9);
+}
+
+TEST(MeanSquare, KrylovRadiusEqualsTheDenseOneOnRandomSystems) {
+  Rng rng(5);
+  int unstable = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int s = 1 + trial % 4, N = 1 + trial % 5;
+    Eigen::MatrixXd P(s, s);
+    for (int i = 0; i < s; ++i) {
+      for (int j = 0; j < s; ++j) P(i, j) = rng.uniform(0.0, 1.0) < 0.3 ? 0.0 : rng.uniform(0.0, 1.0);
+      if (P.row(i).sum() == 0.0) P(i, i) = 1.0;
+      P.row(i) /= P.row(i).sum();
+    }
+    std::vector<int> states;
+    std::vector<Eigen::MatrixXd> modes;
+    const double scale = rng.uniform(0.3, 1.5);
+    for (int i = 0; i < s; ++i) {
+      states.push_back(i + 1);
+      Eigen::MatrixXd M(N, N);
+      for (int a = 0; a < N; ++a)
+        for (int b = 0; b < N; ++b) M(a, b) = scale * rng.uniform(-1.0, 1.0);
+      modes.push_back(M);
+    }
+    const MarkovChain chain(states, P, "random");
+    const double dense = meanSquareStability(modes, chain, MsMethod::kDense).radius;
+    const double krylov = meanSquareStability(modes, chain, MsMethod::kKrylov).radius;
+    EXPECT_NEAR(krylov, dense, 1e-9 * std::max(1.0, dense)) << "trial " << trial;
+    EXPECT_EQ(krylov < 1.0, dense < 1.0) << "trial " << trial;
+    unstable += dense >= 1.0;
+  }
+  EXPECT_GT(unstable, 5);  // both verdicts occur
+  EXPECT_LT(unstable, 35);
 }
 
 TEST(MeanSquare, BadInputIsRefused) {

@@ -99,8 +99,19 @@ struct LmiSolution {
   double seconds = 0.0;       ///< wall time of the isolated solve
 };
 
+/// Which SDP decides (18): both give the same verdict and γ; only t* differs (lmi_compact.h).
+enum class LmiForm {
+  kCompact,   ///< the compact Lyapunov form of lmi_compact.h (default: far smaller blocks)
+  kReference  ///< (18) itself in P_i, ε_i (buildMarginSdp), kept as the reference
+};
+/// "compact" or "reference".
+std::string toString(LmiForm form);
+/// Inverse of toString(); throws ConfigError naming @p where.
+LmiForm parseLmiForm(const std::string& text, const std::string& where);
+
 /// Tolerance of the verdict, in units of the trace-normalized t (CSDP solves to ~1e-8).
 struct LmiVerdictOptions {
+  LmiForm form = LmiForm::kCompact;
   /// "feasible": every re-evaluated λ_max(M_i) < −tolerance (and P_i > 0, ε_i > 0);
   /// "infeasible": a full-accuracy solve (code 0) with t* and its lower bound ≥ −tolerance.
   double tolerance = 1e-7;
@@ -132,6 +143,7 @@ struct RobustnessResult {
 struct RobustnessOptions {
   double gamma_max = 1024.0;   ///< search limit
   double relative_tol = 1e-3;  ///< stop when (upper − lower) ≤ tol · upper
+  LmiVerdictOptions verdict;   ///< form and tolerance of every solve
 };
 
 /**

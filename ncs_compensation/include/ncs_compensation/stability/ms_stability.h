@@ -16,6 +16,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <string>
 #include <vector>
 
 #include "ncs_compensation/stability/extended_model.h"
@@ -30,6 +31,16 @@ struct MeanSquareResult {
   bool stable() const { return radius < 1.0; }
 };
 
+/// How ρ(T) is computed; both give the same radius (to ~1e-12) and so the same verdict.
+enum class MsMethod {
+  kKrylov,  ///< matrix-free: Arnoldi on Q ↦ (Σ_i P_ij Π_i Q_i Π_iᵀ)_j, s·N³ work per step
+  kDense    ///< eigenvalues of the dense T (s·N² square): the reference, cubic in s·N²
+};
+/// "krylov" or "dense".
+std::string toString(MsMethod method);
+/// Inverse of toString(); throws ConfigError naming @p where.
+MsMethod parseMsMethod(const std::string& text, const std::string& where);
+
 /// T = (Pᵀ ⊗ I) · blockdiag(Π_i ⊗ Π_i), s·N² square.
 Eigen::MatrixXd secondMomentOperator(const std::vector<Eigen::MatrixXd>& modes,
                                      const MarkovChain& chain);
@@ -39,7 +50,17 @@ Eigen::MatrixXd secondMomentOperator(const std::vector<Eigen::MatrixXd>& modes,
  * @throws ConfigError naming "mode <state>" when a Π_i is not square, sizes differ, entries are
  *         not finite or the count does not match the chain.
  */
-MeanSquareResult meanSquareStability(const std::vector<Eigen::MatrixXd>& modes, const MarkovChain& chain);
+MeanSquareResult meanSquareStability(const std::vector<Eigen::MatrixXd>& modes, const MarkovChain& chain,
+                                     MsMethod method = MsMethod::kKrylov);
+
+/**
+ * @brief ρ(T) without forming T: restarted Arnoldi (Krylov dimension ≤ 40) on the second-moment
+ *        map, started from T applied to Q_j = I. T maps the cone of PSD tuples into itself, so ρ(T) is an
+ *        eigenvalue with a PSD eigenvector whose left partner is PSD too; the start tr-pairs
+ *        with it positively, so the Krylov space always holds ρ's direction. Stops when the
+ *        Ritz residual of the largest-modulus Ritz value is ≤ 1e-13 · ρ.
+ */
+double secondMomentRadius(const std::vector<Eigen::MatrixXd>& modes, const MarkovChain& chain);
 
 /// The nominal extended model's modes Λ + Γ(r)L for r = the chain's states (ages).
 std::vector<Eigen::MatrixXd> nominalModes(const ExtendedModel& model, const MarkovChain& chain);

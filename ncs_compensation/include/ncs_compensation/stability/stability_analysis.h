@@ -34,6 +34,7 @@ void checkChainAgainstModel(const MarkovChain& chain, int m, const std::string& 
 struct StabilityOptions {
   Formulation formulation = Formulation::kDerived;
   bool robustness = true;            ///< run the γ bisection
+  MsMethod ms_method = MsMethod::kKrylov;
   RobustnessOptions robustness_options;
   SdpSettings sdp;
   MonteCarloOptions monte_carlo;
@@ -49,6 +50,7 @@ struct StabilityReport {
   Formulation formulation = Formulation::kDerived;
   MeanSquareResult nominal;          ///< exact test of the selected formulation's nominal modes
   LmiSolution lmi;
+  LmiForm lmi_form = LmiForm::kCompact;  ///< the SDP that decided lmi
   std::optional<RobustnessResult> robustness;
   std::string certificate_file;      ///< empty when no certificate was checked
   std::optional<CertificateCheck> certificate;
