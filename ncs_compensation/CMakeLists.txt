@@ -55,7 +55,7 @@ function(ncs_add_ros_library name)
   add_dependencies(${name} ${PROJECT_NAME}_generate_messages_cpp)
 endfunction()
 
-foreach(dir common cli model loop results network fit stability
+foreach(dir common cli model loop results network fit stability design
             ros/runtime ros/convert ros/transport ros/bag ros/node nodes tools)
   add_subdirectory(src/${dir})
 endforeach()

@@ -1,0 +1,65 @@
+#include "ncs_compensation/design/lqr.h"
+
+#include <cmath>
+#include <string>
+
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/common/matrix_format.h"
+
+namespace ncs {
+namespace {
+
+void requireSymmetric(const Eigen::MatrixXd& M, const std::string& where, bool definite) {
+  const int n = static_cast<int>(M.rows());
+  if (M.cols() != n) throw ConfigError(where, shapeString(M), "must be square");
+  if (!M.allFinite() ||
+      (M - M.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + M.cwiseAbs().maxCoeff())) {
+    throw ConfigError(where, matrixString(M), "must be symmetric with finite entries");
+  }
+  const double min_eig =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues()(0);
+  if (definite ? !(min_eig > 0.0) : !(min_eig >= -1e-12)) {
+    throw ConfigError(where, matrixString(M),
+                      definite ? "must be positive definite" : "must be positive semidefinite");
+  }
+}
+
+}  // namespace
+
+LqrResult discreteLqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                      const Eigen::MatrixXd& R) {
+  const Eigen::Index n = A.rows(), q = B.cols();
+  if (A.cols() != n || B.rows() != n) {
+    throw ConfigError("LQR plant", shapeString(A) + " and " + shapeString(B),
+                      "need A n x n and B n x q");
+  }
+  if (Q.rows() != n)
+    throw ConfigError("--Q", shapeString(Q), "must be n x n with n = " + std::to_string(n));
+  if (R.rows() != q)
+    throw ConfigError("--R", shapeString(R), "must be q x q with q = " + std::to_string(q));
+  requireSymmetric(Q, "--Q", false);
+  requireSymmetric(R, "--R", true);
+  LqrResult out;
+  Eigen::MatrixXd X = Q;
+  for (out.iterations = 1; out.iterations <= 100000; ++out.iterations) {
+    const Eigen::MatrixXd K = (R + B.transpose() * X * B).ldlt().solve(B.transpose() * X * A);
+    Eigen::MatrixXd next = Q + A.transpose() * X * (A - B * K);
+    next = 0.5 * (next + next.transpose());
+    const double change = (next - X).norm();
+    X = next;
+    const double size = X.norm();
+    // An unstabilizable mode grows X geometrically: stop before norms overflow to inf.
+    if (!std::isfinite(change) || !std::isfinite(size) || size > 1e150) break;
+    if (change <= 1e-13 * std::max(1.0, size)) {
+      out.X = X;
+      out.K = (R + B.transpose() * X * B).ldlt().solve(B.transpose() * X * A);
+      return out;
+    }
+  }
+  throw ConfigError(
+      "LQR", "A = " + matrixString(A) + ", B = " + matrixString(B),
+      "the Riccati recursion did not converge in 100000 steps ((A, B) must be stabilizable "
+      "and (A, Q) detectable)");
+}
+
+}  // namespace ncs
