@@ -69,6 +69,10 @@ TEST(StabilityTool, BadInputGetsClearErrorsAndCodes) {
   EXPECT_EQ(runTool("").exit_code, 2);
   EXPECT_EQ(runTool("--scenario " + kPaper + " --bogus").exit_code, 2);
   EXPECT_EQ(runTool("--scenario " + kPaper + " --formulation printed").exit_code, 3);
+  const Outcome form = runTool("--scenario " + kPaper + " --lmi-form dense");
+  EXPECT_EQ(form.exit_code, 3) << form.output;
+  EXPECT_NE(form.output.find("must be 'compact' or 'reference'"), std::string::npos) << form.output;
+  EXPECT_EQ(runTool("--scenario " + kPaper + " --ms-method arnoldi").exit_code, 3);
   const std::string bad = ::testing::TempDir() + "/ncs_fit_bad.yaml";
   std::ofstream(bad) << "states: [1, 2]\ntransition_matrix: [[0.7, 0.4], [0.6, 0.4]]\n";
   Outcome r = runTool("--scenario " + kPaper + " --chain " + bad);
