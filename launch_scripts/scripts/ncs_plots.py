@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """ncs_plots: the report of a run (README "Reports and plots") from the results contract only.
 
-Reads <results>/summary.csv, <results>/<variant>/{trajectory,ages,proxy_events}.csv, the scenario
+Reads <results>/summary.csv, <results>/<loop>/{trajectory,ages,proxy_events}.csv for every loop
+summary.csv names (the paper's delay_free, uncompensated, compensated, or loops by namespace such as
+lab/robot1, whose roles loops.csv gives), the scenario
 YAML (configured P^r), fit.yaml and stability*.yaml when given, and writes into --out the PNG plots
 and summary.md embedding them. Headless (matplotlib Agg). Missing optional inputs are named in
 summary.md, never replaced by numbers. Exit codes: 0 written, 3 bad input (named), 4 I/O.
@@ -20,6 +22,8 @@ import yaml  # noqa: E402
 
 VARIANTS = ["delay_free", "uncompensated", "compensated"]
 COLORS = {"delay_free": "tab:green", "uncompensated": "tab:red", "compensated": "tab:blue"}
+# Loops by other names get these in summary.csv order.
+PALETTE = ["tab:purple", "tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
 DPI = 80
 
 
@@ -75,7 +79,7 @@ def plot_signals(results, out, trajectories):
         fig, ax = plt.subplots(figsize=(7, 3.2))
         for v, rows in trajectories.items():
             path = os.path.join(results, v, "trajectory.csv")
-            ax.plot(column(rows, "k", path), column(rows, signal, path), color=COLORS[v], lw=1.2, label=v)
+            ax.plot(column(rows, "k", path), column(rows, signal, path), color=color(v), lw=1.2, label=v)
         if signal.startswith("y"):
             sp = "setpoint" if "setpoint" in header else "setpoint" + signal[1:]
             rows = next(iter(trajectories.values()))
@@ -89,14 +93,41 @@ def plot_signals(results, out, trajectories):
     return names
 
 
-def plot_ages(results, out, ages):
+_colors = {}
+
+
+def color(loop):
+    """The paper's colours for its three loops, the palette for loops by other names."""
+    if loop in COLORS:
+        return COLORS[loop]
+    return _colors.setdefault(loop, PALETTE[len(_colors) % len(PALETTE)])
+
+
+def read_roles(results, loops):
+    """loop -> role from loops.csv (written by the ROS logger); else a loop's name is its role."""
+    path = os.path.join(results, "loops.csv")
+    roles = {v: v for v in loops if v in VARIANTS}
+    if os.path.exists(path):
+        for i, r in enumerate(read_csv(path)):
+            if r.get("role") not in VARIANTS:
+                raise InputError(f"{path}:{i + 2}: role {r.get('role')!r} is not one of {VARIANTS}")
+            roles[r.get("loop")] = r["role"]
+    unknown = [v for v in loops if v not in roles]
+    if unknown:
+        raise InputError(f"{os.path.join(results, 'summary.csv')}: loop {unknown[0]!r} is not one of {VARIANTS} "
+                         f"and {path} gives no role for it")
+    return roles
+
+
+def plot_ages(results, out, ages, roles):
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3), gridspec_kw={"width_ratios": [3, 1]})
     for v, rows in ages.items():
-        if v == "delay_free":
+        if roles[v] == "delay_free":
             continue
         path = os.path.join(results, v, "ages.csv")
-        a1.step(column(rows, "k", path), column(rows, "age", path), where="post", color=COLORS[v], lw=1, label=v)
-    rows = ages.get("compensated") or next(iter(ages.values()))
+        a1.step(column(rows, "k", path), column(rows, "age", path), where="post", color=color(v), lw=1, label=v)
+    compensated = [v for v in ages if roles[v] == "compensated"]
+    rows = ages[compensated[0]] if compensated else next(iter(ages.values()))
     values = [int(a) for a in column(rows, "age", "ages.csv")]
     bins = range(min(values), max(values) + 2)
     a2.hist(values, bins=bins, align="left", rwidth=0.8, color="tab:blue")
@@ -115,10 +146,10 @@ def stamp(text):
     return int(sec) + int(nsec or 0) * 1e-9
 
 
-def proxy_delays(results):
-    """Realized t_out - t_in per variant and stream, in ms, for the packets released."""
+def proxy_delays(results, loops):
+    """Realized t_out - t_in per loop and stream, in ms, for the packets released."""
     delays = {}
-    for v in VARIANTS:
+    for v in loops:
         path = os.path.join(results, v, "proxy_events.csv")
         if not os.path.exists(path):
             continue
@@ -182,9 +213,10 @@ def markdown_table(header, rows):
     return "\n".join(lines)
 
 
-def fit_section(fit, path, scenario, results):
+def fit_section(fit, path, scenario, results, roles):
     if not fit:
-        source = os.path.join(results, "compensated", "trajectory.csv")
+        compensated = [v for v, r in roles.items() if r == "compensated"] or ["compensated"]
+        source = os.path.join(results, compensated[0], "trajectory.csv")
         return [f"No fit: `{path}` does not exist "
                 f"(`ncs fit --input {source} --structure age --output {path}`)."]
     states = fit["states"]
@@ -230,9 +262,7 @@ def main():
     summary_path = os.path.join(a.results, "summary.csv")
     summary = read_csv(summary_path)
     variants = [r["variant"] for r in summary]
-    unknown = [v for v in variants if v not in VARIANTS]
-    if unknown:
-        raise InputError(f"{summary_path}: variant {unknown[0]!r} is not one of {VARIANTS}")
+    roles = read_roles(a.results, variants)
     trajectories = {v: read_csv(os.path.join(a.results, v, "trajectory.csv")) for v in variants}
     # ages.csv (k = -W..N-1) is written by the ROS loop; the offline simulator's results have the
     # ages of k = 0..N-1 in trajectory.csv only, which is then what the age plot shows (and says).
@@ -247,8 +277,8 @@ def main():
     fit = read_yaml(a.fit) if a.fit and os.path.exists(a.fit) else None
 
     plots = plot_signals(a.results, a.out, trajectories)
-    plots.append(plot_ages(a.results, a.out, ages))
-    delays = proxy_delays(a.results)
+    plots.append(plot_ages(a.results, a.out, ages, roles))
+    delays = proxy_delays(a.results, variants)
     delay_plot = plot_delays(a.out, delays)
     chain_plot = plot_chains(a.out, scenario, fit)
 
@@ -265,7 +295,7 @@ def main():
                f"![proxy delays]({delay_plot})"]
     else:
         md += ["No proxy_events.csv with released packets."]
-    md += ["", "## Delay chain: fitted and configured", ""] + fit_section(fit, a.fit, scenario, a.results)
+    md += ["", "## Delay chain: fitted and configured", ""] + fit_section(fit, a.fit, scenario, a.results, roles)
     if chain_plot:
         md += ["", f"![transition matrix]({chain_plot})"]
     md += ["", "## Stability verdicts", ""]

@@ -1,10 +1,20 @@
 # run_logger_node private parameters (~). It reads the scenario under `scenario` and subscribes,
-# for each variant, /<variant>/plant/measurement, /<variant>/actuator/applied, the nodes'
-# /<variant>/<node>/counters and /<variant>/proxy_{measurement,control}/events.
+# for each loop namespace NS, NS/plant/measurement, NS/actuator/applied, the nodes'
+# NS/<node>/counters, NS/proxy_{measurement,control}/events and NS/{controller,actuator}/receipts.
+# Each loop's files go to <output_dir>/<NS without the leading '/'>/ (e.g. lab/robot1/); loops.csv
+# lists loop,role.
 
-# Variants (namespaces) to log, a list of delay_free | uncompensated | compensated.
-# Default all three.
-variants: [delay_free, uncompensated, compensated]
+# Loops to log: a list of {namespace: NS, role: ROLE}. NS is a ROS namespace of any depth
+# (e.g. /lab/robot1), absolute when it starts with '/', else resolved in the logger's namespace;
+# each NS once. ROLE is the variant the loop runs: delay_free | uncompensated | compensated.
+# Default (when neither loops nor variants is given): the paper's three loops,
+# [{namespace: /delay_free, role: delay_free}, {namespace: /uncompensated, role: uncompensated},
+#  {namespace: /compensated, role: compensated}].
+# loops: [{namespace: /lab/robot1, role: compensated}, {namespace: /lab/robot2, role: uncompensated}]
+
+# Shorthand for loops named after their variant: a list of delay_free | uncompensated |
+# compensated, each logged at /<variant> with that role. Give loops or variants, not both.
+# variants: [delay_free, uncompensated, compensated]
 
 # Results directory (required): the results contract is written there (see README).
 output_dir: /tmp/ncs_results

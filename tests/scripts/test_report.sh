@@ -15,7 +15,7 @@ JUNIT_SUITE=report
 # shellcheck source=junit_checks.sh
 source "$(dirname "${BASH_SOURCE[0]}")/junit_checks.sh"
 # Its own master port, so a master of the user (or another test) is left alone.
-port=11412
+port="${NCS_TEST_MASTER_PORT:-11412}"
 export ROS_MASTER_URI=http://localhost:$port
 mkdir -p "$work/live"
 check live_run_records_a_bag bash -c "timeout 180 roslaunch -p $port ncs_launch paper.launch output_dir:='$work/live' \
@@ -23,7 +23,7 @@ check live_run_records_a_bag bash -c "timeout 180 roslaunch -p $port ncs_launch 
 cp "$scenario" "$work/live/scenario.yaml"
 check report_runs bash -c "'$root/launch_scripts/ncs' report --no-build '$work/live' > '$work/report.log' 2>&1"
 check bag_to_results_shows_progress grep -q "bag_to_results: .* messages (100 %)" "$work/report.log"
-files=(summary.csv)
+files=(summary.csv loops.csv)
 for v in delay_free uncompensated compensated; do
   files+=("$v/trajectory.csv" "$v/steps.csv" "$v/ages.csv" "$v/proxy_events.csv" "$v/receipts.csv")
 done
@@ -39,6 +39,29 @@ check summary_md_has_fit grep -q "^| 1 | 2 |" "$work/live/report/summary.md"
 # A second report of the same bag gives the same files again.
 check report_is_repeatable bash -c "'$root/launch_scripts/ncs' report --no-build '$work/live/ncs.bag' \
   --out '$work/again' > /dev/null 2>&1 && for f in ${files[*]}; do cmp '$work/live/report/'\$f '$work/again/'\$f || exit 1; done"
+# Loops by name: the bag's /compensated and /uncompensated topics moved to /lab/robot1/... and
+# /lab/robot2/...; `ncs report --loop NS:ROLE` writes each loop under its namespace, the same bytes.
+check named_loops_bag bash -c "/usr/bin/python3 - '$work/live/ncs.bag' '$work/named.bag' <<'PY'
+import sys, rosbag
+moves = {'/compensated/': '/lab/robot1/', '/uncompensated/': '/lab/robot2/'}
+with rosbag.Bag(sys.argv[1]) as bag, rosbag.Bag(sys.argv[2], 'w') as out:
+    for topic, m, t in bag.read_messages(raw=True):
+        for old, new in moves.items():
+            if topic.startswith(old):
+                out.write(new + topic[len(old):], m, t, raw=True)
+PY"
+check report_of_named_loops bash -c "'$root/launch_scripts/ncs' report --no-build '$work/named.bag' --out '$work/named' \
+  --loop lab/robot1:compensated --loop lab/robot2:uncompensated > '$work/named.log' 2>&1"
+for f in trajectory.csv steps.csv ages.csv proxy_events.csv receipts.csv; do
+  check "named_loop_identical_${f%.csv}" bash -c "cmp '$work/live/compensated/$f' '$work/named/lab/robot1/$f' && \
+    cmp '$work/live/uncompensated/$f' '$work/named/lab/robot2/$f'"
+done
+check named_loops_in_summary bash -c "cut -d, -f1 '$work/named/summary.csv' | tr '\n' ' ' | grep -qx 'variant lab/robot1 lab/robot2 ' && \
+  grep -qx 'lab/robot1,compensated' '$work/named/loops.csv' && grep -q '^| lab/robot2 |' '$work/named/summary.md' && \
+  head -c 4 '$work/named/ages.png' | grep -qa PNG"
+check bag_to_results_rejects_a_bad_loop bash -c "'${NCS_DEVEL:-$root/catkin_ws/devel}/lib/ncs_compensation/bag_to_results' \
+  --bag '$work/named.bag' --output '$work/y' --loop lab/robot1:lab > '$work/bad_loop.log' 2>&1; test \$? -eq 3 && \
+  grep -q 'lab/robot1:lab' '$work/bad_loop.log'"
 # A results directory without a bag (e.g. the offline simulator's, which has no ages.csv).
 mkdir -p "$work/csv_only"
 cp -r "$work/live/summary.csv" "$work/live/delay_free" "$work/live/uncompensated" "$work/live/compensated" "$work/csv_only/"

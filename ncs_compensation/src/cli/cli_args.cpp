@@ -31,6 +31,7 @@ CliArgs::CliArgs(int argc, char** argv, const std::set<std::string>& with_value,
         value = argv[++i];
       }
       values_[name] = value;
+      all_values_[name].push_back(value);
     } else {
       throw UsageError("unknown option --" + name);
     }
@@ -46,6 +47,11 @@ std::string CliArgs::require(const std::string& name) const {
   const auto it = values_.find(name);
   if (it == values_.end()) throw UsageError("option --" + name + " is required");
   return it->second;
+}
+
+std::vector<std::string> CliArgs::getAll(const std::string& name) const {
+  const auto it = all_values_.find(name);
+  return it == all_values_.end() ? std::vector<std::string>() : it->second;
 }
 
 double CliArgs::getDouble(const std::string& name, double fallback) const {

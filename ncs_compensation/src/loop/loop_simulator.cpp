@@ -24,6 +24,10 @@ std::vector<Variant> allVariants() {
   return {Variant::kDelayFree, Variant::kUncompensated, Variant::kCompensated};
 }
 
+std::string loopName(const LoopResult& result) {
+  return result.name.empty() ? toString(result.variant) : result.name;
+}
+
 void validateAgeSequence(const std::vector<int64_t>& ages, const std::string& where) {
   for (size_t i = 0; i < ages.size(); ++i) {
     if (ages[i] < 0) {

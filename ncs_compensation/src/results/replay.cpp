@@ -12,7 +12,12 @@
 namespace ncs {
 
 void writeAges(const std::string& dir, Variant variant, const std::vector<AgeRecord>& ages) {
-  const std::string variant_dir = dir + "/" + toString(variant);
+  writeAges(dir, toString(variant), ages);
+}
+
+void writeAges(const std::string& dir, const std::string& loop,
+               const std::vector<AgeRecord>& ages) {
+  const std::string variant_dir = dir + "/" + loop;
   makeDirectories(variant_dir);
   std::ofstream out(variant_dir + "/ages.csv", std::ios::trunc);
   if (!out) throw std::runtime_error("cannot write " + variant_dir + "/ages.csv");
@@ -71,8 +76,9 @@ std::vector<int64_t> agesForReplay(const std::vector<AgeRecord>& ages, int64_t w
   return out;
 }
 
-ReplayReport replayVariant(const Scenario& scenario, const std::string& dir, Variant variant) {
-  const std::string vdir = dir + "/" + toString(variant);
+ReplayReport replayVariant(const Scenario& scenario, const std::string& dir, Variant variant,
+                           const std::string& loop) {
+  const std::string vdir = dir + "/" + (loop.empty() ? toString(variant) : loop);
   const int n = scenario.plant.stateSize(), p = scenario.plant.outputSize(), q = scenario.plant.inputSize();
   const LoopResult logged = readTrajectory(vdir + "/trajectory.csv", variant, n, p, q);
   const std::vector<AgeRecord> records = readAges(vdir + "/ages.csv");

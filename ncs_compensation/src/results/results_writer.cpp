@@ -54,7 +54,7 @@ std::string trajectoryHeader(int states, int outputs, int inputs) {
 }
 
 void writeTrajectory(const std::string& dir, const LoopResult& result, const RunMetrics& metrics) {
-  const std::string variant_dir = dir + "/" + toString(result.variant);
+  const std::string variant_dir = dir + "/" + loopName(result);
   makeDirectories(variant_dir);
   std::ofstream out = openForWrite(variant_dir + "/trajectory.csv");
   const auto& rows = result.rows;
@@ -101,7 +101,7 @@ void writeSummary(const std::string& dir, const std::vector<LoopResult>& results
   };
   for (size_t i = 0; i < results.size(); ++i) {
     const RunMetrics& m = metrics[i];
-    const std::string name = toString(results[i].variant);
+    const std::string name = loopName(results[i]);
     csv << name << "," << formatDouble(m.iae) << "," << formatDouble(m.ise) << ","
         << formatDouble(m.overshoot_pct) << "," << formatDouble(m.settling_steps) << "," << m.max_age
         << "," << m.held_steps << "," << m.deadline_misses << "\n";

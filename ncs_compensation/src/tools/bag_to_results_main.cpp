@@ -16,29 +16,40 @@ namespace {
 
 const char* kUsage =
     "usage: bag_to_results --bag FILE --output DIR [--scenario FILE] [--sampling-period S]\n"
-    "                      [--settle S] [--quiet]\n"
+    "                      [--loop NS:ROLE]... [--settle S] [--quiet]\n"
     "  --bag FILE           a bag of a run (ncs run: results/latest/ncs.bag)\n"
-    "  --output DIR         where the contract is written (summary.csv, <variant>/*.csv, summary.md)\n"
+    "  --output DIR         where the contract is written (summary.csv, <loop>/*.csv, summary.md)\n"
+    "  --loop NS:ROLE       a loop to log: its namespace (from the root, any depth) and role\n"
+    "                       delay_free | uncompensated | compensated, e.g. "
+    "lab/robot1:compensated;\n"
+    "                       repeatable (default: delay_free:delay_free, "
+    "uncompensated:uncompensated,\n"
+    "                       compensated:compensated, the paper's three loops)\n"
     "  --scenario FILE      the scenario of the run (default: the paper's)\n"
     "  --sampling-period S  T the run used, written into summary.md (default 0.02, as ncs run)\n"
-    "  --settle S           like run_logger_node, keep counters and events received up to S seconds\n"
+    "  --settle S           like run_logger_node, keep counters and events received up to S "
+    "seconds\n"
     "                       (bag time) after the run was complete (default 1.2; -1: keep all)\n"
     "  --quiet              no progress on stderr\n"
     "exit codes: 0 written, 1 written but instants missing, 2 usage, 3 config, 4 bag unreadable\n";
 
-// The variant of a topic "/<variant>/<rest>", or false for a topic outside the loops.
-bool splitTopic(const std::string& topic, Variant* variant, std::string* rest) {
-  const size_t slash = topic.find('/', 1);
-  if (topic.empty() || topic[0] != '/' || slash == std::string::npos) return false;
-  const std::string name = topic.substr(1, slash - 1);
-  for (Variant v : allVariants()) {
-    if (toString(v) == name) {
-      *variant = v;
-      *rest = topic.substr(slash + 1);
-      return true;
-    }
+// The loop of a topic "/<namespace>/<rest>" (the longest namespace that matches), or false for a
+// topic outside the loops.
+bool splitTopic(const std::string& topic, const std::vector<LoopSpec>& loops, size_t* loop,
+                std::string* rest) {
+  size_t best = 0;
+  bool found = false;
+  for (size_t i = 0; i < loops.size(); ++i) {
+    const std::string prefix = "/" + loops[i].name + "/";
+    if (topic.compare(0, prefix.size(), prefix) != 0) continue;
+    if (found && loops[i].name.size() <= loops[best].name.size()) continue;
+    best = i;
+    found = true;
   }
-  return false;
+  if (!found) return false;
+  *loop = best;
+  *rest = topic.substr(loops[best].name.size() + 2);
+  return true;
 }
 
 // A message on a loop topic whose type is not the expected one: the bag is not of this project.
@@ -56,7 +67,11 @@ int run(const CliArgs& args) {
   const bool quiet = args.has("quiet");
   Scenario scenario = loadScenario(scenario_path);
   scenario.sampling_period_s = period;
-  RunRecorder recorder(scenario, allVariants());
+  std::vector<LoopSpec> loops;
+  for (const std::string& text : args.getAll("loop"))
+    loops.push_back(parseLoopSpec(text, "--loop"));
+  if (loops.empty()) loops = defaultLoops();
+  RunRecorder recorder(scenario, loops);
 
   rosbag::Bag bag;
   try {
@@ -76,9 +91,9 @@ int run(const CliArgs& args) {
       decile = read * 10 / total;
       std::cerr << "bag_to_results: " << read << " / " << total << " messages (" << decile * 10 << " %)\n";
     }
-    Variant v;
+    size_t v;
     std::string rest;
-    if (!splitTopic(m.getTopic(), &v, &rest)) {
+    if (!splitTopic(m.getTopic(), loops, &v, &rest)) {
       ++ignored;
       continue;
     }
@@ -136,7 +151,9 @@ int run(const CliArgs& args) {
 
 int main(int argc, char** argv) {
   try {
-    const ncs::CliArgs args(argc, argv, {"bag", "output", "scenario", "sampling-period", "settle"}, {"quiet", "help"});
+    const ncs::CliArgs args(argc, argv,
+                            {"bag", "output", "scenario", "sampling-period", "settle", "loop"},
+                            {"quiet", "help"});
     if (args.has("help")) {
       std::cout << ncs::kUsage;
       return ncs::kExitOk;

@@ -46,10 +46,13 @@ class CliArgs {
   std::string require(const std::string& name) const;
   double getDouble(const std::string& name, double fallback) const;
   int64_t getInt(const std::string& name, int64_t fallback) const;
+  /// Every value of a repeatable option, in command-line order (get() returns the last one).
+  std::vector<std::string> getAll(const std::string& name) const;
   const std::vector<std::string>& positional() const { return positional_; }
 
  private:
   std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> all_values_;
   std::set<std::string> flags_;
   std::vector<std::string> positional_;
 };

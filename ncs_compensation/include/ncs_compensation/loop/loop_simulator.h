@@ -32,6 +32,10 @@ Variant parseVariant(const std::string& text, const std::string& where);
 /// All three, in the order results are written.
 std::vector<Variant> allVariants();
 
+struct LoopResult;
+/// The results name of @p result: its name, or toString(variant) when the name is empty.
+std::string loopName(const LoopResult& result);
+
 /// One row of `<variant>/trajectory.csv`.
 struct StepRecord {
   int64_t k = 0;
@@ -47,6 +51,9 @@ struct StepRecord {
 /// A run: rows for k = 0..N−1 plus the actuator's counters over the whole run (warm-up included).
 struct LoopResult {
   Variant variant = Variant::kCompensated;
+  /// Results subdirectory and summary row name (a loop's namespace, e.g. "lab/robot1"); empty:
+  /// toString(variant), the layout of the paper's three loops.
+  std::string name;
   std::vector<StepRecord> rows;
   ActuatorCounters actuator;
   uint64_t deadline_misses = 0;  ///< always 0 offline; the ROS loop fills it in

@@ -26,6 +26,8 @@ struct AgeRecord {
 
 /// Writes `<dir>/<variant>/ages.csv` (k,age,source_k,held,deadline_miss), warm-up included.
 void writeAges(const std::string& dir, Variant variant, const std::vector<AgeRecord>& ages);
+/// Writes `<dir>/<loop>/ages.csv` for a loop by name (its namespace, e.g. "lab/robot1").
+void writeAges(const std::string& dir, const std::string& loop, const std::vector<AgeRecord>& ages);
 std::vector<AgeRecord> readAges(const std::string& path);
 
 /**
@@ -47,7 +49,9 @@ struct ReplayReport {
   std::string first_difference;  ///< empty when ages_equal
 };
 
-/// Replays `<dir>/<variant>/` (trajectory.csv + ages.csv) for @p scenario.
-ReplayReport replayVariant(const Scenario& scenario, const std::string& dir, Variant variant);
+/// Replays `<dir>/<loop>/` (trajectory.csv + ages.csv) for @p scenario as a loop of role
+/// @p variant; @p loop empty: the variant's own directory `<dir>/<variant>/`.
+ReplayReport replayVariant(const Scenario& scenario, const std::string& dir, Variant variant,
+                           const std::string& loop = "");
 
 }  // namespace ncs

@@ -5,6 +5,9 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <ros/names.h>
+
+#include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/results/metrics.h"
 #include "ncs_compensation/results/replay.h"
@@ -38,8 +41,50 @@ const std::vector<std::string>& receiptNodes() {
   return nodes;
 }
 
-RunRecorder::RunRecorder(Scenario scenario, std::vector<Variant> variants) : scenario_(std::move(scenario)) {
-  for (Variant v : variants) logs_[v];
+std::vector<LoopSpec> defaultLoops() {
+  std::vector<LoopSpec> loops;
+  for (Variant v : allVariants()) loops.push_back({toString(v), v, "/" + toString(v)});
+  return loops;
+}
+
+LoopSpec makeLoopSpec(const std::string& ns, const std::string& role, const std::string& where) {
+  std::string name = ns;
+  while (!name.empty() && name.front() == '/') name.erase(0, 1);
+  while (!name.empty() && name.back() == '/') name.pop_back();
+  std::string error;
+  if (name.empty() || !ros::names::validate(name, error) || name.find("//") != std::string::npos ||
+      name.find('~') != std::string::npos) {
+    throw ConfigError(where, "'" + ns + "'",
+                      "must be a ROS namespace, e.g. compensated or lab/robot1 (letters, digits, "
+                      "'_', '/'-separated, each part starting with a letter)");
+  }
+  std::string given = ns;
+  while (given.size() > 1 && given.back() == '/') given.pop_back();
+  return LoopSpec{name, parseVariant(role, where + " role"), given};
+}
+
+LoopSpec parseLoopSpec(const std::string& text, const std::string& where) {
+  const size_t colon = text.rfind(':');
+  if (colon == std::string::npos) {
+    throw ConfigError(where, "'" + text + "'", "must be NS:ROLE, e.g. lab/robot1:compensated");
+  }
+  return makeLoopSpec(text.substr(0, colon), text.substr(colon + 1), where + " '" + text + "'");
+}
+
+void checkLoops(const std::vector<LoopSpec>& loops, const std::string& where) {
+  if (loops.empty()) throw ConfigError(where, "(none)", "must list at least one loop");
+  for (size_t i = 0; i < loops.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (loops[i].name == loops[j].name) {
+        throw ConfigError(where, "'" + loops[i].name + "'", "each loop namespace once");
+      }
+    }
+  }
+}
+
+RunRecorder::RunRecorder(Scenario scenario, std::vector<LoopSpec> loops)
+    : scenario_(std::move(scenario)), loops_(std::move(loops)), logs_(loops_.size()) {
+  checkLoops(loops_, "loops");
 }
 
 bool RunRecorder::sameSession(VariantLog* log, uint64_t session) {
@@ -49,30 +94,32 @@ bool RunRecorder::sameSession(VariantLog* log, uint64_t session) {
   return false;
 }
 
-void RunRecorder::addMeasurement(Variant v, const ncs_compensation::Measurement& msg) {
-  VariantLog& log = logs_[v];
+void RunRecorder::addMeasurement(size_t v, const ncs_compensation::Measurement& msg) {
+  VariantLog& log = logs_.at(v);
   if (sameSession(&log, msg.plant_session)) log.measurements[msg.k] = msg;
 }
 
-void RunRecorder::addApplied(Variant v, const ncs_compensation::AppliedControl& msg) {
-  VariantLog& log = logs_[v];
+void RunRecorder::addApplied(size_t v, const ncs_compensation::AppliedControl& msg) {
+  VariantLog& log = logs_.at(v);
   if (sameSession(&log, msg.plant_session)) log.applied[msg.k] = msg;
 }
 
-void RunRecorder::addCounters(Variant v, const std::string& node, const ncs_compensation::Counters& msg) {
-  logs_[v].counters[node] = msg;
+void RunRecorder::addCounters(size_t v, const std::string& node,
+                              const ncs_compensation::Counters& msg) {
+  logs_.at(v).counters[node] = msg;
 }
 
-void RunRecorder::addEvent(Variant v, const ncs_compensation::ProxyEvent& msg) { logs_[v].events.push_back(msg); }
+void RunRecorder::addEvent(size_t v, const ncs_compensation::ProxyEvent& msg) {
+  logs_.at(v).events.push_back(msg);
+}
 
-void RunRecorder::addReceipt(Variant v, const ncs_compensation::PacketReceipt& msg) {
-  logs_[v].receipts.push_back(msg);
+void RunRecorder::addReceipt(size_t v, const ncs_compensation::PacketReceipt& msg) {
+  logs_.at(v).receipts.push_back(msg);
 }
 
 bool RunRecorder::complete() const {
   const int64_t W = scenario_.warmup_steps, N = scenario_.steps;
-  for (const auto& entry : logs_) {
-    const VariantLog& log = entry.second;
+  for (const VariantLog& log : logs_) {
     for (int64_t k = -W; k <= N; ++k) {
       if (!log.measurements.count(k)) return false;
       if (k < N && !log.applied.count(k)) return false;
@@ -87,10 +134,14 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
   std::vector<LoopResult> results;
   std::vector<RunMetrics> metrics;
   size_t missing_total = 0;
-  for (const auto& entry : logs_) {
-    const VariantLog& log = entry.second;
+  std::ofstream loops_csv(dir + "/loops.csv", std::ios::trunc);
+  loops_csv << "loop,role\n";
+  for (size_t i = 0; i < loops_.size(); ++i) {
+    const VariantLog& log = logs_[i];
+    loops_csv << loops_[i].name << "," << toString(loops_[i].role) << "\n";
     LoopResult result;
-    result.variant = entry.first;
+    result.variant = loops_[i].role;
+    if (loops_[i].name != toString(loops_[i].role)) result.name = loops_[i].name;
     std::vector<AgeRecord> ages;
     for (int64_t k = -W; k < N; ++k) {
       const auto m = log.measurements.find(k), next = log.measurements.find(k + 1);
@@ -120,8 +171,8 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
     if (last != log.measurements.end()) result.deadline_misses = last->second.deadline_misses;
     metrics.push_back(computeMetrics(result));
     writeTrajectory(dir, result, metrics.back());
-    writeAges(dir, result.variant, ages);
-    const std::string vdir = dir + "/" + toString(result.variant);
+    writeAges(dir, loopName(result), ages);
+    const std::string vdir = dir + "/" + loopName(result);
     std::ofstream counters(vdir + "/counters.csv", std::ios::trunc);
     counters << "node,name,value\n";
     for (const auto& c : log.counters) {
@@ -156,6 +207,7 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
     }
     results.push_back(std::move(result));
   }
+  if (!loops_csv) throw std::runtime_error("cannot write " + dir + "/loops.csv");
   writeSummary(dir, results, metrics,
                RunInfo{scenario_.name, scenario_.source, scenario_.seed, scenario_.sampling_period_s, source});
   return missing_total;

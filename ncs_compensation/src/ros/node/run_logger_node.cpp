@@ -10,18 +10,41 @@
 namespace ncs {
 
 RunLoggerOptions parseRunLoggerOptions(const YamlReader& r) {
-  r.rejectUnknownKeys({"variants", "output_dir", "timeout_s", "exit_when_done"});
+  r.rejectUnknownKeys({"variants", "loops", "output_dir", "timeout_s", "exit_when_done"});
   RunLoggerOptions o;
+  if (r.has("variants") && r.has("loops")) {
+    throw ConfigError(r.where("loops"), "(given with variants)",
+                      "give either loops or variants, not both");
+  }
   if (r.has("variants")) {
-    o.variants.clear();
+    o.loops.clear();
     const YAML::Node list = r.node()["variants"];
     if (!list.IsSequence() || list.size() == 0) {
       throw ConfigError(r.where("variants"), "(not a list)", "must list variants, e.g. [delay_free, compensated]");
     }
     for (size_t i = 0; i < list.size(); ++i) {
-      o.variants.push_back(parseVariant(list[i].as<std::string>(), r.where("variants") + "[" + std::to_string(i) + "]"));
+      const std::string where = r.where("variants") + "[" + std::to_string(i) + "]";
+      const Variant v = parseVariant(list[i].as<std::string>(), where);
+      o.loops.push_back(makeLoopSpec("/" + toString(v), toString(v), where));
     }
   }
+  if (r.has("loops")) {
+    o.loops.clear();
+    const YAML::Node list = r.node()["loops"];
+    if (!list.IsSequence() || list.size() == 0) {
+      throw ConfigError(r.where("loops"), "(not a list)",
+                        "must list loops, e.g. [{namespace: lab/robot1, role: compensated}]");
+    }
+    for (size_t i = 0; i < list.size(); ++i) {
+      const YamlReader item(list[i], r.where("loops") + "[" + std::to_string(i) + "]");
+      if (!list[i].IsMap())
+        throw ConfigError(item.location(), "(not a map)", "must be {namespace: NS, role: ROLE}");
+      item.rejectUnknownKeys({"namespace", "role"});
+      o.loops.push_back(makeLoopSpec(item.getString("namespace"), item.getString("role"),
+                                     item.where("namespace")));
+    }
+  }
+  checkLoops(o.loops, r.where("loops"));
   o.output_dir = r.getString("output_dir");
   o.timeout_s = r.getDouble("timeout_s", o.timeout_s);
   if (o.timeout_s < 0) throw ConfigError(r.where("timeout_s"), std::to_string(o.timeout_s), "must be >= 0 s (0: no timeout)");
@@ -31,10 +54,10 @@ RunLoggerOptions parseRunLoggerOptions(const YamlReader& r) {
 
 RunLoggerNode::RunLoggerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : options_(parseRunLoggerOptions(privateParams(private_nh))),
-      recorder_(parseScenario(paramsAsYaml(nh, "scenario", true)), options_.variants) {
+      recorder_(parseScenario(paramsAsYaml(nh, "scenario", true)), options_.loops) {
   done_pub_ = private_nh.advertise<std_msgs::String>("done", 1, true);
-  for (Variant v : options_.variants) {
-    const std::string ns = "/" + toString(v) + "/";
+  for (size_t v = 0; v < options_.loops.size(); ++v) {
+    const std::string ns = options_.loops[v].ns + "/";
     const ros::TransportHints fast = ros::TransportHints().tcpNoDelay();
     subscribers_.push_back(subscribeBounded<ncs_compensation::Measurement>(
         nh, ns + "plant/measurement", 1000,

@@ -9,8 +9,10 @@
  * and every ProxyEvent (proxy_events.csv lists them stream by stream, each stream in its
  * publication order, so a live run and its bag give the same file), and every PacketReceipt of
  * the receivers (receipts.csv, likewise). writeResults() writes summary.csv, summary.md and
- * `<variant>/{trajectory,steps,ages,counters,proxy_events,receipts}.csv` (results_writer.h).
- * Not thread-safe: the node serializes calls with its own mutex.
+ * `<loop>/{trajectory,steps,ages,counters,proxy_events,receipts}.csv` (results_writer.h) and
+ * loops.csv (loop,role: which variant each loop is). Loops are named by their namespace
+ * (LoopSpec); the default loops are the paper's three, `/<variant>` with role <variant>, whose
+ * layout is `<variant>/...`. Not thread-safe: the node serializes calls with its own mutex.
  */
 #pragma once
 
@@ -35,16 +37,39 @@ const std::vector<std::string>& proxyNodes();
 /// Receivers whose `<node>/receipts` (PacketReceipt) a variant namespace has.
 const std::vector<std::string>& receiptNodes();
 
+/// One loop to log: the namespace its nodes run in and which of the paper's loops it is.
+struct LoopSpec {
+  /// The loop's namespace without leading or trailing '/', e.g. "compensated" or "lab/robot1";
+  /// also its results subdirectory and its name in summary.csv.
+  std::string name;
+  Variant role = Variant::kCompensated;  ///< the variant the loop runs (its actuator mode)
+  /// The namespace as given: absolute if it starts with '/', else resolved in the subscriber's
+  /// namespace (the launch files run the logger at the root, where both are the same).
+  std::string ns;
+};
+/// The paper's three loops: /delay_free, /uncompensated, /compensated, each of its own role.
+std::vector<LoopSpec> defaultLoops();
+/**
+ * @brief A loop from a namespace and a role name; @p ns may have leading/trailing '/' (dropped).
+ * @throws ConfigError naming @p where for an empty or invalid ROS namespace or an unknown role
+ */
+LoopSpec makeLoopSpec(const std::string& ns, const std::string& role, const std::string& where);
+/// "NS:ROLE" (bag_to_results --loop), e.g. "lab/robot1:compensated"; throws ConfigError.
+LoopSpec parseLoopSpec(const std::string& text, const std::string& where);
+/// Throws ConfigError naming @p where if the list is empty or two loops have the same name.
+void checkLoops(const std::vector<LoopSpec>& loops, const std::string& where);
+
 class RunRecorder {
  public:
-  RunRecorder(Scenario scenario, std::vector<Variant> variants);
+  /// @p loops: checked with checkLoops(); messages are added by the index of a loop in it.
+  RunRecorder(Scenario scenario, std::vector<LoopSpec> loops);
 
-  void addMeasurement(Variant v, const ncs_compensation::Measurement& msg);
-  void addApplied(Variant v, const ncs_compensation::AppliedControl& msg);
+  void addMeasurement(size_t loop, const ncs_compensation::Measurement& msg);
+  void addApplied(size_t loop, const ncs_compensation::AppliedControl& msg);
   /// Keeps the latest counters of @p node (a name of counterNodes()).
-  void addCounters(Variant v, const std::string& node, const ncs_compensation::Counters& msg);
-  void addEvent(Variant v, const ncs_compensation::ProxyEvent& msg);
-  void addReceipt(Variant v, const ncs_compensation::PacketReceipt& msg);
+  void addCounters(size_t loop, const std::string& node, const ncs_compensation::Counters& msg);
+  void addEvent(size_t loop, const ncs_compensation::ProxyEvent& msg);
+  void addReceipt(size_t loop, const ncs_compensation::PacketReceipt& msg);
 
   /// True once every instant k = −W..N has a measurement and k = −W..N−1 an applied control.
   bool complete() const;
@@ -55,6 +80,7 @@ class RunRecorder {
   size_t writeResults(const std::string& dir, const std::string& source) const;
 
   const Scenario& scenario() const { return scenario_; }
+  const std::vector<LoopSpec>& loops() const { return loops_; }
 
  private:
   struct VariantLog {
@@ -70,7 +96,8 @@ class RunRecorder {
   static bool sameSession(VariantLog* log, uint64_t session);
 
   Scenario scenario_;
-  std::map<Variant, VariantLog> logs_;
+  std::vector<LoopSpec> loops_;
+  std::vector<VariantLog> logs_;  // by loop index
 };
 
 }  // namespace ncs

@@ -2,10 +2,12 @@
  * @file run_logger_node.h
  * @brief run_logger_node: turns what the loop's nodes publish into the results contract.
  *
- * For each variant namespace `/<variant>` it subscribes `plant/measurement`, `actuator/applied`,
- * the nodes' `counters` and the proxies' `events`, and writes, once every instant k = −W..N has
- * been seen (or at shutdown / timeout, with the gaps counted and reported):
- * summary.csv, summary.md, `<variant>/{trajectory,steps,ages,counters,proxy_events}.csv`.
+ * For each loop namespace (`~loops`, resolved in the logger's namespace; default the paper's
+ * `/delay_free`, `/uncompensated`, `/compensated`) it subscribes `plant/measurement`,
+ * `actuator/applied`, the nodes' `counters` and the proxies' `events`, and writes, once every
+ * instant k = −W..N has been seen (or at shutdown / timeout, with the gaps counted and reported):
+ * summary.csv, summary.md, loops.csv, `<loop>/{trajectory,steps,ages,counters,proxy_events}.csv`
+ * where `<loop>` is the namespace, e.g. `compensated` or `lab/robot1`.
  * The files are written by RunRecorder (run_recorder.h), which bag_to_results shares.
  * Fed by `rosbag play` of a recorded run, it reproduces the same files. Parameters:
  * config/run_logger.yaml.
@@ -26,7 +28,7 @@ namespace ncs {
 class YamlReader;
 
 struct RunLoggerOptions {
-  std::vector<Variant> variants = allVariants();  ///< namespaces /<variant> to log
+  std::vector<LoopSpec> loops = defaultLoops();    ///< loops to log, by namespace and role
   std::string output_dir;                          ///< required
   double timeout_s = 0.0;      ///< write whatever arrived after this long (0 = wait for completion)
   bool exit_when_done = true;  ///< shut down after writing (ends a launch where it is required)
