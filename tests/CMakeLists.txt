@@ -46,10 +46,22 @@ if(CATKIN_ENABLE_TESTING)
     NCS_PLANT_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_plant")
   add_dependencies(test_network_faults plant_node controller_node actuator_node delay_proxy_node)
 
+  # Loops by name: two loops inside <group ns="lab/robot1"> / "lab/robot2", one run logger.
+  add_rostest_gtest(test_named_loops rostest/named_loops.test rostest/test_named_loops.cpp)
+  target_include_directories(test_named_loops PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_named_loops ${catkin_LIBRARIES})
+  # The paper loop on a simulated clock at 10 x real time, checked by the paper loop's test node.
+  add_rostest(rostest/sim_time_loop.test DEPENDENCIES test_paper_loop sim_clock)
+
   # rosbag round trip of a whole run (shell-driven: two launches in sequence).
   catkin_run_tests_target("bag" "replay" "bag-replay.xml"
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bag_replay.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/bag-replay.xml"
     DEPENDENCIES run_logger_node plant_node controller_node actuator_node)
+  # A recorded run's measurements into a fresh controller on the bag's clock: every control
+  # packet again, bit for bit, none lost (replay_controller.launch).
+  catkin_run_tests_target("replay" "controller" "replay-controller.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_replay_controller.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/replay-controller.xml"
+    DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node)
   # ncs report (bag -> byte-identical CSVs, summary.md, PNGs) and ncs watch on a played bag.
   catkin_run_tests_target("report" "bag" "report.xml"
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_report.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/report.xml"

@@ -3,6 +3,10 @@
        roslaunch ncs_launch controller_host.launch
      It reads the scenario the plant host loaded (/scenario on the shared master). -->
 <launch>
+  <!-- true: every node runs on ROS time from /clock (rosbag play publishing its clock, or sim_clock);
+       the loop's nodes wait for the first /clock message before they start. -->
+  <arg name="use_sim_time" default="false"/>
+  <param name="/use_sim_time" value="$(arg use_sim_time)" type="bool"/>
   <arg name="variant" default="compensated"/>
   <group ns="$(arg variant)">
     <node pkg="ncs_compensation" type="controller_node" name="controller" output="screen" required="true">

@@ -7,6 +7,10 @@
      Stop it (Ctrl-C) when the plant host's launch has ended. The age model compares arrival
      times with the plant's sample stamps: the two clocks must be synchronized (chrony/PTP). -->
 <launch>
+  <!-- true: every node runs on ROS time from /clock (rosbag play publishing its clock, or sim_clock);
+       the loop's nodes wait for the first /clock message before they start. -->
+  <arg name="use_sim_time" default="false"/>
+  <param name="/use_sim_time" value="$(arg use_sim_time)" type="bool"/>
   <arg name="scenario" default="$(find ncs_compensation)/config/paper_scenario.yaml"/>
   <arg name="sampling_period_s" default="0.02"/>
   <arg name="variant" default="compensated"/>
@@ -21,6 +25,7 @@
   <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
   <param name="scenario/sampling_period_s" value="$(arg sampling_period_s)" type="double"/>
   <include file="$(find ncs_launch)/launch/loop.launch">
+    <arg name="use_sim_time" value="$(arg use_sim_time)"/>
     <arg name="variant" value="$(arg variant)"/>
     <arg name="transport" value="dds"/>
     <arg name="dds_domain_id" value="$(arg dds_domain_id)"/>

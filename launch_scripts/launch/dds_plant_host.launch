@@ -7,6 +7,10 @@
      and dds_controller_host.launch on the other machine. The logger ends this launch once it has
      written the results contract (trajectory, ages: replay_check works on them). -->
 <launch>
+  <!-- true: every node runs on ROS time from /clock (rosbag play publishing its clock, or sim_clock);
+       the loop's nodes wait for the first /clock message before they start. -->
+  <arg name="use_sim_time" default="false"/>
+  <param name="/use_sim_time" value="$(arg use_sim_time)" type="bool"/>
   <arg name="scenario" default="$(find ncs_compensation)/config/paper_scenario.yaml"/>
   <arg name="sampling_period_s" default="0.02"/>
   <arg name="variant" default="compensated"/>

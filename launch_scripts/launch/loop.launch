@@ -1,10 +1,16 @@
-<!-- One closed loop in namespace /$(arg variant): plant + sensor, controller, actuator, and a delay
-     proxy on each channel. The scenario must be loaded at /scenario (or /<variant>/scenario)
+<!-- One closed loop in namespace $(arg ns) (default $(arg variant)): plant + sensor, controller,
+     actuator, and a delay proxy on each channel. The scenario must be loaded at /scenario (or /<variant>/scenario)
      by the including launch file. Topics inside the namespace:
        plant/measurement -> [proxy_measurement] -> controller/measurement
        controller/control -> [proxy_control] -> actuator/control ; actuator/applied -> plant -->
 <launch>
+  <!-- true: every node runs on ROS time from /clock (rosbag play publishing its clock, or sim_clock);
+       the loop's nodes wait for the first /clock message before they start. -->
+  <arg name="use_sim_time" default="false"/>
+  <param name="/use_sim_time" value="$(arg use_sim_time)" type="bool"/>
   <arg name="variant" default="compensated"/>            <!-- delay_free | uncompensated | compensated -->
+  <!-- the loop's namespace (relative to the including group; any depth, e.g. lab/robot1) -->
+  <arg name="ns" default="$(arg variant)"/>
   <arg name="mode" default="compensated"/>               <!-- actuator mode -->
   <arg name="proxy" default="true"/>                     <!-- false: direct links (delay-free) -->
   <arg name="proxy_measurement_config" default="$(find ncs_compensation)/config/proxy_passthrough.yaml"/>
@@ -17,7 +23,7 @@
 
   <arg name="tcp_nodelay" default="true"/>                 <!-- false only for the benchmark -->
 
-  <group ns="$(arg variant)">
+  <group ns="$(arg ns)">
     <param name="tcp_nodelay" value="$(arg tcp_nodelay)" type="bool"/>
     <node if="$(arg plant_side)" pkg="ncs_plant" type="plant_node" name="plant" output="$(arg output)">
       <rosparam file="$(find ncs_plant)/config/plant.yaml" command="load"/>

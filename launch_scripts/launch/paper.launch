@@ -6,6 +6,10 @@
      The run logger writes the results contract to $(arg output_dir) and ends the launch;
      rosbag records every topic to $(arg output_dir)/ncs.bag when record:=true. -->
 <launch>
+  <!-- true: every node runs on ROS time from /clock (rosbag play publishing its clock, or sim_clock);
+       the loop's nodes wait for the first /clock message before they start. -->
+  <arg name="use_sim_time" default="false"/>
+  <param name="/use_sim_time" value="$(arg use_sim_time)" type="bool"/>
   <arg name="scenario" default="$(find ncs_compensation)/config/paper_scenario.yaml"/>
   <arg name="sampling_period_s" default="0.02"/>
   <arg name="output_dir" default="/tmp/ncs_results"/>
@@ -25,6 +29,7 @@
   <param name="scenario/sampling_period_s" value="$(arg sampling_period_s)" type="double"/>
 
   <include file="$(find ncs_launch)/launch/loop.launch">
+    <arg name="use_sim_time" value="$(arg use_sim_time)"/>
     <arg name="variant" value="delay_free"/>
     <arg name="proxy" value="false"/>
     <arg name="output" value="$(arg output)"/>
@@ -32,6 +37,7 @@
     <arg name="transport" value="$(arg transport)"/>
   </include>
   <include file="$(find ncs_launch)/launch/loop.launch">
+    <arg name="use_sim_time" value="$(arg use_sim_time)"/>
     <arg name="variant" value="uncompensated"/>
     <arg name="mode" value="uncompensated"/>
     <arg name="proxy_control_config" value="$(arg proxy_control_config)"/>
@@ -40,6 +46,7 @@
     <arg name="transport" value="$(arg transport)"/>
   </include>
   <include file="$(find ncs_launch)/launch/loop.launch">
+    <arg name="use_sim_time" value="$(arg use_sim_time)"/>
     <arg name="variant" value="compensated"/>
     <arg name="proxy_control_config" value="$(arg proxy_control_config)"/>
     <arg name="output" value="$(arg output)"/>

@@ -6,6 +6,10 @@
      then controller_host.launch on the other machine with the same ROS_MASTER_URI. The loop
      crosses the network twice: plant/measurement -> controller and controller/control -> here. -->
 <launch>
+  <!-- true: every node runs on ROS time from /clock (rosbag play publishing its clock, or sim_clock);
+       the loop's nodes wait for the first /clock message before they start. -->
+  <arg name="use_sim_time" default="false"/>
+  <param name="/use_sim_time" value="$(arg use_sim_time)" type="bool"/>
   <arg name="scenario" default="$(find ncs_compensation)/config/paper_scenario.yaml"/>
   <arg name="sampling_period_s" default="0.02"/>
   <arg name="variant" default="compensated"/>

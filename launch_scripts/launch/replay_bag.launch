@@ -1,6 +1,10 @@
 <!-- Plays a recorded run (ncs.bag) into the run logger, which writes the results contract again:
      the same files as the live run, byte for byte. Give the scenario and period the run used. -->
 <launch>
+  <!-- true: every node runs on ROS time from /clock (rosbag play publishing its clock, or sim_clock);
+       the loop's nodes wait for the first /clock message before they start. -->
+  <arg name="use_sim_time" default="false"/>
+  <param name="/use_sim_time" value="$(arg use_sim_time)" type="bool"/>
   <arg name="bag"/>
   <arg name="scenario" default="$(find ncs_compensation)/config/paper_scenario.yaml"/>
   <arg name="sampling_period_s" default="0.02"/>
@@ -17,5 +21,7 @@
     <rosparam param="variants" subst_value="true">$(arg variants)</rosparam>
   </node>
   <!-- Give the logger's subscriptions a moment before the first message is played. -->
-  <node pkg="rosbag" type="play" name="play" args="--delay=2 --quiet $(arg bag)"/>
+  <!-- Under sim time the bag's own time drives /clock. -->
+  <node pkg="rosbag" type="play" name="play" args="--delay=2 --quiet $(arg bag)" unless="$(arg use_sim_time)"/>
+  <node pkg="rosbag" type="play" name="play" args="--delay=2 --quiet --clock $(arg bag)" if="$(arg use_sim_time)"/>
 </launch>

@@ -3,6 +3,10 @@
        roslaunch ncs_launch single_loop.launch proxy_control_config:=/path/markov_loss.yaml
      Results go to $(arg output_dir) (the results contract, one variant). -->
 <launch>
+  <!-- true: every node runs on ROS time from /clock (rosbag play publishing its clock, or sim_clock);
+       the loop's nodes wait for the first /clock message before they start. -->
+  <arg name="use_sim_time" default="false"/>
+  <param name="/use_sim_time" value="$(arg use_sim_time)" type="bool"/>
   <arg name="scenario" default="$(find ncs_compensation)/config/paper_scenario.yaml"/>
   <arg name="sampling_period_s" default="0.02"/>
   <arg name="variant" default="compensated"/>           <!-- namespace and results name -->
@@ -16,6 +20,7 @@
   <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
   <param name="scenario/sampling_period_s" value="$(arg sampling_period_s)" type="double"/>
   <include file="$(find ncs_launch)/launch/loop.launch">
+    <arg name="use_sim_time" value="$(arg use_sim_time)"/>
     <arg name="variant" value="$(arg variant)"/>
     <arg name="mode" value="$(arg mode)"/>
     <arg name="proxy_measurement_config" value="$(arg proxy_measurement_config)"/>

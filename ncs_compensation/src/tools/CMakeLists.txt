@@ -10,5 +10,9 @@ target_link_libraries(fit_delay_chain ncs_ros_bag)
 add_executable(bag_to_results bag_to_results_main.cpp)
 target_link_libraries(bag_to_results ncs_ros_bag)
 target_compile_definitions(bag_to_results PRIVATE NCS_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-install(TARGETS simulate_scenario replay_check check_stability fit_delay_chain bag_to_results
+# /clock at a chosen rate, for runs under /use_sim_time (rostest sim_time_loop.test).
+add_executable(sim_clock sim_clock_main.cpp)
+target_link_libraries(sim_clock ncs_ros_runtime)
+target_include_directories(sim_clock PRIVATE ${NCS_ROS_INCLUDE_DIRS})
+install(TARGETS simulate_scenario replay_check check_stability fit_delay_chain bag_to_results sim_clock
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -73,12 +73,16 @@ void ActuatorNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& 
     return;
   }
   last_measurement_receipt_ = ros::Time::now();
-  if (have_grid_ && msg->plant_session == plant_session_) return;
+  if (have_grid_ && msg->plant_session == plant_session_) {
+    newest_measurement_k_ = std::max(newest_measurement_k_, static_cast<int64_t>(msg->k));
+    return;
+  }
   // A new plant session (first start or restart): anchor the grid on its exact stamps and forget
   // everything computed for the previous run.
   plant_session_ = msg->plant_session;
   t0_ = msg->sample_stamp - ros::Duration(static_cast<double>(msg->k) * period_s_);
   next_k_ = msg->k;
+  newest_measurement_k_ = msg->k;
   have_grid_ = true;
   ++plant_sessions_;
   buffer_.resetForPlantSession(plant_session_);
@@ -90,10 +94,13 @@ void ActuatorNode::onControl(const ncs_compensation::ControlPacket::ConstPtr& ms
   ControlPacket packet = fromMsg(*msg, scenario_.plant.inputSize(), scenario_.horizon);
   packet.stamp = checkSampleStamp(msg->sample_stamp);
   std::lock_guard<std::mutex> lock(mutex_);
-  // The newest instant that has begun: a packet from a later sample cannot be genuine.
-  const int64_t current_k =
+  // The newest instant that has begun: a packet from a later sample cannot be genuine. The
+  // plant's own measurement of k proves that k has begun even where this node's clock has not
+  // reached t_k yet (under sim time each process sees /clock a little later or earlier).
+  const int64_t clock_k =
       have_grid_ ? static_cast<int64_t>(std::floor((ros::Time::now() - t0_).toSec() / period_s_))
                  : packet.source_k;
+  const int64_t current_k = have_grid_ ? std::max(newest_measurement_k_, clock_k) : clock_k;
   const AcceptResult r = buffer_.accept(packet, current_k);
   if (r.accepted) controller_session_ = packet.controller_session;
   receipts_pub_.publish(receiptMsg("control", msg->controller_session, msg->sequence, msg->source_k,
@@ -119,7 +126,7 @@ void ActuatorNode::tickLoop() {
       if (!plant_alive) target = ros::Time();
     }
     if (target.isZero()) {  // no plant yet, or it stopped: wait for it
-      ros::WallDuration(std::min(0.01, period_s_ / 4)).sleep();
+      ros::WallDuration(wallSlice(period_s_ / 4, 0.01)).sleep();
       continue;
     }
     if (!sleepUntil(target, [] { return stopRequested(); })) break;

@@ -6,6 +6,7 @@
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/ros/transport/loop_channel.h"
+#include "ncs_compensation/ros/transport/loop_clock.h"
 #include "ncs_compensation/ros/convert/msg_conversions.h"
 #include "ncs_compensation/ros/runtime/node_runner.h"
 #include "ncs_compensation/ros/convert/param_yaml.h"
@@ -127,7 +128,7 @@ void DelayProxyNode::releaseLoop() {
         // Sleep to the next planned release, and wake at once when an arrival schedules an
         // earlier one (a zero-delay packet must not wait for a polling period).
         const std::optional<double> next = emulator_->nextDue();
-        const double wait_s = next ? std::clamp(*next - ros::Time::now().toSec(), 0.0, 0.05) : 0.05;
+        const double wait_s = next ? wallSlice(*next - ros::Time::now().toSec(), 0.05) : 0.05;
         wake_.wait_for(lock, std::chrono::duration<double>(wait_s));
         continue;
       }

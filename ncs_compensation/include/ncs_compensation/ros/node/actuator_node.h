@@ -60,6 +60,7 @@ class ActuatorNode {
   ros::Time t0_;               // t_0 of the current plant session's grid
   uint64_t plant_session_ = 0;
   int64_t next_k_ = 0;
+  int64_t newest_measurement_k_ = 0;  // newest k of the plant session's measurements
   ros::Time last_measurement_receipt_;
   uint64_t ticks_late_ = 0;
   uint64_t plant_sessions_ = 0;
