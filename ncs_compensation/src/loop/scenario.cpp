@@ -58,9 +58,9 @@ Scenario parseScenario(const YamlReader& root) {
     throw ConfigError(root.where("sampling_period_s"), std::to_string(s.sampling_period_s), "must be > 0 (seconds)");
   }
   s.actuator_phase = root.getDouble("actuator_phase", s.actuator_phase);
-  if (!(s.actuator_phase > 0.0 && s.actuator_phase < 1.0)) {
+  if (!(s.actuator_phase >= 0.0 && s.actuator_phase < 1.0)) {
     throw ConfigError(root.where("actuator_phase"), std::to_string(s.actuator_phase),
-                      "must be in (0, 1): the actuator ticks between t_k and t_k+1");
+                      "must be in [0, 1): the actuator ticks in [t_k, t_k+1)");
   }
   s.steps = root.getInt("steps");
   if (s.steps <= 0) throw ConfigError(root.where("steps"), std::to_string(s.steps), "must be > 0");
@@ -118,6 +118,10 @@ Scenario parseScenario(const YamlReader& root) {
     states.push_back(static_cast<int>(v));
   }
   s.age_chain = MarkovChain(states, d.getMatrix("transition_matrix"), d.location());
+  // At θ = 0 the actuator applies at t_k what arrived before t_k: the packet of k itself cannot.
+  if (s.actuator_phase == 0.0 && s.age_chain.indexOf(0) >= 0) {
+    throw ConfigError(d.where("states"), "0", "ages must be >= 1 with actuator_phase 0");
+  }
   std::string violation;
   if (!s.age_chain.respectsAgeStructure(&violation)) {
     throw ConfigError(d.where("transition_matrix"), "(matrix)", violation);

@@ -294,9 +294,9 @@ void validateEmulatorOptions(const EmulatorOptions& o, const WhereFunction& wher
   if (!std::isfinite(o.sampling_period_s) || o.sampling_period_s <= 0.0) {
     throw ConfigError(where("sampling_period_s"), formatDouble(o.sampling_period_s), "must be > 0 (seconds)");
   }
-  if (!std::isfinite(o.actuator_phase) || o.actuator_phase <= 0.0 || o.actuator_phase >= 1.0) {
+  if (!std::isfinite(o.actuator_phase) || o.actuator_phase < 0.0 || o.actuator_phase >= 1.0) {
     throw ConfigError(where("actuator_phase"), formatDouble(o.actuator_phase),
-                      "must be in (0, 1): the actuator ticks at t_k + actuator_phase * T");
+                      "must be in [0, 1): the actuator ticks at t_k + actuator_phase * T");
   }
   const LossOptions& l = o.loss;
   if (l.model == LossModelKind::kBernoulli) checkProbability(l.probability, where("loss.probability"));

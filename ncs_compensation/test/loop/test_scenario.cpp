@@ -121,11 +121,22 @@ namespace ncs {
 namespace {
 
 TEST(Scenario, ActuatorPhaseMustLieInsideThePeriod) {
-  for (const char* bad : {"actuator_phase: 0", "actuator_phase: 1", "actuator_phase: 1.5"}) {
+  for (const char* bad : {"actuator_phase: -0.1", "actuator_phase: 1", "actuator_phase: 1.5"}) {
     const ConfigError e = errorOf(edited("actuator_phase: 0.5", bad));
     EXPECT_EQ(e.where(), "bad.yaml: actuator_phase") << bad;
-    EXPECT_NE(e.rule().find("(0, 1)"), std::string::npos);
+    EXPECT_NE(e.rule().find("[0, 1)"), std::string::npos);
   }
+}
+
+TEST(Scenario, ActuatorPhaseZeroNeedsAgesOfAtLeastOne) {
+  // The paper's ages {1, 2, 3} are fine at θ = 0 (a lab plant's command acts from t_k).
+  const std::string theta0 = edited("actuator_phase: 0.5", "actuator_phase: 0");
+  EXPECT_EQ(parseScenario(YamlReader::fromString(theta0, "ok.yaml")).actuator_phase, 0.0);
+  std::string with_age0 = theta0;
+  with_age0.replace(with_age0.find("states: [1, 2, 3]"), 17, "states: [0, 1, 2]");
+  const ConfigError e = errorOf(with_age0);
+  EXPECT_EQ(e.where(), "bad.yaml: delay.states");
+  EXPECT_NE(e.rule().find(">= 1 with actuator_phase 0"), std::string::npos);
 }
 
 }  // namespace

@@ -95,7 +95,7 @@ TEST(EmulatorOptions, EveryBadValueNamesKeyValueAndRule) {
       {kBase + "seed: 1.5\n", "seed", "'1.5'", "must be an integer"},
       {"stream: control\n", "sampling_period_s", "(missing)", "is required"},
       {"stream: control\nsampling_period_s: 0\n", "sampling_period_s", "0", "must be > 0"},
-      {kBase + "actuator_phase: 1\n", "actuator_phase", "1", "must be in (0, 1)"},
+      {kBase + "actuator_phase: 1\n", "actuator_phase", "1", "must be in [0, 1)"},
       {kBase + "delays: {model: none}\n", "delays", "(key)", "not a known key"},
       {kBase + "delay: {model: gamma}\n", "delay.model", "'gamma'", "none, constant, iid, markov, age, trace"},
       {kBase + "delay: {delay_s: 0.1}\n", "delay.model", "(missing)", "is required"},
