@@ -13,7 +13,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
   set(Python3_EXECUTABLE ${PYTHON_EXECUTABLE})
 endif()
-find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs rosbag)
+find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs sensor_msgs rosbag)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Ceres REQUIRED)
@@ -32,7 +32,7 @@ set(NCS_ROS_LIBRARIES ncs_ros_runtime ncs_ros_convert ncs_ros_transport ncs_ros_
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${NCS_CORE_LIBRARIES} ${NCS_ROS_LIBRARIES}
-  CATKIN_DEPENDS roscpp rosbag message_runtime std_msgs
+  CATKIN_DEPENDS roscpp rosbag message_runtime std_msgs sensor_msgs
   DEPENDS EIGEN3 YAML_CPP)
 
 # Include directories of the ROS side: the package's headers, roscpp's, and the generated messages.

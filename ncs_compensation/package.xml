@@ -14,6 +14,7 @@
   <build_depend>message_generation</build_depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
   <depend>rosbag</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>

@@ -25,3 +25,32 @@ plant_silence_periods: 5
 #   dds/history_depth: keep-last depth of the DDS writer and reader (samples, 1..1000, default 16).
 # transport: ros
 # dds: {domain_id: 0, history_depth: 16}
+
+# What the actuator outputs to a plant that is not ours (lab_loop.launch, docs/lab.md):
+#   none (default): only `applied` (AppliedControl), for plant_node, the simulated plant.
+#   float64_multi_array: also `command` (std_msgs/Float64MultiArray, data = the q values, the
+#     ros_control JointGroup*Controller convention), published at each tick. The value acts from
+#     the instant it is output, so the scenario must have actuator_phase 0 (U(k|s) output at t_k,
+#     from the packets that arrived before t_k: ages >= 1, the zero-order-hold model exact);
+#     θ > 0 would add θT of input delay the model does not contain, and is refused.
+output_type: none
+
+# true: the co-located delay-free reference. Each accepted packet's U(s|s) is output on arrival
+# (its computation + transport time since t_s is its only delay, counted as arrival_delay_mean_us
+# and arrival_delay_max_us in ~counters); the tick at t_k only watches hold_timeout_s. Use with a
+# passthrough control channel. Default false.
+apply_on_arrival: false
+
+# Input limits, one entry per input (q entries each, u_min < u_max; default unlimited): the output
+# is clipped, counted (~counters clipped) and flagged (AppliedControl.clipped).
+# u_min: [-10.0]
+# u_max: [10.0]
+
+# Safe state: when no packet with age <= H has been applied for this long (seconds, [0, 3600);
+# 0 = default: hold the last value without limit, the paper's Sec. 3.3), the actuator outputs
+# safe_command, flags it (AppliedControl.safe_state), counts it (safe_state_entries,
+# safe_state_instants) and leaves it on the next fresh packet.
+hold_timeout_s: 0
+
+# The safe command, q entries within [u_min, u_max]; default zeros.
+# safe_command: [0.0]

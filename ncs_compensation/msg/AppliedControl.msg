@@ -8,3 +8,5 @@ int64 age                # r_k = k - source_k, the paper's Markov delay; -1 when
 int64 source_k           # s of the buffered packet
 bool held                # hold-last was used (r_k > H, or no packet yet)
 bool deadline_miss       # the actuator tick came too late for instant k
+bool clipped             # some entry of u was clipped to the actuator's [u_min, u_max]
+bool safe_state          # u is the safe command: no packet with age <= H applied for hold_timeout_s

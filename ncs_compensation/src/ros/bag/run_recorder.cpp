@@ -23,7 +23,7 @@ std::string stampString(const ros::Time& t) {
 }  // namespace
 
 const std::vector<std::string>& counterNodes() {
-  static const std::vector<std::string> nodes = {"plant", "controller", "actuator", "proxy_measurement",
+  static const std::vector<std::string> nodes = {"plant", "sensor", "controller", "actuator", "proxy_measurement",
                                                  "proxy_control"};
   return nodes;
 }

@@ -1,5 +1,7 @@
 #include "ncs_compensation/ros/node/actuator_node.h"
 
+#include <std_msgs/Float64MultiArray.h>
+
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/ros/transport/loop_clock.h"
 #include "ncs_compensation/ros/transport/loop_subscribe.h"
@@ -9,8 +11,9 @@
 
 namespace ncs {
 
-ActuatorNodeOptions parseActuatorOptions(const YamlReader& r) {
-  r.rejectUnknownKeys(withChannelKeys({"mode", "plant_silence_periods"}));
+ActuatorNodeOptions parseActuatorOptions(const YamlReader& r, int inputs, double actuator_phase) {
+  r.rejectUnknownKeys(withChannelKeys({"mode", "plant_silence_periods", "output_type", "apply_on_arrival",
+                                       "u_min", "u_max", "hold_timeout_s", "safe_command"}));
   ActuatorNodeOptions o;
   const std::string mode = r.getString("mode", "compensated");
   if (mode == "compensated") {
@@ -24,6 +27,22 @@ ActuatorNodeOptions parseActuatorOptions(const YamlReader& r) {
   if (!(o.plant_silence_periods >= 1.0)) {
     throw ConfigError(r.where("plant_silence_periods"), std::to_string(o.plant_silence_periods), "must be >= 1");
   }
+  const std::string output_type = r.getString("output_type", "none");
+  if (output_type != "none" && output_type != "float64_multi_array") {
+    throw ConfigError(r.where("output_type"), "'" + output_type + "'", "must be none or float64_multi_array");
+  }
+  o.command_output = output_type == "float64_multi_array";
+  // On a real plant the value acts from the instant it is output: at θ > 0 the plant sees θT of
+  // input delay the discrete model must contain (the augmented [x; u(k-1)] model), else the
+  // zero-order-hold prediction is wrong.
+  if (o.command_output && actuator_phase != 0.0) {
+    throw ConfigError(r.where("output_type"), "float64_multi_array with scenario actuator_phase " +
+                                                  std::to_string(actuator_phase),
+                      "a real plant needs actuator_phase 0 (U(k|s) applied at t_k), or a model that "
+                      "contains the θT input delay");
+  }
+  o.apply_on_arrival = r.getBool("apply_on_arrival", false);
+  o.output = parseActuatorOutputOptions(r, inputs);
   return o;
 }
 
@@ -31,10 +50,13 @@ ActuatorNode::ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : nh_(nh),
       private_nh_(private_nh),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
-      options_(parseActuatorOptions(privateParams(private_nh))),
+      options_(parseActuatorOptions(privateParams(private_nh), scenario_.plant.inputSize(),
+                                    scenario_.actuator_phase)),
       period_s_(scenario_.sampling_period_s),
-      buffer_(scenario_.plant.inputSize(), scenario_.horizon, options_.mode) {
+      buffer_(scenario_.plant.inputSize(), scenario_.horizon, options_.mode),
+      output_(options_.output) {
   applied_pub_ = nh_.advertise<ncs_compensation::AppliedControl>("applied", 100);
+  if (options_.command_output) command_pub_ = nh_.advertise<std_msgs::Float64MultiArray>("command", 10);
   counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
   receipts_pub_ = private_nh_.advertise<ncs_compensation::PacketReceipt>("receipts", 1000);
   for (const char* reason : {"malformed", "zero_stamp", "future_stamp", "past_stamp", "bad_index"}) {
@@ -82,6 +104,7 @@ void ActuatorNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& 
   have_grid_ = true;
   ++plant_sessions_;
   buffer_.resetForPlantSession(plant_session_);
+  output_.reset(last_measurement_receipt_.toSec());
   ROS_INFO("%s: plant session %lu, grid anchored at k = %ld", ros::this_node::getName().c_str(),
            static_cast<unsigned long>(plant_session_), static_cast<long>(msg->k));
 }
@@ -98,6 +121,40 @@ void ActuatorNode::onControl(const ncs_compensation::ControlPacket::ConstPtr& ms
   if (r.accepted) controller_session_ = packet.controller_session;
   receipts_pub_.publish(receiptMsg("control", msg->controller_session, msg->sequence, msg->source_k,
                                    r.accepted ? "accepted" : toString(r.reason)));
+  if (options_.apply_on_arrival && r.accepted && have_grid_) {
+    // The co-located delay-free reference: U(s|s) acts from its arrival; the computation and
+    // transport time since t_s is its only delay, measured here.
+    const ros::Time now = ros::Time::now();
+    const double delay_s = (now - msg->sample_stamp).toSec();
+    arrival_delay_sum_s_ += delay_s;
+    arrival_delay_max_s_ = std::max(arrival_delay_max_s_, delay_s);
+    ++arrivals_applied_;
+    last_arrival_ = now;
+    AppliedControl a;
+    a.k = packet.source_k;
+    a.u = packet.u.col(0);
+    a.age = 0;
+    a.source_k = packet.source_k;
+    output(a, false, now);
+  }
+}
+
+void ActuatorNode::output(AppliedControl applied, bool deadline_miss, const ros::Time& now) {
+  const OutputDecision d = output_.decide(applied, now.toSec());
+  if (d.entered_safe_state) {
+    ROS_WARN("%s: no packet with age <= H applied for %.3f s: safe command from k = %ld",
+             ros::this_node::getName().c_str(), options_.output.hold_timeout_s, static_cast<long>(applied.k));
+  }
+  applied.u = d.u;
+  ncs_compensation::AppliedControl msg = toMsg(applied, plant_session_, controller_session_, deadline_miss, now);
+  msg.clipped = d.clipped;
+  msg.safe_state = d.safe_state;
+  if (options_.command_output) {
+    std_msgs::Float64MultiArray command;
+    command.data = msg.u;
+    command_pub_.publish(command);
+  }
+  applied_pub_.publish(msg);
 }
 
 void ActuatorNode::tickLoop() {
@@ -139,7 +196,19 @@ void ActuatorNode::tickLoop() {
       applied_pub_.publish(toMsg(missed, plant_session_, controller_session_, true, now));
       continue;
     }
-    applied_pub_.publish(toMsg(buffer_.apply(k), plant_session_, controller_session_, false, now));
+    if (options_.apply_on_arrival) {
+      // Packets act on arrival; the tick only watches for the safe state.
+      AppliedControl watch;
+      watch.k = k;
+      watch.u = buffer_.lastApplied();
+      watch.held = true;
+      const double since_s = last_arrival_.isZero() ? 1e9 : (now - last_arrival_).toSec();
+      if (options_.output.hold_timeout_s > 0 && since_s >= options_.output.hold_timeout_s) {
+        output(watch, false, now);
+      }
+      continue;
+    }
+    output(buffer_.apply(k), false, now);
   }
 }
 
@@ -157,6 +226,15 @@ void ActuatorNode::publishCounters() {
   out.emplace_back("dds_samples_lost", control_in_->samplesLost());
   for (const auto& m : measurement_rejected_) out.emplace_back("measurement_rejected_" + m.first, m.second);
   out.emplace_back("rejected_bad_layout", rejectedBadLayout());
+  out.emplace_back("clipped", output_.clipped());
+  out.emplace_back("safe_state_entries", output_.safeStateEntries());
+  out.emplace_back("safe_state_instants", output_.safeStateInstants());
+  if (options_.apply_on_arrival) {
+    out.emplace_back("arrivals_applied", arrivals_applied_);
+    const double mean_s = arrivals_applied_ ? arrival_delay_sum_s_ / static_cast<double>(arrivals_applied_) : 0;
+    out.emplace_back("arrival_delay_mean_us", static_cast<uint64_t>(std::max(0.0, mean_s) * 1e6));
+    out.emplace_back("arrival_delay_max_us", static_cast<uint64_t>(std::max(0.0, arrival_delay_max_s_) * 1e6));
+  }
   const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), plant_session_, out);
   // Published outside the lock: this normal-priority thread must not hold what the real-time
   // loop threads wait for (priority inversion under load).

@@ -24,6 +24,7 @@
 #include "ncs_compensation/ControlPacket.h"
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/loop/actuator_buffer.h"
+#include "ncs_compensation/loop/actuator_output.h"
 #include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/loop/scenario.h"
 
@@ -33,8 +34,13 @@ namespace ncs {
 struct ActuatorNodeOptions {
   ActuatorMode mode = ActuatorMode::kCompensated;
   double plant_silence_periods = 5;  ///< stop ticking when the plant has been silent this long
+  bool command_output = false;       ///< output_type float64_multi_array: publish `command`
+  bool apply_on_arrival = false;     ///< apply U(s|s) when the packet arrives (delay-free reference)
+  ActuatorOutputOptions output;      ///< limits, hold timeout and safe command
 };
-ActuatorNodeOptions parseActuatorOptions(const class YamlReader& r);
+/// @param inputs q; @param actuator_phase θ (a real plant needs θ = 0: the model has no θT delay)
+ActuatorNodeOptions parseActuatorOptions(const class YamlReader& r, int inputs = 1,
+                                         double actuator_phase = 0.0);
 
 class ActuatorNode {
  public:
@@ -47,6 +53,8 @@ class ActuatorNode {
   void onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg);
   void tickLoop();
   void publishCounters();
+  /// Clips or replaces the buffer's decision, publishes `command` and `applied` (lock held).
+  void output(AppliedControl applied, bool deadline_miss, const ros::Time& now);
 
   ros::NodeHandle nh_;
   ros::NodeHandle private_nh_;
@@ -65,11 +73,16 @@ class ActuatorNode {
   uint64_t plant_sessions_ = 0;
   uint64_t controller_session_ = 0;
   std::map<std::string, uint64_t> measurement_rejected_;  // by reason
+  ActuatorOutput output_;
+  ros::Time last_arrival_;                // apply_on_arrival: last packet applied
+  double arrival_delay_sum_s_ = 0;        // apply_on_arrival: t_received - t_s
+  double arrival_delay_max_s_ = 0;
+  uint64_t arrivals_applied_ = 0;
 
   ros::CallbackQueue loop_queue_;
   std::unique_ptr<LoopQueueThread> loop_spinner_;
   ros::Subscriber measurement_sub_;  // local (plant host): always TCPROS
-  ros::Publisher applied_pub_, counters_pub_, receipts_pub_;
+  ros::Publisher applied_pub_, counters_pub_, receipts_pub_, command_pub_;
   ros::WallTimer counters_timer_;
   std::thread tick_thread_;
   // Last, so destroyed first: the DDS reader thread is joined before what its callback uses goes.

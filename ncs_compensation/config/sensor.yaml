@@ -1,0 +1,46 @@
+# sensor_node private parameters (~): the paper's sensor timestamping (Sec. 3.1) for a plant that
+# is not ours (docs/lab.md "Your own plant"). T, the warm-up W, the run length N and the sizes
+# n, q come from the scenario under `scenario` (searched upwards from the node's namespace; see
+# paper_scenario.yaml). Topics: subscribes `state` (the plant's state, see input_type) and
+# `applied` (AppliedControl of the local actuator: u_prev), publishes `measurement` (Measurement
+# at t_k = t_0 + kT on ROS time, k = -W..N: to the controller channel and the local actuator) and
+# `~counters` (Counters, 1 Hz and at shutdown: inputs, input_dropped_<reason> with reasons
+# unknown_joint | wrong_count | non_finite, samples, stale_input, applied_received,
+# applied_<reason> with stale | duplicate | malformed | future, prev_input_missing,
+# applied_other_session, rejected_bad_layout, dds_write_failures). Unknown keys are refused.
+
+# Type of `state`: joint_state (sensor_msgs/JointState) or float64_multi_array
+# (std_msgs/Float64MultiArray). Default joint_state. A `state` topic advertised with another type
+# is refused at start (exit code 3) naming this parameter, the topic and its type.
+input_type: joint_state
+
+# joint_state only (required): the n entries of X in the model's order, each `joint/field` with
+# field position | velocity | effort, e.g. [slider/position, hinge/position, slider/velocity,
+# hinge/velocity]. Exactly n entries. A message without one of the joints, or whose field array
+# does not have one entry per name, is dropped and counted (unknown_joint, wrong_count).
+state: [slider/position, hinge/position, slider/velocity, hinge/velocity]
+
+# float64_multi_array only (required there, refused with joint_state): the n indices into `data`,
+# model order, each 0..65535. A message too short for them is dropped (wrong_count).
+# indices: [0, 1, 2, 3]
+
+# An input older than this at t_k (seconds since it was received, on this node's ROS clock;
+# > 0 and < 3600, default 0.02) is refused: no measurement for k (never a made-up state), counted
+# as stale_input, warned once per episode of consecutive refusals. Set it to a few of the plant's
+# publishing periods.
+max_input_age_s: 0.02
+
+# Seconds to wait, once the connections are up, before the first sample k = -W ([0, 3600),
+# default 1.0), as plant_node.
+start_delay_s: 1.0
+
+# Seconds to wait for the subscribers below and a publisher of `state` before starting anyway
+# with a warning ((0, 3600), default 30).
+connection_timeout_s: 30.0
+
+# Subscribers of `measurement` to wait for (0..100, default 2: the controller's proxy and the
+# local actuator).
+expected_subscribers: 2
+
+# The loop channel, as in actuator.yaml: transport ros | dds, dds {domain_id, history_depth}.
+# transport: ros

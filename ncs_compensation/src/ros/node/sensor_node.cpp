@@ -1,0 +1,210 @@
+#include "ncs_compensation/ros/node/sensor_node.h"
+
+#include <ros/master.h>
+
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/ros/convert/msg_conversions.h"
+#include "ncs_compensation/ros/convert/param_yaml.h"
+#include "ncs_compensation/ros/runtime/node_runner.h"
+#include "ncs_compensation/ros/transport/loop_clock.h"
+
+namespace ncs {
+
+namespace {
+
+SensorOptions sensorOptions(const YamlReader& params, int states) {
+  params.rejectUnknownKeys(
+      withChannelKeys({"input_type", "state", "indices", "max_input_age_s", "start_delay_s",
+                       "connection_timeout_s", "expected_subscribers"}));
+  return parseSensorOptions(params, states);
+}
+
+}  // namespace
+
+SensorNode::SensorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
+    : nh_(nh),
+      private_nh_(private_nh),
+      scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
+      session_(newSessionId()),
+      sampler_(sensorOptions(privateParams(private_nh), scenario_.plant.stateSize()),
+               scenario_.plant.stateSize(), scenario_.plant.inputSize()),
+      current_k_(-scenario_.warmup_steps - 1) {
+  measurement_out_ = std::make_unique<ChannelSender<ncs_compensation::Measurement>>(
+      nh_, "measurement", parseChannelOptions(privateParams(private_nh)));
+  counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
+  if (sampler_.options().input_type == SensorInputType::kJointState) {
+    state_sub_ = subscribeLoop<sensor_msgs::JointState>(
+        nh_, "state", &loop_queue_, [this](const auto& m) { onJointState(m); }, 10);
+  } else {
+    state_sub_ = subscribeLoop<std_msgs::Float64MultiArray>(
+        nh_, "state", &loop_queue_, [this](const auto& m) { onArray(m); }, 10);
+  }
+  applied_sub_ = subscribeLoop<ncs_compensation::AppliedControl>(
+      nh_, "applied", &loop_queue_, [this](const auto& m) { onApplied(m); });
+  checkStateTopicType();
+  counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0),
+                                        [this](const ros::WallTimerEvent&) { publishCounters(); });
+}
+
+SensorNode::~SensorNode() {
+  if (run_thread_.joinable()) run_thread_.join();
+}
+
+void SensorNode::checkStateTopicType() const {
+  const bool joint = sampler_.options().input_type == SensorInputType::kJointState;
+  const std::string expected = joint ? "sensor_msgs/JointState" : "std_msgs/Float64MultiArray";
+  ros::master::V_TopicInfo topics;
+  if (!ros::master::getTopics(topics)) return;
+  for (const auto& t : topics) {
+    if (t.name == state_sub_.getTopic() && t.datatype != expected) {
+      throw ConfigError("param " + private_nh_.resolveName("input_type"),
+                        std::string(joint ? "joint_state" : "float64_multi_array") + " for topic " +
+                            t.name + " of type " + t.datatype,
+                        "the state topic must be of type " + expected);
+    }
+  }
+}
+
+void SensorNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
+  const double now_s = ros::Time::now().toSec();
+  std::lock_guard<std::mutex> lock(mutex_);
+  InputDrop why;
+  const auto x =
+      sampler_.fromJointState({&msg->name, {&msg->position, &msg->velocity, &msg->effort}}, &why);
+  if (!x) {
+    ROS_WARN_THROTTLE(1.0, "%s: dropped a JointState on %s: %s (see ~state); counted",
+                      ros::this_node::getName().c_str(), state_sub_.getTopic().c_str(),
+                      toString(why));
+    return;
+  }
+  sampler_.offer(*x, now_s);
+}
+
+void SensorNode::onArray(const std_msgs::Float64MultiArray::ConstPtr& msg) {
+  const double now_s = ros::Time::now().toSec();
+  std::lock_guard<std::mutex> lock(mutex_);
+  InputDrop why;
+  const auto x = sampler_.fromArray(msg->data, &why);
+  if (!x) {
+    ROS_WARN_THROTTLE(1.0, "%s: dropped a Float64MultiArray on %s: %s (see ~indices); counted",
+                      ros::this_node::getName().c_str(), state_sub_.getTopic().c_str(),
+                      toString(why));
+    return;
+  }
+  sampler_.offer(*x, now_s);
+}
+
+void SensorNode::onApplied(const ncs_compensation::AppliedControl::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (msg->plant_session != session_) {
+    ++applied_other_session_;
+    return;
+  }
+  Eigen::VectorXd u = toVector(msg->u, scenario_.plant.inputSize());
+  sampler_.recordApplied(msg->k, u, current_k_);
+}
+
+bool SensorNode::waitForConnections() {
+  const SensorOptions& o = sampler_.options();
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(o.connection_timeout_s);
+  while (!stopRequested()) {
+    checkStateTopicType();
+    const bool ready =
+        measurement_out_->subscribers() >= static_cast<uint32_t>(o.expected_subscribers) &&
+        state_sub_.getNumPublishers() >= 1;
+    if (ready) return true;
+    if (ros::WallTime::now() > deadline) {
+      ROS_WARN(
+          "%s: after %.1f s only %u of %d subscribers of %s and %u publishers of %s; starting "
+          "anyway",
+          ros::this_node::getName().c_str(), o.connection_timeout_s,
+          measurement_out_->subscribers(), o.expected_subscribers,
+          measurement_out_->describe().c_str(), state_sub_.getNumPublishers(),
+          state_sub_.getTopic().c_str());
+      return true;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+  return false;
+}
+
+void SensorNode::run() {
+  if (!waitForConnections()) return;
+  promoteToRealtime("sensor sampling");
+  const double T = scenario_.sampling_period_s;
+  const int64_t first_k = -scenario_.warmup_steps;
+  // As the simulator: t_0 such that the first sample, k = -W, is start_delay_s from now.
+  const ros::Time t0 = ros::Time::now() + ros::Duration(sampler_.options().start_delay_s -
+                                                        static_cast<double>(first_k) * T);
+  ROS_INFO("%s: session %lu, T = %g s, k = %ld..%ld, state from %s",
+           ros::this_node::getName().c_str(), static_cast<unsigned long>(session_), T,
+           static_cast<long>(first_k), static_cast<long>(scenario_.steps),
+           state_sub_.getTopic().c_str());
+  for (int64_t k = first_k; k <= scenario_.steps; ++k) {
+    const ros::Time t_k = gridInstant(t0, T, k);
+    if (!sleepUntil(t_k, [] { return stopRequested(); })) return;
+    ncs_compensation::Measurement msg;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      current_k_ = k;
+      const PrevInput prev = sampler_.prevInput(k);
+      const SensorTake take = sampler_.take(t_k.toSec());
+      if (!take.x) {
+        if (take.stale_episode_started) {
+          ROS_WARN(
+              "%s: no fresh input on %s at k = %ld (newest %s, limit max_input_age_s = %g s): no "
+              "measurement until one arrives; counted as stale_input",
+              ros::this_node::getName().c_str(), state_sub_.getTopic().c_str(),
+              static_cast<long>(k),
+              take.input_age_s < 0 ? "none yet"
+                                   : (std::to_string(take.input_age_s) + " s old").c_str(),
+              sampler_.options().max_input_age_s);
+        }
+        continue;
+      }
+      if (k > first_k) {
+        msg.u_prev = toStd(prev.u);
+        msg.prev_deadline_miss = prev.deadline_miss;
+      }
+      msg.plant_session = session_;
+      msg.sequence = sequence_++;
+      msg.k = k;
+      msg.x = toStd(*take.x);
+      for (const auto& c : sampler_.counters()) {
+        if (c.first == "prev_input_missing") msg.deadline_misses = c.second;
+      }
+    }
+    msg.sample_stamp = t_k;
+    msg.header.stamp = t_k;
+    msg.send_stamp = ros::Time::now();
+    measurement_out_->send(msg);
+  }
+  ROS_INFO("%s: run complete (k = %ld), %lu stale inputs", ros::this_node::getName().c_str(),
+           static_cast<long>(scenario_.steps), static_cast<unsigned long>(sampler_.staleInputs()));
+  publishCounters();
+}
+
+void SensorNode::publishCounters() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  std::vector<std::pair<std::string, uint64_t>> out = sampler_.counters();
+  out.emplace_back("applied_other_session", applied_other_session_);
+  out.emplace_back("rejected_bad_layout", rejectedBadLayout());
+  out.emplace_back("dds_write_failures", measurement_out_->writeFailures());
+  const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), session_, out);
+  // Published outside the lock: the real-time sampling thread must not wait for this one.
+  lock.unlock();
+  counters_pub_.publish(msg);
+}
+
+void SensorNode::spin() {
+  loop_spinner_ = std::make_unique<LoopQueueThread>(&loop_queue_);
+  ros::AsyncSpinner main_spinner(1);
+  main_spinner.start();
+  run_thread_ = std::thread([this] { run(); });
+  waitForStop();
+  run_thread_.join();
+  loop_spinner_->join();
+  publishCounters();
+}
+
+}  // namespace ncs
