@@ -8,17 +8,17 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-find_package(catkin REQUIRED COMPONENTS roscpp ncs_compensation)
+find_package(catkin REQUIRED COMPONENTS roscpp std_msgs sensor_msgs ncs_compensation)
 find_package(Eigen3 REQUIRED NO_MODULE)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ncs_plant_core
-  CATKIN_DEPENDS roscpp ncs_compensation
+  CATKIN_DEPENDS roscpp std_msgs sensor_msgs ncs_compensation
   DEPENDS EIGEN3)
 
 # ROS-free core (DESIGN.md §4): sampling clock, simulated plant and sensor.
-add_library(ncs_plant_core src/plant_simulator.cpp)
+add_library(ncs_plant_core src/plant_simulator.cpp src/cartpole.cpp)
 target_include_directories(ncs_plant_core PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(ncs_plant_core PUBLIC ${catkin_LIBRARIES} Eigen3::Eigen)
 
@@ -28,7 +28,11 @@ target_link_libraries(ncs_plant_ros PUBLIC ncs_plant_core ${catkin_LIBRARIES})
 add_executable(plant_node src/nodes/plant_node_main.cpp)
 target_link_libraries(plant_node ncs_plant_ros)
 
-install(TARGETS ncs_plant_core ncs_plant_ros plant_node
+# The example lab plant (docs/lab.md): a plain ROS node, sensor_msgs/std_msgs only.
+add_executable(cartpole_node src/cartpole_node.cpp)
+target_link_libraries(cartpole_node ncs_plant_core ${catkin_LIBRARIES})
+
+install(TARGETS ncs_plant_core ncs_plant_ros plant_node cartpole_node
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
@@ -37,4 +41,8 @@ install(DIRECTORY include/ncs_plant/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTIN
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_plant_simulator test/test_plant_simulator.cpp)
   target_link_libraries(test_plant_simulator ncs_plant_core gtest_main)
+  catkin_add_gtest(test_cartpole test/test_cartpole.cpp)
+  target_link_libraries(test_cartpole ncs_plant_core gtest_main)
+  target_compile_definitions(test_cartpole PRIVATE
+    NCS_CARTPOLE_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config/cartpole_scenario.yaml")
 endif()

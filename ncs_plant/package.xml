@@ -8,6 +8,8 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
+  <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
   <depend>ncs_compensation</depend>
   <depend>eigen</depend>
   <test_depend>gtest</test_depend>
