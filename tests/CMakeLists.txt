@@ -46,6 +46,15 @@ if(CATKIN_ENABLE_TESTING)
     NCS_PLANT_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_plant")
   add_dependencies(test_network_faults plant_node controller_node actuator_node delay_proxy_node)
 
+  # The lab loop around the example cart-pole (docs/lab.md "Your own plant").
+  add_rostest_gtest(test_lab_loop rostest/lab_loop.test rostest/test_lab_loop.cpp)
+  target_include_directories(test_lab_loop PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_lab_loop ${catkin_LIBRARIES})
+  target_compile_definitions(test_lab_loop PRIVATE
+    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
+    NCS_PLANT_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_plant")
+  add_dependencies(test_lab_loop sensor_node cartpole_node controller_node actuator_node delay_proxy_node)
+
   # rosbag round trip of a whole run (shell-driven: two launches in sequence).
   catkin_run_tests_target("bag" "replay" "bag-replay.xml"
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bag_replay.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/bag-replay.xml"

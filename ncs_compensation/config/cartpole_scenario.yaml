@@ -8,7 +8,9 @@
 # nonlinear plant at the upright rest (M = 1 kg, m = 0.1 kg, l = 0.5 m, g = 9.81 m/s^2:
 # cartPoleLinearization), discretized by zero-order hold for T = 0.05 s (exponential of
 # [[A, B], [0, 0]] T: zeroOrderHold), and the discrete LQR gain for Q = diag(1, 10, 1, 1),
-# R = 0.1 (Riccati iteration). Rounded to 10 significant digits.
+# R = 1 (Riccati iteration). Rounded to 10 significant digits. R = 1 rather than a faster gain:
+# the compensated loop predicts with (A - BK)^r X(s) (eq. 8), which a push makes inexact; with
+# R = 0.1 it loses the pole over ages up to 3 (T = 50 ms), with R = 1 it regulates.
 
 name: "cart-pole example (lab): upright regulation after a push, P^r over ages {1,2,3}, T = 50 ms"
 
@@ -40,7 +42,7 @@ uncertainty:
   kind: zero
 
 controller:
-  K: [[-2.284278954, -39.96841442, -4.336585512, -10.3242077]]
+  K: [[-0.7834163546, -28.03788001, -1.835313825, -7.146046249]]
   feedforward: auto
   m: 3
   horizon: 3

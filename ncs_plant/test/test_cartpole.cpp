@@ -74,7 +74,7 @@ Eigen::MatrixXd dlqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const E
 
 // The example scenario's plant and gain are this computation's (printed, rounded to 10
 // significant digits in ncs_compensation/config/cartpole_scenario.yaml): ZOH of the upright
-// linearization for its T, and the LQR gain for Q = diag(1, 10, 1, 1), R = 0.1.
+// linearization for its T, and the LQR gain for Q = diag(1, 10, 1, 1), R = 1.
 TEST(CartPole, ExampleScenarioIsTheDiscretizedLinearization) {
   const Scenario s = loadScenario(NCS_CARTPOLE_SCENARIO);
   const CartPoleParams p;
@@ -84,7 +84,7 @@ TEST(CartPole, ExampleScenarioIsTheDiscretizedLinearization) {
   Eigen::MatrixXd Ad, Bd;
   zeroOrderHold(A, B, s.sampling_period_s, &Ad, &Bd);
   const Eigen::Vector4d q(1.0, 10.0, 1.0, 1.0);
-  const Eigen::MatrixXd K = dlqr(Ad, Bd, q.asDiagonal(), Eigen::MatrixXd::Constant(1, 1, 0.1));
+  const Eigen::MatrixXd K = dlqr(Ad, Bd, q.asDiagonal(), Eigen::MatrixXd::Constant(1, 1, 1.0));
   const Eigen::IOFormat row(10, 0, ", ", ", ", "[", "]", "[", "]");
   std::cout << "T = " << s.sampling_period_s << " s\nA: " << Ad.format(row)
             << "\nB: " << Bd.format(row) << "\nK: " << K.format(row) << "\n";

@@ -53,6 +53,11 @@ inline const std::map<std::string, NodeSpec>& loopNodeSpecs() {
         {"control:=actuator/control", "measurement:=plant/measurement", "applied:=actuator/applied"}}},
       {"proxy_measurement", {NCS_BIN_DIR "/delay_proxy_node", {"in:=plant/measurement", "out:=controller/measurement"}}},
       {"proxy_control", {NCS_BIN_DIR "/delay_proxy_node", {"in:=controller/control", "out:=actuator/control"}}},
+      // The lab loop (lab_loop.launch): a foreign plant, its sensor, the actuator's `command`.
+      {"sensor",
+       {NCS_BIN_DIR "/sensor_node",
+        {"state:=joint_states", "measurement:=plant/measurement", "applied:=actuator/applied"}}},
+      {"cartpole", {NCS_PLANT_BIN_DIR "/cartpole_node", {}}},
   };
   return specs;
 }

@@ -1,0 +1,255 @@
+// The lab loop (docs/lab.md "Your own plant"): the example cart-pole, a plain ROS node on
+// sensor_msgs/std_msgs, closed through sensor_node, the delay proxies, the controller and the
+// actuator's `command`. Each case runs a loop of its own in its own namespace, nodes started and
+// killed by pid (loop_harness.h). Checked: the sensor's stamps on the grid, stale input refused
+// (never a made-up state), u_prev = the actuator's value, the compensated loop regulating after a
+// push where the uncompensated one does worse on the same ages, the safe command after a
+// controller kill and the recovery, and bad configurations refused or counted.
+#include <cmath>
+#include <cstdio>
+
+#include "loop_fixture.h"
+
+namespace ncs {
+namespace {
+
+using ncs_test::LoopRecorder;
+
+const std::vector<std::string> kLabOrder = {"proxy_measurement", "proxy_control", "controller",
+                                            "actuator",          "cartpole",      "sensor"};
+
+class LabLoop : public ncs_test::LoopFixture {
+ protected:
+  /// Waits for a measurement with k >= @p k.
+  bool waitForK(int64_t k, double timeout_s) {
+    return LoopRecorder::waitFor(
+        [&] {
+          const auto m = rec_->measurements();
+          return !m.empty() && m.back().msg.k >= k;
+        },
+        timeout_s);
+  }
+  /// Waits for @p node to exit; its exit code, or -1 when it still runs after @p timeout_s.
+  int exitCode(const std::string& node, double timeout_s) {
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    int status = 0;
+    while (ros::WallTime::now() < deadline) {
+      if (waitpid(loop_->pid(node), &status, WNOHANG) == loop_->pid(node)) {
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      ros::WallDuration(0.02).sleep();
+    }
+    return -1;
+  }
+};
+
+struct Regulation {
+  double iae = 0;        ///< sum over k = 0..N-1 of |phi(k) - 0|, rad (the set-point is upright)
+  double max_angle = 0;  ///< max |phi|, rad
+  int samples = 0;
+  std::vector<int64_t> ages;  ///< the actuator's applied age per k >= 0
+};
+
+Regulation regulation(const LoopRecorder& rec, int64_t steps) {
+  Regulation r;
+  for (const auto& m : rec.measurements()) {
+    if (m.msg.k < 0 || m.msg.k >= steps) continue;
+    r.iae += std::abs(m.msg.x[1]);
+    r.max_angle = std::max(r.max_angle, std::abs(m.msg.x[1]));
+    ++r.samples;
+  }
+  for (const auto& a : rec.applied())
+    if (a.msg.k >= 0 && a.msg.k < steps) r.ages.push_back(a.msg.age);
+  return r;
+}
+
+TEST_F(LabLoop, SensorStampsOnTheGridReportsUPrevAndRefusesStaleInput) {
+  makeLoop("/lab_grid");
+  start(kLabOrder, 0.0);
+  ASSERT_TRUE(waitForK(10, 20.0)) << "no measurements; logs in " << ncs_test::logDir();
+  const auto before = rec_->measurements();
+  const auto& first = before.front().msg;
+  EXPECT_EQ(first.k, -scenario_.warmup_steps);
+  for (size_t i = 0; i < before.size(); ++i) {
+    const auto& m = before[i].msg;
+    EXPECT_EQ(m.k, first.k + static_cast<int64_t>(i)) << "a sample is missing";
+    const double off_grid = (m.sample_stamp - first.sample_stamp).toSec() -
+                            static_cast<double>(m.k - first.k) * period_s_;
+    EXPECT_LT(std::abs(off_grid), 1e-6) << "k = " << m.k;
+    EXPECT_EQ(m.x.size(), 4u);
+  }
+  // u_prev of k is exactly what the actuator output for k − 1.
+  int compared = 0;
+  for (const auto& m : before) {
+    for (const auto& a : rec_->applied()) {
+      if (a.msg.k == m.msg.k - 1 && a.msg.plant_session == m.msg.plant_session &&
+          !m.msg.prev_deadline_miss) {
+        ASSERT_EQ(m.msg.u_prev.size(), 1u);
+        EXPECT_EQ(m.msg.u_prev[0], a.msg.u[0]) << "k = " << m.msg.k;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GE(compared, 5);
+
+  // The plant stops publishing: no measurement at all (never the last state again), counted.
+  loop_->signal("cartpole", SIGKILL);
+  const ros::WallTime killed = ros::WallTime::now();
+  ros::WallDuration(1.0).sleep();
+  int after_kill = 0;
+  for (const auto& m : rec_->measurements())
+    if (m.at > killed + ros::WallDuration(0.1)) ++after_kill;
+  EXPECT_EQ(after_kill, 0) << "a measurement without a fresh input";
+  const auto stale = rec_->countersAfter("sensor", ros::WallTime::now(), 3.0);
+  ASSERT_FALSE(stale.empty());
+  EXPECT_GE(stale.at("stale_input"), 10u) << "1 s at T = 50 ms";
+
+  // It comes back: samples resume on the same grid.
+  loop_->start("cartpole");
+  const int64_t k_gap = rec_->measurements().back().msg.k;
+  ASSERT_TRUE(waitForK(k_gap + 5, 10.0)) << "no measurements after the plant's restart";
+  const auto& last = rec_->measurements().back().msg;
+  const double off_grid = (last.sample_stamp - first.sample_stamp).toSec() -
+                          static_cast<double>(last.k - first.k) * period_s_;
+  EXPECT_LT(std::abs(off_grid), 1e-6);
+  EXPECT_GT(last.k, k_gap + 10) << "the instants without input were skipped, not filled";
+  std::printf(
+      "grid: %zu samples before the plant stopped, %lu stale instants, resumed at k = %ld\n",
+      before.size(), static_cast<unsigned long>(stale.at("stale_input")),
+      static_cast<long>(last.k));
+}
+
+TEST_F(LabLoop, CompensatedRegulatesAfterAPushUncompensatedDoesWorseOnTheSameAges) {
+  const int64_t steps = scenario_.steps;
+  std::map<std::string, Regulation> runs;
+  std::map<std::string, uint64_t> free_counters;
+  for (const std::string variant : {"delay_free", "compensated", "uncompensated"}) {
+    makeLoop("/lab_" + variant, variant == "compensated" ? "params" : variant);
+    start(kLabOrder, 0.0);
+    ASSERT_TRUE(waitForK(steps, 30.0))
+        << variant << ": the run did not complete; logs in " << ncs_test::logDir();
+    runs[variant] = regulation(*rec_, steps);
+    if (variant == "delay_free")
+      free_counters = rec_->countersAfter("actuator", ros::WallTime::now(), 3.0);
+    loop_->stopAll();
+  }
+  const Regulation &free = runs["delay_free"], &comp = runs["compensated"],
+                   &unc = runs["uncompensated"];
+  for (const auto& r : runs) EXPECT_EQ(r.second.samples, steps) << r.first << ": samples missing";
+  EXPECT_EQ(comp.ages, unc.ages) << "the two loops must see the same ages (seeded proxy)";
+  EXPECT_LT(comp.max_angle, 0.3) << "the compensated loop keeps the pole up";
+  EXPECT_GT(unc.iae, 1.5 * comp.iae) << "the uncompensated loop must do measurably worse";
+  const double mean_us =
+      free_counters.count("arrival_delay_mean_us") ? free_counters.at("arrival_delay_mean_us") : -1;
+  const double max_us =
+      free_counters.count("arrival_delay_max_us") ? free_counters.at("arrival_delay_max_us") : -1;
+  std::printf(
+      "IAE(phi) delay-free %.4f, compensated %.4f (%.2f x), uncompensated %.4f (%.2f x); max |phi| "
+      "%.3f, "
+      "%.3f, %.3f rad; delay-free loop's computation + transport delay mean %.0f us, max %.0f us\n",
+      free.iae, comp.iae, comp.iae / free.iae, unc.iae, unc.iae / free.iae, free.max_angle,
+      comp.max_angle, unc.max_angle, mean_us, max_us);
+  RecordProperty("iae_compensated_over_delay_free", std::to_string(comp.iae / free.iae));
+  RecordProperty("iae_uncompensated_over_delay_free", std::to_string(unc.iae / free.iae));
+}
+
+TEST_F(LabLoop, ControllerKilledSafeCommandWithinHoldTimeoutThenRecovery) {
+  const double hold_timeout_s = 0.5;
+  makeLoop("/lab_safe");
+  start(kLabOrder, 0.0);
+  ASSERT_TRUE(waitForK(10, 20.0)) << "no measurements; logs in " << ncs_test::logDir();
+  loop_->signal("controller", SIGKILL);
+  const ros::WallTime killed = ros::WallTime::now();
+  ncs_test::Received<ncs_compensation::AppliedControl> safe;
+  ASSERT_TRUE(LoopRecorder::waitFor(
+      [&] {
+        for (const auto& a : rec_->applied())
+          if (a.msg.safe_state) {
+            safe = a;
+            return true;
+          }
+        return false;
+      },
+      5.0))
+      << "no safe command after the controller was killed";
+  ros::Time last_fresh;
+  for (const auto& a : rec_->applied())
+    if (a.msg.header.stamp < safe.msg.header.stamp && !a.msg.held && a.msg.age >= 0)
+      last_fresh = a.msg.header.stamp;
+  const double fresh_to_safe_s = (safe.msg.header.stamp - last_fresh).toSec();
+  const double kill_to_safe_s = (safe.at - killed).toSec();
+  EXPECT_GE(fresh_to_safe_s, hold_timeout_s - 1e-6);
+  EXPECT_LE(fresh_to_safe_s, hold_timeout_s + period_s_ + 0.01)
+      << "the first tick after the timeout";
+  EXPECT_EQ(safe.msg.u[0], 0.0) << "safe_command default zeros";
+  // The buffer plays out H instants after the last packet, then holds: the kill-to-safe latency
+  // is at most (H + 1) T + hold_timeout_s (+ a period of tick granularity).
+  EXPECT_LE(kill_to_safe_s, (horizon_ + 2) * period_s_ + hold_timeout_s + 0.1);
+
+  const ros::WallTime restart = ros::WallTime::now();
+  loop_->start("controller");
+  ncs_test::Received<ncs_compensation::AppliedControl> recovered;
+  ASSERT_TRUE(LoopRecorder::waitFor(
+      [&] {
+        for (const auto& a : rec_->applied())
+          if (a.at > restart && !a.msg.safe_state && !a.msg.held) {
+            recovered = a;
+            return true;
+          }
+        return false;
+      },
+      5.0))
+      << "the actuator did not leave the safe state after the controller's restart";
+  const auto counters = rec_->countersAfter("actuator", ros::WallTime::now(), 3.0);
+  ASSERT_FALSE(counters.empty());
+  EXPECT_EQ(counters.at("safe_state_entries"), 1u);
+  std::printf(
+      "safe stop: last fresh packet to safe command %.3f s (hold_timeout_s %.3f), controller kill "
+      "to "
+      "safe command %.3f s; restart to first fresh packet applied %.3f s\n",
+      fresh_to_safe_s, hold_timeout_s, kill_to_safe_s, (recovered.at - restart).toSec());
+  RecordProperty("kill_to_safe_s", std::to_string(kill_to_safe_s));
+}
+
+TEST_F(LabLoop, BadConfigurationsAreRefusedOrCounted) {
+  // Wrong entry count: refused at start (exit code 3, ConfigError).
+  makeLoop("/lab_bad_count", "bad_count");
+  loop_->start("sensor");
+  EXPECT_EQ(exitCode("sensor", 15.0), 3) << "state with 3 entries for n = 4";
+  // A state topic of another type than input_type's: refused.
+  makeLoop("/lab_bad_type", "bad_type");
+  loop_->start("cartpole");
+  ASSERT_TRUE(
+      LoopRecorder::waitFor([&] { return ncs_test::registeredPid(loop_->name("cartpole")) > 0; }, 10.0));
+  loop_->start("sensor");
+  EXPECT_EQ(exitCode("sensor", 15.0), 3) << "float64_multi_array on a JointState topic";
+  loop_->stopAll();
+  // A real plant's command with θ > 0 the model does not contain: refused.
+  XmlRpc::XmlRpcValue scenario;
+  ASSERT_TRUE(ros::param::get("/scenario", scenario));
+  scenario["actuator_phase"] = 0.5;
+  ros::param::set("/lab_bad_phase/scenario", scenario);
+  makeLoop("/lab_bad_phase");
+  loop_->start("actuator");
+  EXPECT_EQ(exitCode("actuator", 15.0), 3)
+      << "output_type float64_multi_array at actuator_phase 0.5";
+  // A joint that is not in the message: every input dropped and counted, no measurement, no crash.
+  makeLoop("/lab_bad_name", "bad_name");
+  loop_->start("cartpole");
+  loop_->start("sensor");
+  ros::WallDuration(2.0).sleep();
+  const auto counters = rec_->countersAfter("sensor", ros::WallTime::now(), 3.0);
+  ASSERT_FALSE(counters.empty());
+  EXPECT_GT(counters.at("input_dropped_unknown_joint"), 100u) << "JointState at 500 Hz";
+  EXPECT_EQ(counters.at("samples"), 0u);
+  EXPECT_GT(counters.at("stale_input"), 0u);
+  EXPECT_TRUE(rec_->measurements().empty());
+  EXPECT_TRUE(loop_->running("sensor") && loop_->running("cartpole"));
+}
+
+}  // namespace
+}  // namespace ncs
+
+int main(int argc, char** argv) {
+  return ncs_test::runLoopTests(argc, argv, "test_lab_loop");
+}
