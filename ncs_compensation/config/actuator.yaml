@@ -49,7 +49,9 @@ apply_on_arrival: false
 # Safe state: when no packet with age <= H has been applied for this long (seconds, [0, 3600);
 # 0 = default: hold the last value without limit, the paper's Sec. 3.3), the actuator outputs
 # safe_command, flags it (AppliedControl.safe_state), counts it (safe_state_entries,
-# safe_state_instants) and leaves it on the next fresh packet.
+# safe_state_instants) and leaves it on the next fresh packet. With output_type
+# float64_multi_array it is also output once when the plant's samples stop (plant_silence_periods;
+# counted as safe_state_plant_silent), since no tick follows then.
 hold_timeout_s: 0
 
 # The safe command, q entries within [u_min, u_max]; default zeros.

@@ -103,6 +103,9 @@ TEST_F(LabLoop, SensorStampsOnTheGridReportsUPrevAndRefusesStaleInput) {
   const auto stale = rec_->countersAfter("sensor", ros::WallTime::now(), 3.0);
   ASSERT_FALSE(stale.empty());
   EXPECT_GE(stale.at("stale_input"), 10u) << "1 s at T = 50 ms";
+  const auto actuator = rec_->countersAfter("actuator", ros::WallTime::now(), 3.0);
+  ASSERT_FALSE(actuator.empty());
+  EXPECT_EQ(actuator.at("safe_state_plant_silent"), 1u) << "the safe command once the plant's samples stop";
 
   // It comes back: samples resume on the same grid.
   loop_->start("cartpole");

@@ -169,7 +169,19 @@ void ActuatorNode::tickLoop() {
                             options_.plant_silence_periods * period_s_;
       if (!plant_alive) {
         k = 0;
+        // The plant's sensor went silent: no instant to apply, but a real plant must not keep the
+        // last command forever either.
+        if (have_grid_ && options_.command_output && options_.output.hold_timeout_s > 0 && !silence_safe_sent_) {
+          std_msgs::Float64MultiArray command;
+          command.data = toStd(options_.output.safe_command);
+          command_pub_.publish(command);
+          silence_safe_sent_ = true;
+          ++silence_safe_commands_;
+          ROS_WARN("%s: no sample from the plant for %g periods: safe command output",
+                   ros::this_node::getName().c_str(), options_.plant_silence_periods);
+        }
       } else {
+        silence_safe_sent_ = false;
         k = next_k_;
         target = gridInstant(t0_, period_s_, k, scenario_.actuator_phase);
       }
@@ -229,6 +241,7 @@ void ActuatorNode::publishCounters() {
   out.emplace_back("clipped", output_.clipped());
   out.emplace_back("safe_state_entries", output_.safeStateEntries());
   out.emplace_back("safe_state_instants", output_.safeStateInstants());
+  out.emplace_back("safe_state_plant_silent", silence_safe_commands_);
   if (options_.apply_on_arrival) {
     out.emplace_back("arrivals_applied", arrivals_applied_);
     const double mean_s = arrivals_applied_ ? arrival_delay_sum_s_ / static_cast<double>(arrivals_applied_) : 0;

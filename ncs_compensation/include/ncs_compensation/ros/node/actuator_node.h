@@ -78,6 +78,8 @@ class ActuatorNode {
   double arrival_delay_sum_s_ = 0;        // apply_on_arrival: t_received - t_s
   double arrival_delay_max_s_ = 0;
   uint64_t arrivals_applied_ = 0;
+  bool silence_safe_sent_ = false;        // the safe command was output when the plant went silent
+  uint64_t silence_safe_commands_ = 0;
 
   ros::CallbackQueue loop_queue_;
   std::unique_ptr<LoopQueueThread> loop_spinner_;
