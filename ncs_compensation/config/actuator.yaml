@@ -32,7 +32,8 @@ plant_silence_periods: 5
 #     ros_control JointGroup*Controller convention), published at each tick. The value acts from
 #     the instant it is output, so the scenario must have actuator_phase 0 (U(k|s) output at t_k,
 #     from the packets that arrived before t_k: ages >= 1, the zero-order-hold model exact);
-#     θ > 0 would add θT of input delay the model does not contain, and is refused.
+#     θ > 0 adds θT of input delay: accepted only when the model contains it (a `plant.continuous`
+#     scenario, whose model at θ > 0 is the augmented [x; u(k-1)] one), refused otherwise.
 output_type: none
 
 # true: the co-located delay-free reference. Each accepted packet's U(s|s) is output on arrival

@@ -11,7 +11,8 @@
 
 namespace ncs {
 
-ActuatorNodeOptions parseActuatorOptions(const YamlReader& r, int inputs, double actuator_phase) {
+ActuatorNodeOptions parseActuatorOptions(const YamlReader& r, int inputs, double actuator_phase,
+                                         bool model_has_input_delay) {
   r.rejectUnknownKeys(withChannelKeys({"mode", "plant_silence_periods", "output_type", "apply_on_arrival",
                                        "u_min", "u_max", "hold_timeout_s", "safe_command"}));
   ActuatorNodeOptions o;
@@ -35,11 +36,11 @@ ActuatorNodeOptions parseActuatorOptions(const YamlReader& r, int inputs, double
   // On a real plant the value acts from the instant it is output: at θ > 0 the plant sees θT of
   // input delay the discrete model must contain (the augmented [x; u(k-1)] model), else the
   // zero-order-hold prediction is wrong.
-  if (o.command_output && actuator_phase != 0.0) {
+  if (o.command_output && actuator_phase != 0.0 && !model_has_input_delay) {
     throw ConfigError(r.where("output_type"), "float64_multi_array with scenario actuator_phase " +
                                                   std::to_string(actuator_phase),
                       "a real plant needs actuator_phase 0 (U(k|s) applied at t_k), or a model that "
-                      "contains the θT input delay");
+                      "contains the θT input delay (plant.continuous: the augmented [x; u(k-1)] model)");
   }
   o.apply_on_arrival = r.getBool("apply_on_arrival", false);
   o.output = parseActuatorOutputOptions(r, inputs);
@@ -51,7 +52,7 @@ ActuatorNode::ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       private_nh_(private_nh),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       options_(parseActuatorOptions(privateParams(private_nh), scenario_.plant.inputSize(),
-                                    scenario_.actuator_phase)),
+                                    scenario_.actuator_phase, scenario_.isAugmented())),
       period_s_(scenario_.sampling_period_s),
       buffer_(scenario_.plant.inputSize(), scenario_.horizon, options_.mode),
       output_(options_.output) {
@@ -77,7 +78,7 @@ ActuatorNode::~ActuatorNode() {
 }
 
 void ActuatorNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
-  const Eigen::VectorXd x = measurementState(*msg, scenario_.plant.stateSize(), scenario_.plant.inputSize());
+  const Eigen::VectorXd x = measurementState(*msg, scenario_.measuredStates(), scenario_.plant.inputSize());
   const StampVerdict stamp = checkSampleStamp(msg->sample_stamp);
   // kT and t_0 = t_k - kT must fit ros::Duration and ros::Time (an absurd k would throw in the
   // callback).

@@ -26,8 +26,8 @@ SensorNode::SensorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       private_nh_(private_nh),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       session_(newSessionId()),
-      sampler_(sensorOptions(privateParams(private_nh), scenario_.plant.stateSize()),
-               scenario_.plant.stateSize(), scenario_.plant.inputSize()),
+      sampler_(sensorOptions(privateParams(private_nh), scenario_.measuredStates()),
+               scenario_.measuredStates(), scenario_.plant.inputSize()),
       current_k_(-scenario_.warmup_steps - 1) {
   measurement_out_ = std::make_unique<ChannelSender<ncs_compensation::Measurement>>(
       nh_, "measurement", parseChannelOptions(privateParams(private_nh)));

@@ -38,9 +38,10 @@ struct ActuatorNodeOptions {
   bool apply_on_arrival = false;     ///< apply U(s|s) when the packet arrives (delay-free reference)
   ActuatorOutputOptions output;      ///< limits, hold timeout and safe command
 };
-/// @param inputs q; @param actuator_phase θ (a real plant needs θ = 0: the model has no θT delay)
+/// @param inputs q; @param actuator_phase θ; a real plant (output_type float64_multi_array) needs
+/// θ = 0 unless @p model_has_input_delay (the augmented model of a continuous plant contains θT)
 ActuatorNodeOptions parseActuatorOptions(const class YamlReader& r, int inputs = 1,
-                                         double actuator_phase = 0.0);
+                                         double actuator_phase = 0.0, bool model_has_input_delay = false);
 
 class ActuatorNode {
  public:
