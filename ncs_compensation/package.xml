@@ -16,6 +16,7 @@
   <build_depend>message_generation</build_depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
+  <depend>sensor_msgs</depend>
   <depend>rosbag</depend>
   <depend>diagnostic_updater</depend>
   <build_depend>roslib</build_depend>  <!-- bag_to_results finds the package's config at run time -->

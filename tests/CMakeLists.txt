@@ -71,6 +71,14 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_named_loops ${catkin_LIBRARIES})
   # The paper loop on a simulated clock at 10 x real time, checked by the paper loop's test node.
   add_rostest(rostest/sim_time_loop.test DEPENDENCIES test_paper_loop sim_clock)
+  # The lab loop around the example cart-pole (docs/lab.md "Your own plant").
+  add_rostest_gtest(test_lab_loop rostest/lab_loop.test rostest/test_lab_loop.cpp)
+  target_include_directories(test_lab_loop PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_lab_loop ${catkin_LIBRARIES})
+  target_compile_definitions(test_lab_loop PRIVATE
+    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
+    NCS_PLANT_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_plant")
+  add_dependencies(test_lab_loop sensor_node cartpole_node controller_node actuator_node delay_proxy_node)
 
   # rosbag round trip of a whole run (shell-driven: two launches in sequence).
   catkin_run_tests_target("bag" "replay" "bag-replay.xml"
