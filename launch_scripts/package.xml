@@ -8,4 +8,5 @@
   <buildtool_depend>catkin</buildtool_depend>
   <exec_depend>ncs_compensation</exec_depend>
   <exec_depend>ncs_plant</exec_depend>
+  <exec_depend>diagnostic_aggregator</exec_depend>
 </package>

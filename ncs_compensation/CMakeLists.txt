@@ -13,7 +13,8 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
   set(Python3_EXECUTABLE ${PYTHON_EXECUTABLE})
 endif()
-find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs rosbag)
+find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs rosbag diagnostic_updater
+             diagnostic_msgs)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Ceres REQUIRED)
@@ -27,12 +28,12 @@ generate_messages(DEPENDENCIES std_msgs)
 # Eigen, yaml-cpp, Ceres (fit) and CSDP (stability) only.
 set(NCS_CORE_LIBRARIES ncs_common ncs_cli ncs_model ncs_loop ncs_results ncs_network ncs_fit
                        ncs_stability)
-set(NCS_ROS_LIBRARIES ncs_ros_runtime ncs_ros_convert ncs_ros_transport ncs_ros_bag ncs_ros_node)
+set(NCS_ROS_LIBRARIES ncs_ros_runtime ncs_ros_loop_node ncs_ros_convert ncs_ros_transport ncs_ros_bag ncs_ros_node)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${NCS_CORE_LIBRARIES} ${NCS_ROS_LIBRARIES}
-  CATKIN_DEPENDS roscpp rosbag message_runtime std_msgs
+  CATKIN_DEPENDS roscpp rosbag message_runtime std_msgs diagnostic_updater diagnostic_msgs
   DEPENDS EIGEN3 YAML_CPP)
 
 # Include directories of the ROS side: the package's headers, roscpp's, and the generated messages.

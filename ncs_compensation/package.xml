@@ -15,6 +15,8 @@
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>rosbag</depend>
+  <depend>diagnostic_updater</depend>
+  <depend>diagnostic_msgs</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>libceres-dev</depend>

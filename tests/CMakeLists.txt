@@ -3,7 +3,7 @@ project(ncs_tests)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-find_package(catkin REQUIRED COMPONENTS roscpp std_msgs rostest ncs_compensation ncs_plant)
+find_package(catkin REQUIRED COMPONENTS roscpp std_msgs rostest ncs_compensation ncs_plant diagnostic_msgs)
 catkin_package()
 
 if(CATKIN_ENABLE_TESTING)

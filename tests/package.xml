@@ -13,4 +13,5 @@
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosbag</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
 </package>

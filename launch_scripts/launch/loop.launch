@@ -16,6 +16,13 @@
   <arg name="plant_side" default="true"/>                  <!-- false: no plant, no actuator (they run on another host) -->
 
   <arg name="tcp_nodelay" default="true"/>                 <!-- false only for the benchmark -->
+  <!-- true: diagnostic_aggregator's aggregator_node with launch_scripts/config/diagnostics_aggregator.yaml
+       (one per ROS graph: paper.launch starts it once for its three loops) -->
+  <arg name="diagnostics_aggregator" default="false"/>
+  <node if="$(arg diagnostics_aggregator)" pkg="diagnostic_aggregator" type="aggregator_node"
+        name="diagnostic_aggregator">
+    <rosparam file="$(find ncs_launch)/config/diagnostics_aggregator.yaml" command="load"/>
+  </node>
 
   <group ns="$(arg variant)">
     <param name="tcp_nodelay" value="$(arg tcp_nodelay)" type="bool"/>

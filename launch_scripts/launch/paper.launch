@@ -14,6 +14,9 @@
   <arg name="output" default="log"/>
   <arg name="logger_exit" default="true"/>
   <arg name="transport" default="ros"/>  <!-- the loops' channels: ros (TCPROS) | dds (Cyclone DDS) -->
+  <!-- true: diagnostic_aggregator's aggregator_node with launch_scripts/config/diagnostics_aggregator.yaml
+       (/diagnostics_agg, for rqt_robot_monitor; docs/ros_loop.md) -->
+  <arg name="diagnostics_aggregator" default="false"/>
   <!-- DDS: the unicast Cyclone config shipped in launch_scripts/cyclonedds unless CYCLONEDDS_URI is set -->
   <env name="CYCLONEDDS_URI" value="$(eval optenv('CYCLONEDDS_URI', 'file://' + find('ncs_launch') + '/cyclonedds/unicast.xml'))"/>
   <!-- rosbag record looks for new topics once a second: give it time before the first sample. -->
@@ -30,6 +33,7 @@
     <arg name="output" value="$(arg output)"/>
     <arg name="start_delay_s" value="$(arg start_delay_s)"/>
     <arg name="transport" value="$(arg transport)"/>
+    <arg name="diagnostics_aggregator" value="false"/>
   </include>
   <include file="$(find ncs_launch)/launch/loop.launch">
     <arg name="variant" value="uncompensated"/>
@@ -38,6 +42,7 @@
     <arg name="output" value="$(arg output)"/>
     <arg name="start_delay_s" value="$(arg start_delay_s)"/>
     <arg name="transport" value="$(arg transport)"/>
+    <arg name="diagnostics_aggregator" value="false"/>
   </include>
   <include file="$(find ncs_launch)/launch/loop.launch">
     <arg name="variant" value="compensated"/>
@@ -45,12 +50,18 @@
     <arg name="output" value="$(arg output)"/>
     <arg name="start_delay_s" value="$(arg start_delay_s)"/>
     <arg name="transport" value="$(arg transport)"/>
+    <arg name="diagnostics_aggregator" value="false"/>
   </include>
 
   <node pkg="ncs_compensation" type="run_logger_node" name="run_logger" output="screen" required="true">
     <rosparam file="$(find ncs_compensation)/config/run_logger.yaml" command="load"/>
     <param name="output_dir" value="$(arg output_dir)"/>
     <param name="exit_when_done" value="$(arg logger_exit)"/>
+  </node>
+
+  <node if="$(arg diagnostics_aggregator)" pkg="diagnostic_aggregator" type="aggregator_node"
+        name="diagnostic_aggregator">
+    <rosparam file="$(find ncs_launch)/config/diagnostics_aggregator.yaml" command="load"/>
   </node>
 
   <node if="$(arg record)" pkg="rosbag" type="record" name="record"

@@ -25,3 +25,28 @@ plant_silence_periods: 5
 #   dds/history_depth: keep-last depth of the DDS writer and reader (samples, 1..1000, default 16).
 # transport: ros
 # dds: {domain_id: 0, history_depth: 16}
+
+# Diagnostics (docs/ros_loop.md): one status on /diagnostics named after the node, every
+# diagnostics/period_s and at once on a level change the node detects. Over each window:
+#   drop fraction = new drops / new messages received (drops: dropped_<reason>, measurement_rejected_<reason>, rejected_bad_layout, dds_samples_lost; messages: accepted + dropped_<reason>),
+#   deadline-miss fraction = new misses / new instants (misses: ticks_late; instants: applied + ticks_late).
+#   diagnostics/period_s: update period (s, 0.05..60, default 1.0).
+#   diagnostics/drop_warn_fraction: WARN above this drop fraction (0..1, default 0.1).
+#   diagnostics/drop_error_fraction: ERROR above it (drop_warn_fraction..1, default 0.5).
+#   diagnostics/miss_warn_fraction: WARN above this deadline-miss fraction (0..1, default 0.0:
+#     any miss).
+#   diagnostics/miss_error_fraction: ERROR above it (miss_warn_fraction..1, default 0.1).
+#   diagnostics/hold_error_s: ERROR while the actuator has been holding (no packet of age <= H
+#     applied) for longer than this (s, > 0, default 0.2 = 10 T at T = 20 ms); OK again at the
+#     first instant that applies a packet. The status also gives the hold state, the held
+#     stretch (since k, for s) and the ages r_k of the window's applied instants (min/mean/max).
+#   diagnostics/hold_warn_fraction: WARN when more than this fraction of the window's instants
+#     were held (0..1, default 0.2).
+diagnostics:
+  period_s: 1.0
+  drop_warn_fraction: 0.1
+  drop_error_fraction: 0.5
+  miss_warn_fraction: 0.0
+  miss_error_fraction: 0.1
+  hold_error_s: 0.2
+  hold_warn_fraction: 0.2

@@ -15,3 +15,10 @@ timeout_s: 0
 
 # Exit after writing (default true), which ends a launch where the logger is required="true".
 exit_when_done: true
+
+# Diagnostics (docs/ros_loop.md): one status on /diagnostics named after the node: OK while
+# logging and once the results are written complete, ERROR when they were written with instants
+# missing. The run logger has no counters: only diagnostics/period_s applies (update period, s,
+# 0.05..60, default 1.0); the drop and miss thresholds of the other nodes are accepted and unused.
+diagnostics:
+  period_s: 1.0

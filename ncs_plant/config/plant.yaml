@@ -27,3 +27,20 @@ expected_subscribers: 2
 #   dds/history_depth: keep-last depth of the DDS writer and reader (samples, 1..1000, default 16).
 # transport: ros
 # dds: {domain_id: 0, history_depth: 16}
+
+# Diagnostics (docs/ros_loop.md): one status on /diagnostics named after the node, every
+# diagnostics/period_s and at once on a level change the node detects. Over each window:
+#   drop fraction = new drops / new messages received (drops: applied_stale, applied_duplicate, applied_malformed, applied_future, rejected_bad_layout, dds_write_failures; messages: applied_received),
+#   deadline-miss fraction = new misses / new instants (misses: deadline_misses + rejected_inputs; instants: samples).
+#   diagnostics/period_s: update period (s, 0.05..60, default 1.0).
+#   diagnostics/drop_warn_fraction: WARN above this drop fraction (0..1, default 0.1).
+#   diagnostics/drop_error_fraction: ERROR above it (drop_warn_fraction..1, default 0.5).
+#   diagnostics/miss_warn_fraction: WARN above this deadline-miss fraction (0..1, default 0.0:
+#     any miss).
+#   diagnostics/miss_error_fraction: ERROR above it (miss_warn_fraction..1, default 0.1).
+diagnostics:
+  period_s: 1.0
+  drop_warn_fraction: 0.1
+  drop_error_fraction: 0.5
+  miss_warn_fraction: 0.0
+  miss_error_fraction: 0.1

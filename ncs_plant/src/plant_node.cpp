@@ -13,7 +13,7 @@
 namespace ncs {
 
 PlantNodeOptions parsePlantOptions(const YamlReader& r) {
-  r.rejectUnknownKeys(withChannelKeys({"start_delay_s", "connection_timeout_s", "expected_subscribers"}));
+  r.rejectUnknownKeys(withChannelKeys({"start_delay_s", "connection_timeout_s", "expected_subscribers", "diagnostics"}));
   PlantNodeOptions o;
   o.start_delay_s = r.getDouble("start_delay_s", o.start_delay_s);
   if (!(o.start_delay_s >= 0)) throw ConfigError(r.where("start_delay_s"), std::to_string(o.start_delay_s), "must be >= 0 s");
@@ -29,8 +29,13 @@ PlantNodeOptions parsePlantOptions(const YamlReader& r) {
 }
 
 PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : nh_(nh),
-      private_nh_(private_nh),
+    : LoopNodeBase(nh, private_nh, ncs::LoopNodeTraits{},
+                   DiagnosticSpec{{"applied_received"},
+                                  {"applied_stale", "applied_duplicate", "applied_malformed", "applied_future",
+                                   "rejected_bad_layout", "dds_write_failures"},
+                                  {"samples"},
+                                  {"deadline_misses", "rejected_inputs"}},
+                   parseDiagnosticThresholds(privateParams(private_nh))),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       options_(parsePlantOptions(privateParams(private_nh))),
       session_(newSessionId()),
@@ -38,16 +43,14 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       last_stepped_k_(-scenario_.warmup_steps - 1) {
   measurement_out_ = std::make_unique<ChannelSender<ncs_compensation::Measurement>>(
       nh_, "measurement", parseChannelOptions(privateParams(private_nh)));
-  counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
   applied_sub_ = subscribeLoop<ncs_compensation::AppliedControl>(
-      nh_, "applied", &loop_queue_, [this](const auto& m) { onApplied(m); });
-  counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
-    publishCounters();
-  });
+      nh_, "applied", loopQueue(), [this](const auto& m) { onApplied(m); });
 }
 
-PlantNode::~PlantNode() {
-  if (run_thread_.joinable()) run_thread_.join();
+PlantNode::~PlantNode() { stop(); }
+
+void PlantNode::startThreads() {
+  startThread([this] { run(); });
 }
 
 void PlantNode::onApplied(const ncs_compensation::AppliedControl::ConstPtr& msg) {
@@ -80,7 +83,7 @@ void PlantNode::onApplied(const ncs_compensation::AppliedControl::ConstPtr& msg)
 
 bool PlantNode::waitForConnections() {
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(options_.connection_timeout_s);
-  while (!stopRequested()) {
+  while (!stopping()) {
     const bool ready = measurement_out_->subscribers() >= static_cast<uint32_t>(options_.expected_subscribers) &&
                        applied_sub_.getNumPublishers() >= 1;
     if (ready) return true;
@@ -113,8 +116,10 @@ void PlantNode::run() {
            static_cast<long>(scenario_.steps));
   for (int64_t k = first_k; k <= scenario_.steps; ++k) {
     const ros::Time t_k = gridInstant(t0, T, k);
-    if (!sleepUntil(t_k, [] { return stopRequested(); })) return;
-    ncs_compensation::Measurement msg;
+    if (!sleepUntil(t_k, [this] { return stopping(); })) return;
+    // Sent by pointer: in one nodelet manager the actuator and proxy get it without a copy.
+    const auto out = boost::make_shared<ncs_compensation::Measurement>();
+    ncs_compensation::Measurement& msg = *out;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (k > first_k) {
@@ -142,7 +147,7 @@ void PlantNode::run() {
     msg.sample_stamp = t_k;
     msg.header.stamp = t_k;
     msg.send_stamp = ros::Time::now();
-    measurement_out_->send(msg);
+    measurement_out_->send(boost::shared_ptr<const ncs_compensation::Measurement>(out));
     std::lock_guard<std::mutex> lock(mutex_);
     ++samples_published_;
   }
@@ -152,9 +157,11 @@ void PlantNode::run() {
   publishCounters();
 }
 
-void PlantNode::publishCounters() {
+CounterSnapshot PlantNode::snapshot() {
   std::unique_lock<std::mutex> lock(mutex_);
-  const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), session_,
+  // Published (by the base) outside the lock: the normal-priority thread must not hold what the
+  // real-time loop threads wait for (priority inversion under load).
+  return {session_,
                                     {{"samples", samples_published_},
                                      {"deadline_misses", sim_->deadlineMisses()},
                                      {"rejected_inputs", sim_->rejectedInputs()},
@@ -164,22 +171,7 @@ void PlantNode::publishCounters() {
                                      {"applied_malformed", applied_malformed_},
                                      {"applied_future", applied_future_},
                                      {"rejected_bad_layout", rejectedBadLayout()},
-                                     {"dds_write_failures", measurement_out_->writeFailures()}});
-  // Published outside the lock: this normal-priority thread must not hold what the real-time
-  // loop threads wait for (priority inversion under load).
-  lock.unlock();
-  counters_pub_.publish(msg);
-}
-
-void PlantNode::spin() {
-  loop_spinner_ = std::make_unique<LoopQueueThread>(&loop_queue_);
-  ros::AsyncSpinner main_spinner(1);
-  main_spinner.start();
-  run_thread_ = std::thread([this] { run(); });
-  waitForStop();
-  run_thread_.join();
-  loop_spinner_->join();
-  publishCounters();
+                                     {"dds_write_failures", measurement_out_->writeFailures()}}};
 }
 
 }  // namespace ncs

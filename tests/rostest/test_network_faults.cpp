@@ -2,7 +2,10 @@
 // trace (ages > H for a stretch: hold-last, paper §3.3, then recovery with fresh packets only),
 // and loss bursts with duplication and reordering. Predictions come from the proxy's ground truth
 // (ProxyEvent) and the order the actuator received the packets in.
+#include <diagnostic_msgs/DiagnosticArray.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <set>
 
 #include "loop_fixture.h"
@@ -15,8 +18,38 @@ using NetworkFaults = ncs_test::LoopFixture;
 
 bool isLost(const ProxyEvent& e) { return e.decision.rfind("lost", 0) == 0 || e.decision == "trace_exhausted"; }
 
+/// The statuses one node publishes on /diagnostics, with the test's receipt time.
+class StatusRecorder {
+ public:
+  explicit StatusRecorder(std::string name) : name_(std::move(name)) {
+    sub_ = ros::NodeHandle().subscribe<diagnostic_msgs::DiagnosticArray>(
+        "/diagnostics", 100, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          for (const auto& s : m->status)
+            if (s.name == name_) statuses_.push_back({s, ros::WallTime::now()});
+        });
+  }
+  std::vector<ncs_test::Received<diagnostic_msgs::DiagnosticStatus>> statuses() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return statuses_;
+  }
+
+ private:
+  std::string name_;
+  mutable std::mutex mutex_;
+  std::vector<ncs_test::Received<diagnostic_msgs::DiagnosticStatus>> statuses_;
+  ros::Subscriber sub_;
+};
+
+std::string valueOf(const diagnostic_msgs::DiagnosticStatus& s, const std::string& key) {
+  for (const auto& kv : s.values)
+    if (kv.key == key) return kv.value;
+  return "";
+}
+
 TEST_F(NetworkFaults, CollapseHoldsTheLastInputThenRecoversWithFreshPacketsOnly) {
   makeLoop("/nf_collapse", "collapse");
+  StatusRecorder diagnostics("nf_collapse/actuator: loop");  // diagnostic_updater: "<node>: <task>"
   start(ncs_test::defaultOrder(), 0.0);
   ASSERT_TRUE(waitRunComplete()) << "the run did not complete; logs in " << ncs_test::logDir();
   EXPECT_TRUE(allUp()) << "every node keeps running";
@@ -68,6 +101,50 @@ TEST_F(NetworkFaults, CollapseHoldsTheLastInputThenRecoversWithFreshPacketsOnly)
               "collapsed packets; %lu collapsed packets dropped as older after the first fresh one\n",
               static_cast<long>(s1), static_cast<long>(s2 - 1), held_before, static_cast<long>(s1 - 1), held_during,
               static_cast<unsigned long>(stale_after_recovery));
+
+  // Diagnostics: the actuator turns ERROR when the hold stretch crosses hold_error_s (reported
+  // at the crossing, not at the next 1 s update), and OK again after the recovery.
+  double hold_error_s = 0;
+  ASSERT_TRUE(ros::param::get("/nf_collapse/actuator/diagnostics/hold_error_s", hold_error_s));
+  const int64_t crossing = static_cast<int64_t>(std::floor(hold_error_s / period_s_ + 1e-9)) + 1;  // instants
+  int64_t stretch_start = -1, error_k = -1;
+  ros::WallTime error_applied_at;
+  for (const auto& a : applied) {
+    if (a.msg.deadline_miss) continue;
+    if (!a.msg.held) {
+      stretch_start = -1;
+      continue;
+    }
+    if (stretch_start < 0) stretch_start = a.msg.k;
+    if (a.msg.k - stretch_start + 1 == crossing) {
+      error_k = a.msg.k;
+      error_applied_at = a.at;
+      break;
+    }
+  }
+  ASSERT_GE(error_k, 0) << "no hold stretch of " << crossing << " instants";
+  const auto statuses = diagnostics.statuses();
+  const ncs_test::Received<diagnostic_msgs::DiagnosticStatus>* first_error = nullptr;
+  const ncs_test::Received<diagnostic_msgs::DiagnosticStatus>* ok_after = nullptr;
+  for (const auto& s : statuses) {
+    if (!first_error && s.msg.level == diagnostic_msgs::DiagnosticStatus::ERROR) first_error = &s;
+    if (first_error && !ok_after && s.msg.level == diagnostic_msgs::DiagnosticStatus::OK) ok_after = &s;
+  }
+  ASSERT_NE(first_error, nullptr) << statuses.size() << " actuator statuses, none ERROR";
+  EXPECT_EQ(valueOf(first_error->msg, "hold state"), "holding");
+  EXPECT_EQ(std::atoll(valueOf(first_error->msg, "held since k").c_str()), stretch_start);
+  // The status is made on the diagnostics thread just after the crossing: the stretch has grown
+  // by at most the instants ticked meanwhile.
+  const double held_for_s = std::atof(valueOf(first_error->msg, "held for s").c_str());
+  EXPECT_GT(held_for_s, hold_error_s);
+  const double latency_s = (first_error->at - error_applied_at).toSec();
+  EXPECT_LT(latency_s, 0.5) << "ERROR came with the periodic update, not at the crossing";
+  ASSERT_NE(ok_after, nullptr) << "no OK status after the ERROR";
+  EXPECT_EQ(valueOf(ok_after->msg, "hold state"), "applying");
+  std::printf("diagnostics: hold from k = %ld, hold_error_s = %g s crossed at k = %ld; ERROR received %.1f ms "
+              "after that instant's applied message (status: held for %g s); OK again %.2f s after the ERROR\n",
+              static_cast<long>(stretch_start), hold_error_s, static_cast<long>(error_k), 1e3 * latency_s,
+              held_for_s, (ok_after->at - first_error->at).toSec());
 
   ncs_test::expectAppliedFollowsBuffer(applied, delivered, horizon_);
   ncs_test::expectActuatorCounters(counters, applied, delivered);

@@ -23,6 +23,7 @@
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/ros/runtime/loop_node_base.h"
 #include "ncs_plant/plant_simulator.h"
 
 namespace ncs {
@@ -37,20 +38,18 @@ struct PlantNodeOptions {
 };
 PlantNodeOptions parsePlantOptions(const YamlReader& r);
 
-class PlantNode {
+class PlantNode : public LoopNodeBase {
  public:
   PlantNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
-  ~PlantNode();
-  void spin();
+  ~PlantNode() override;
 
  private:
   void onApplied(const ncs_compensation::AppliedControl::ConstPtr& msg);
   void run();
   bool waitForConnections();
-  void publishCounters();
+  void startThreads() override;
+  CounterSnapshot snapshot() override;
 
-  ros::NodeHandle nh_;
-  ros::NodeHandle private_nh_;
   Scenario scenario_;
   PlantNodeOptions options_;
   uint64_t session_;
@@ -67,13 +66,8 @@ class PlantNode {
   int64_t last_stepped_k_;
   ros::Time t0_;             // t_0 of the grid, zero until the run starts
 
-  ros::CallbackQueue loop_queue_;
-  std::unique_ptr<LoopQueueThread> loop_spinner_;
   ros::Subscriber applied_sub_;
   std::unique_ptr<ChannelSender<ncs_compensation::Measurement>> measurement_out_;  // ROS, + DDS if set
-  ros::Publisher counters_pub_;
-  ros::WallTimer counters_timer_;
-  std::thread run_thread_;
 };
 
 }  // namespace ncs

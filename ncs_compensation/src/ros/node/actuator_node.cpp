@@ -10,7 +10,7 @@
 namespace ncs {
 
 ActuatorNodeOptions parseActuatorOptions(const YamlReader& r) {
-  r.rejectUnknownKeys(withChannelKeys({"mode", "plant_silence_periods"}));
+  r.rejectUnknownKeys(withChannelKeys({"mode", "plant_silence_periods", "diagnostics"}));
   ActuatorNodeOptions o;
   const std::string mode = r.getString("mode", "compensated");
   if (mode == "compensated") {
@@ -28,30 +28,33 @@ ActuatorNodeOptions parseActuatorOptions(const YamlReader& r) {
 }
 
 ActuatorNode::ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : nh_(nh),
-      private_nh_(private_nh),
+    : LoopNodeBase(nh, private_nh, LoopNodeTraits{},
+                   DiagnosticSpec{{"accepted", "dropped_"},
+                                  {"dropped_", "measurement_rejected_", "rejected_bad_layout", "dds_samples_lost"},
+                                  {"applied", "ticks_late"},
+                                  {"ticks_late"}},
+                   parseDiagnosticThresholds(privateParams(private_nh), {"hold_error_s", "hold_warn_fraction"})),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       options_(parseActuatorOptions(privateParams(private_nh))),
       period_s_(scenario_.sampling_period_s),
-      buffer_(scenario_.plant.inputSize(), scenario_.horizon, options_.mode) {
+      buffer_(scenario_.plant.inputSize(), scenario_.horizon, options_.mode),
+      diagnostics_(parseActuatorDiagnostics(privateParams(private_nh))) {
   applied_pub_ = nh_.advertise<ncs_compensation::AppliedControl>("applied", 100);
-  counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
   receipts_pub_ = private_nh_.advertise<ncs_compensation::PacketReceipt>("receipts", 1000);
   for (const char* reason : {"malformed", "zero_stamp", "future_stamp", "past_stamp", "bad_index"}) {
     measurement_rejected_[reason] = 0;
   }
   control_in_ = std::make_unique<ChannelReceiver<ncs_compensation::ControlPacket>>(
-      nh_, "control", &loop_queue_, [this](const auto& m) { onControl(m); },
+      nh_, "control", loopQueue(), [this](const auto& m) { onControl(m); },
       parseChannelOptions(privateParams(private_nh)));
   measurement_sub_ = subscribeLoop<ncs_compensation::Measurement>(
-      nh_, "measurement", &loop_queue_, [this](const auto& m) { onMeasurement(m); });
-  counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
-    publishCounters();
-  });
+      nh_, "measurement", loopQueue(), [this](const auto& m) { onMeasurement(m); });
 }
 
-ActuatorNode::~ActuatorNode() {
-  if (tick_thread_.joinable()) tick_thread_.join();
+ActuatorNode::~ActuatorNode() { stop(); }
+
+void ActuatorNode::startThreads() {
+  startThread([this] { tickLoop(); });
 }
 
 void ActuatorNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
@@ -102,7 +105,7 @@ void ActuatorNode::onControl(const ncs_compensation::ControlPacket::ConstPtr& ms
 
 void ActuatorNode::tickLoop() {
   promoteToRealtime("actuator tick");
-  while (!stopRequested()) {
+  while (!stopping()) {
     int64_t k;
     ros::Time target;
     {
@@ -122,7 +125,7 @@ void ActuatorNode::tickLoop() {
       ros::WallDuration(std::min(0.01, period_s_ / 4)).sleep();
       continue;
     }
-    if (!sleepUntil(target, [] { return stopRequested(); })) break;
+    if (!sleepUntil(target, [this] { return stopping(); })) break;
     std::lock_guard<std::mutex> lock(mutex_);
     if (k != next_k_) continue;  // the grid was re-anchored meanwhile (plant restart)
     const ros::Time now = ros::Time::now();
@@ -136,14 +139,19 @@ void ActuatorNode::tickLoop() {
       missed.k = k;
       missed.u = buffer_.lastApplied();
       missed.held = true;
-      applied_pub_.publish(toMsg(missed, plant_session_, controller_session_, true, now));
+      applied_pub_.publish(boost::make_shared<const ncs_compensation::AppliedControl>(
+          toMsg(missed, plant_session_, controller_session_, true, now)));
       continue;
     }
-    applied_pub_.publish(toMsg(buffer_.apply(k), plant_session_, controller_session_, false, now));
+    const AppliedControl applied = buffer_.apply(k);
+    noteApplied(applied);
+    // By pointer: in one nodelet manager the plant gets it without serialization.
+    applied_pub_.publish(boost::make_shared<const ncs_compensation::AppliedControl>(
+        toMsg(applied, plant_session_, controller_session_, false, now)));
   }
 }
 
-void ActuatorNode::publishCounters() {
+CounterSnapshot ActuatorNode::snapshot() {
   std::unique_lock<std::mutex> lock(mutex_);
   const ActuatorCounters& c = buffer_.counters();
   std::vector<std::pair<std::string, uint64_t>> out = {{"accepted", c.accepted}};
@@ -157,22 +165,9 @@ void ActuatorNode::publishCounters() {
   out.emplace_back("dds_samples_lost", control_in_->samplesLost());
   for (const auto& m : measurement_rejected_) out.emplace_back("measurement_rejected_" + m.first, m.second);
   out.emplace_back("rejected_bad_layout", rejectedBadLayout());
-  const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), plant_session_, out);
-  // Published outside the lock: this normal-priority thread must not hold what the real-time
-  // loop threads wait for (priority inversion under load).
-  lock.unlock();
-  counters_pub_.publish(msg);
-}
-
-void ActuatorNode::spin() {
-  loop_spinner_ = std::make_unique<LoopQueueThread>(&loop_queue_);
-  ros::AsyncSpinner main_spinner(1);
-  main_spinner.start();
-  tick_thread_ = std::thread([this] { tickLoop(); });
-  waitForStop();
-  tick_thread_.join();
-  loop_spinner_->join();
-  publishCounters();
+  // Published (by the base) outside the lock: the normal-priority thread must not hold what the
+  // real-time loop threads wait for (priority inversion under load).
+  return {plant_session_, out};
 }
 
 }  // namespace ncs

@@ -9,27 +9,32 @@
 namespace ncs {
 
 ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : nh_(nh),
-      private_nh_(private_nh),
+    : LoopNodeBase(nh, private_nh, LoopNodeTraits{},
+                   DiagnosticSpec{{"measurement_"},
+                                  {"measurement_older", "measurement_duplicate", "measurement_malformed",
+                                   "measurement_stale_session", "measurement_zero_stamp",
+                                   "measurement_future_stamp", "measurement_past_stamp", "rejected_bad_layout",
+                                   "dds_samples_lost", "dds_write_failures"},
+                                  {},
+                                  {}},
+                   parseDiagnosticThresholds(privateParams(private_nh))),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       predictor_(scenario_.predictor()),
       filter_(scenario_.plant.stateSize()),
       session_(newSessionId()) {
   const YamlReader params = privateParams(private_nh_);
-  params.rejectUnknownKeys(withChannelKeys({}));
+  params.rejectUnknownKeys(withChannelKeys({"diagnostics"}));
   const ChannelOptions channel = parseChannelOptions(params);
   control_out_ = std::make_unique<ChannelSender<ncs_compensation::ControlPacket>>(nh_, "control", channel);
-  counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
   receipts_pub_ = private_nh_.advertise<ncs_compensation::PacketReceipt>("receipts", 1000);
   measurement_in_ = std::make_unique<ChannelReceiver<ncs_compensation::Measurement>>(
-      nh_, "measurement", &loop_queue_, [this](const auto& m) { onMeasurement(m); }, channel);
-  counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
-    publishCounters();
-  });
+      nh_, "measurement", loopQueue(), [this](const auto& m) { onMeasurement(m); }, channel);
   ROS_INFO("%s: session %lu, H = %d, predicting from %s to %s", ros::this_node::getName().c_str(),
            static_cast<unsigned long>(session_), predictor_.horizon(), measurement_in_->describe().c_str(),
            control_out_->describe().c_str());
 }
+
+ControllerNode::~ControllerNode() { stop(); }
 
 void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
   const Eigen::VectorXd x = measurementState(*msg, scenario_.plant.stateSize(), scenario_.plant.inputSize());
@@ -51,16 +56,17 @@ void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr
   packet.controller_session = session_;
   packet.sequence = sequence_++;
   packet.u = predictor_.predict(msg->k, x, scenario_.setpoint).u;
-  ncs_compensation::ControlPacket out;
-  toMsg(packet, &out);
-  out.sample_stamp = msg->sample_stamp;  // carried, never rewritten
-  out.send_stamp = ros::Time::now();
-  out.header.stamp = out.send_stamp;
-  control_out_->send(out);
+  // Sent by pointer: in one nodelet manager the proxy or actuator gets it without a copy.
+  auto out = boost::make_shared<ncs_compensation::ControlPacket>();
+  toMsg(packet, out.get());
+  out->sample_stamp = msg->sample_stamp;  // carried, never rewritten
+  out->send_stamp = ros::Time::now();
+  out->header.stamp = out->send_stamp;
+  control_out_->send(boost::shared_ptr<const ncs_compensation::ControlPacket>(out));
   ++published_;
 }
 
-void ControllerNode::publishCounters() {
+CounterSnapshot ControllerNode::snapshot() {
   std::unique_lock<std::mutex> lock(mutex_);
   std::vector<std::pair<std::string, uint64_t>> c;
   for (int v = 0; v < static_cast<int>(MeasurementVerdict::kCount); ++v) {
@@ -71,20 +77,9 @@ void ControllerNode::publishCounters() {
   c.emplace_back("dds_write_failures", control_out_->writeFailures());
   c.emplace_back("dds_samples_lost", measurement_in_->samplesLost());
   c.emplace_back("rejected_bad_layout", rejectedBadLayout());
-  const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), session_, c);
-  // Published outside the lock: this normal-priority thread must not hold what the real-time
-  // loop threads wait for (priority inversion under load).
-  lock.unlock();
-  counters_pub_.publish(msg);
-}
-
-void ControllerNode::spin() {
-  loop_spinner_ = std::make_unique<LoopQueueThread>(&loop_queue_);
-  ros::AsyncSpinner main_spinner(1);  // counters timer
-  main_spinner.start();
-  waitForStop();
-  loop_spinner_->join();
-  publishCounters();
+  // Published (by the base) outside the lock: the normal-priority thread must not hold what the
+  // real-time loop threads wait for (priority inversion under load).
+  return {session_, c};
 }
 
 }  // namespace ncs

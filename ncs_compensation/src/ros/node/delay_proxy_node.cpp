@@ -34,6 +34,7 @@ int64_t sourceOf(const ncs_compensation::ControlPacket& m) { return m.source_k; 
 
 EmulatorOptions proxyOptionsFromParams(const YamlReader& params, const Scenario& scenario) {
   YAML::Node node = YAML::Clone(withoutChannelKeys(params).node());  // the channel is not the emulator's
+  node.remove("diagnostics");  // nor the node's diagnostics (loop_node_base.h)
   const std::string where = params.location();
   completeFromScenario(node, "sampling_period_s", formatDouble(scenario.sampling_period_s), where,
                        "sampling_period_s");
@@ -65,7 +66,14 @@ EmulatorOptions proxyOptionsFromParams(const YamlReader& params, const Scenario&
 }
 
 DelayProxyNode::DelayProxyNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : nh_(nh), private_nh_(private_nh), scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))) {
+    : LoopNodeBase(nh, private_nh, LoopNodeTraits{},
+                   // Emulated losses are the experiment, not faults: only refusals are drops.
+                   DiagnosticSpec{{"arrived"},
+                                  {"rejected", "rejected_bad_layout", "dds_write_failures", "dds_samples_lost"},
+                                  {"released"},
+                                  {"late"}},
+                   parseDiagnosticThresholds(privateParams(private_nh))),
+      scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))) {
   const YamlReader params = privateParams(private_nh_);
   const ChannelOptions channel = parseChannelOptions(params);
   const EmulatorOptions options = proxyOptionsFromParams(params, scenario_);
@@ -73,28 +81,35 @@ DelayProxyNode::DelayProxyNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   if (options.delay.model == DelayModelKind::kTrace) trace = loadDelayTrace(options.delay);
   emulator_ = std::make_unique<NetworkEmulator>(options, std::move(trace));
   events_pub_ = private_nh_.advertise<ncs_compensation::ProxyEvent>("events", 1000);
-  counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
   if (options.stream == Stream::kMeasurement) {
     using Msg = ncs_compensation::Measurement;
     out_measurement_ = std::make_unique<ChannelSender<Msg>>(nh_, "out", channel);
     in_measurement_ = std::make_unique<ChannelReceiver<Msg>>(
-        nh_, "in", &loop_queue_, [this](const auto& m) { onMessage<Msg>(m); }, channel);
-    publish_out_ = [this](const boost::shared_ptr<const void>& m) { out_measurement_->send(*boost::static_pointer_cast<const Msg>(m)); };
+        nh_, "in", loopQueue(), [this](const auto& m) { onMessage<Msg>(m); }, channel);
+    publish_out_ = [this](const boost::shared_ptr<const void>& m) { out_measurement_->send(boost::static_pointer_cast<const Msg>(m)); };
     describe_ = in_measurement_->describe() + " -> " + out_measurement_->describe();
   } else {
     using Msg = ncs_compensation::ControlPacket;
     out_control_ = std::make_unique<ChannelSender<Msg>>(nh_, "out", channel);
     in_control_ = std::make_unique<ChannelReceiver<Msg>>(
-        nh_, "in", &loop_queue_, [this](const auto& m) { onMessage<Msg>(m); }, channel);
-    publish_out_ = [this](const boost::shared_ptr<const void>& m) { out_control_->send(*boost::static_pointer_cast<const Msg>(m)); };
+        nh_, "in", loopQueue(), [this](const auto& m) { onMessage<Msg>(m); }, channel);
+    publish_out_ = [this](const boost::shared_ptr<const void>& m) { out_control_->send(boost::static_pointer_cast<const Msg>(m)); };
     describe_ = in_control_->describe() + " -> " + out_control_->describe();
   }
-  counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
-    publishCounters();
-  });
   ROS_INFO("%s: %s stream, delay model %s, loss %s, %s", ros::this_node::getName().c_str(),
            toString(options.stream).c_str(), toString(options.delay.model).c_str(),
            toString(options.loss.model).c_str(), describe_.c_str());
+}
+
+DelayProxyNode::~DelayProxyNode() { stop(); }
+
+void DelayProxyNode::startThreads() {
+  startThread([this] { releaseLoop(); });
+}
+
+void DelayProxyNode::wakeThreads() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  wake_.notify_all();
 }
 
 template <class Msg>
@@ -118,7 +133,7 @@ void DelayProxyNode::onMessage(const boost::shared_ptr<const Msg>& msg) {
 
 void DelayProxyNode::releaseLoop() {
   promoteToRealtime("proxy release");
-  while (!stopRequested()) {
+  while (!stopping()) {
     std::vector<EmulatorEvent> due;
     {
       std::unique_lock<std::mutex> lock(mutex_);
@@ -162,10 +177,12 @@ void DelayProxyNode::publishEvent(const EmulatorEvent& e, const ros::Time& t_out
   events_pub_.publish(msg);
 }
 
-void DelayProxyNode::publishCounters() {
+CounterSnapshot DelayProxyNode::snapshot() {
   std::unique_lock<std::mutex> lock(mutex_);
   const EmulatorCounters& c = emulator_->counters();
-  const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), 0,
+  // Published (by the base) outside the lock: the normal-priority thread must not hold what the
+  // real-time loop threads wait for (priority inversion under load).
+  return {0,
                                     {{"arrived", c.arrived},
                                      {"forwarded", c.forwarded},
                                      {"duplicated", c.duplicated},
@@ -185,22 +202,7 @@ void DelayProxyNode::publishCounters() {
                                      {"dds_write_failures", out_measurement_ ? out_measurement_->writeFailures()
                                                                              : out_control_->writeFailures()},
                                      {"dds_samples_lost", in_measurement_ ? in_measurement_->samplesLost()
-                                                                          : in_control_->samplesLost()}});
-  // Published outside the lock: this normal-priority thread must not hold what the real-time
-  // loop threads wait for (priority inversion under load).
-  lock.unlock();
-  counters_pub_.publish(msg);
-}
-
-void DelayProxyNode::spin() {
-  loop_spinner_ = std::make_unique<LoopQueueThread>(&loop_queue_);
-  ros::AsyncSpinner main_spinner(1);
-  main_spinner.start();
-  release_thread_ = std::thread([this] { releaseLoop(); });
-  waitForStop();
-  release_thread_.join();
-  loop_spinner_->join();
-  publishCounters();
+                                                                          : in_control_->samplesLost()}}};
 }
 
 }  // namespace ncs

@@ -10,7 +10,7 @@
 namespace ncs {
 
 RunLoggerOptions parseRunLoggerOptions(const YamlReader& r) {
-  r.rejectUnknownKeys({"variants", "output_dir", "timeout_s", "exit_when_done"});
+  r.rejectUnknownKeys({"variants", "output_dir", "timeout_s", "exit_when_done", "diagnostics"});
   RunLoggerOptions o;
   if (r.has("variants")) {
     o.variants.clear();
@@ -30,7 +30,9 @@ RunLoggerOptions parseRunLoggerOptions(const YamlReader& r) {
 }
 
 RunLoggerNode::RunLoggerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : options_(parseRunLoggerOptions(privateParams(private_nh))),
+    : LoopNodeBase(nh, private_nh, LoopNodeTraits{2, false, false}, DiagnosticSpec{},
+                   parseDiagnosticThresholds(privateParams(private_nh))),
+      options_(parseRunLoggerOptions(privateParams(private_nh))),
       recorder_(parseScenario(paramsAsYaml(nh, "scenario", true)), options_.variants) {
   done_pub_ = private_nh.advertise<std_msgs::String>("done", 1, true);
   for (Variant v : options_.variants) {
@@ -74,6 +76,24 @@ RunLoggerNode::RunLoggerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   }
 }
 
+RunLoggerNode::~RunLoggerNode() { stop(); }
+
+void RunLoggerNode::startThreads() {
+  startThread([this] { waitAndWrite(); });
+}
+
+void RunLoggerNode::assess(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  status.add("output_dir", options_.output_dir);
+  if (!written_) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, complete() ? "run complete, writing" : "logging");
+  } else if (missing_ > 0) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR,
+                   "wrote the results with " + std::to_string(missing_) + " instants missing");
+  } else {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "results written");
+  }
+}
+
 bool RunLoggerNode::complete() {
   std::lock_guard<std::mutex> lock(mutex_);
   return recorder_.complete();
@@ -84,12 +104,10 @@ size_t RunLoggerNode::write() {
   return recorder_.writeResults(options_.output_dir, "ROS loop (run_logger_node)");
 }
 
-void RunLoggerNode::spin() {
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
+void RunLoggerNode::waitAndWrite() {
   const ros::WallTime start = ros::WallTime::now();
   bool done = false;
-  while (!stopRequested()) {
+  while (!stopping()) {
     done = complete();
     if (done) break;
     if (options_.timeout_s > 0 && (ros::WallTime::now() - start).toSec() > options_.timeout_s) break;
@@ -98,6 +116,8 @@ void RunLoggerNode::spin() {
   // Counters are published once a second: wait for a fresh set after the run has ended.
   if (done) ros::WallDuration(1.2).sleep();
   const size_t missing = write();
+  missing_ = missing;
+  written_ = true;
   std_msgs::String msg;
   msg.data = options_.output_dir;
   done_pub_.publish(msg);
@@ -107,7 +127,7 @@ void RunLoggerNode::spin() {
   } else {
     ROS_INFO("%s: wrote %s", ros::this_node::getName().c_str(), options_.output_dir.c_str());
   }
-  if (!options_.exit_when_done) waitForStop();
+  if (options_.exit_when_done) finish();  // else the node stays up until it is stopped
 }
 
 }  // namespace ncs

@@ -26,6 +26,7 @@
 #include "ncs_compensation/loop/actuator_buffer.h"
 #include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/ros/runtime/loop_node_base.h"
 
 namespace ncs {
 
@@ -36,20 +37,27 @@ struct ActuatorNodeOptions {
 };
 ActuatorNodeOptions parseActuatorOptions(const class YamlReader& r);
 
-class ActuatorNode {
+/// The actuator's own diagnostic thresholds (`diagnostics` block of config/actuator.yaml).
+struct ActuatorDiagnostics {
+  double hold_error_s = 0.2;  ///< ERROR while held (no packet of age <= H applied) longer, s (> 0)
+  double hold_warn_fraction = 0.2;  ///< WARN when more of the window's instants were held, [0, 1]
+};
+ActuatorDiagnostics parseActuatorDiagnostics(const class YamlReader& r);
+
+class ActuatorNode : public LoopNodeBase {
  public:
   ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
-  ~ActuatorNode();
-  void spin();
+  ~ActuatorNode() override;
 
  private:
   void onControl(const ncs_compensation::ControlPacket::ConstPtr& msg);
   void onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg);
   void tickLoop();
-  void publishCounters();
+  void startThreads() override;
+  CounterSnapshot snapshot() override;
+  void assess(diagnostic_updater::DiagnosticStatusWrapper& status) override;
+  void noteApplied(const AppliedControl& a);  // hold and age statistics, under mutex_
 
-  ros::NodeHandle nh_;
-  ros::NodeHandle private_nh_;
   Scenario scenario_;
   ActuatorNodeOptions options_;
   double period_s_;
@@ -65,13 +73,15 @@ class ActuatorNode {
   uint64_t plant_sessions_ = 0;
   uint64_t controller_session_ = 0;
   std::map<std::string, uint64_t> measurement_rejected_;  // by reason
+  ActuatorDiagnostics diagnostics_;
+  int64_t held_since_k_ = -1;  // first instant of the current hold stretch; -1 when applying
+  int64_t held_for_k_ = 0;     // instants held in the current stretch
+  bool hold_error_ = false;    // the stretch has crossed hold_error_s (reported at once)
+  uint64_t window_instants_ = 0, window_held_ = 0, window_ages_ = 0;  // since the last status
+  int64_t window_age_min_ = 0, window_age_max_ = 0, window_age_sum_ = 0;  // of unheld instants
 
-  ros::CallbackQueue loop_queue_;
-  std::unique_ptr<LoopQueueThread> loop_spinner_;
   ros::Subscriber measurement_sub_;  // local (plant host): always TCPROS
-  ros::Publisher applied_pub_, counters_pub_, receipts_pub_;
-  ros::WallTimer counters_timer_;
-  std::thread tick_thread_;
+  ros::Publisher applied_pub_, receipts_pub_;
   // Last, so destroyed first: the DDS reader thread is joined before what its callback uses goes.
   std::unique_ptr<ChannelReceiver<ncs_compensation::ControlPacket>> control_in_;  // TCPROS or DDS
 };

@@ -21,31 +21,26 @@
 #include "ncs_compensation/loop/measurement_filter.h"
 #include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/ros/runtime/loop_node_base.h"
 
 namespace ncs {
 
-class ControllerNode {
+class ControllerNode : public LoopNodeBase {
  public:
   ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
-  /// Runs until shutdown; publishes the final counters on the way out.
-  void spin();
+  ~ControllerNode() override;
 
  private:
   void onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg);
-  void publishCounters();
+  CounterSnapshot snapshot() override;
 
-  ros::NodeHandle nh_;
-  ros::NodeHandle private_nh_;
   Scenario scenario_;
   Predictor predictor_;
   MeasurementFilter filter_;
   uint64_t session_;
   uint64_t sequence_ = 0;
   uint64_t published_ = 0;
-  ros::CallbackQueue loop_queue_;  // the time-critical path, served by its own spinner
-  std::unique_ptr<LoopQueueThread> loop_spinner_;
-  ros::Publisher counters_pub_, receipts_pub_;
-  ros::WallTimer counters_timer_;
+  ros::Publisher receipts_pub_;
   std::mutex mutex_;
   // Last, so destroyed first: the DDS reader thread is joined before what its callback uses goes.
   std::unique_ptr<ChannelSender<ncs_compensation::ControlPacket>> control_out_;

@@ -26,6 +26,7 @@
 #include "ncs_compensation/network/network_emulator.h"
 #include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/ros/runtime/loop_node_base.h"
 
 namespace ncs {
 
@@ -40,20 +41,20 @@ class YamlReader;
  */
 EmulatorOptions proxyOptionsFromParams(const YamlReader& params, const Scenario& scenario);
 
-class DelayProxyNode {
+class DelayProxyNode : public LoopNodeBase {
  public:
   DelayProxyNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
-  void spin();
+  ~DelayProxyNode() override;
 
  private:
   template <class Msg>
   void onMessage(const boost::shared_ptr<const Msg>& msg);
   void releaseLoop();
   void publishEvent(const EmulatorEvent& event, const ros::Time& t_out);
-  void publishCounters();
+  void startThreads() override;
+  void wakeThreads() override;
+  CounterSnapshot snapshot() override;
 
-  ros::NodeHandle nh_;
-  ros::NodeHandle private_nh_;
   Scenario scenario_;
   std::mutex mutex_;  // guards the emulator and the stored messages
   std::condition_variable wake_;  // an arrival may have scheduled an earlier release
@@ -61,11 +62,7 @@ class DelayProxyNode {
   std::map<uint64_t, boost::shared_ptr<const void>> stored_;  // message per handle, as received
   std::function<void(const boost::shared_ptr<const void>&)> publish_out_;
 
-  ros::CallbackQueue loop_queue_;
-  std::unique_ptr<LoopQueueThread> loop_spinner_;
-  ros::Publisher events_pub_, counters_pub_;
-  ros::WallTimer counters_timer_;
-  std::thread release_thread_;
+  ros::Publisher events_pub_;
   std::string describe_;
   // The channel, TCPROS or DDS (loop_channel.h): one pair, of the stream's message type. Last, so
   // destroyed first: the DDS reader thread is joined before what its callback uses goes.

@@ -20,6 +20,7 @@
 
 #include "ncs_compensation/loop/loop_simulator.h"
 #include "ncs_compensation/ros/bag/run_recorder.h"
+#include "ncs_compensation/ros/runtime/loop_node_base.h"
 
 namespace ncs {
 
@@ -33,12 +34,15 @@ struct RunLoggerOptions {
 };
 RunLoggerOptions parseRunLoggerOptions(const YamlReader& r);
 
-class RunLoggerNode {
+class RunLoggerNode : public LoopNodeBase {
  public:
   RunLoggerNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
-  void spin();
+  ~RunLoggerNode() override;
 
  private:
+  void startThreads() override;
+  void assess(diagnostic_updater::DiagnosticStatusWrapper& status) override;
+  void waitAndWrite();
   bool complete();
   /// Writes the contract; returns the number of instants missing from the logs.
   size_t write();
@@ -48,6 +52,8 @@ class RunLoggerNode {
   RunRecorder recorder_;
   std::vector<ros::Subscriber> subscribers_;
   ros::Publisher done_pub_;
+  std::atomic<bool> written_{false};
+  std::atomic<size_t> missing_{0};
 };
 
 }  // namespace ncs

@@ -64,6 +64,12 @@ class ChannelSender {
     pub_.publish(msg);
     if (dds_) dds_->write(msg);
   }
+  /// The same by pointer: a subscriber in the same process (nodelets in one manager) gets this
+  /// very message, not a copy; @p msg must not change afterwards.
+  void send(const boost::shared_ptr<const Msg>& msg) {
+    pub_.publish(msg);
+    if (dds_) dds_->write(*msg);
+  }
   /// ROS subscribers plus matched DDS readers.
   uint32_t subscribers() const { return pub_.getNumSubscribers() + (dds_ ? dds_->matchedReaders() : 0u); }
   /// Failed DDS writes (0 over TCPROS).

@@ -18,6 +18,7 @@
 #include <ros/ros.h>
 
 #include <atomic>
+#include <functional>
 #include <string>
 #include <thread>
 
@@ -81,13 +82,13 @@ ros::Subscriber subscribeLoop(ros::NodeHandle& nh, const std::string& topic,
 }
 
 /// Serves a loop callback queue on a thread of its own (real-time priority when permitted) until
-/// the node is asked to stop.
+/// @p stop is true (default: the process is asked to stop, stopRequested()).
 class LoopQueueThread {
  public:
-  explicit LoopQueueThread(ros::CallbackQueue* queue)
-      : thread_([queue] {
+  explicit LoopQueueThread(ros::CallbackQueue* queue, std::function<bool()> stop = [] { return stopRequested(); })
+      : thread_([queue, stop] {
           promoteToRealtime("loop queue");
-          while (!stopRequested()) queue->callAvailable(ros::WallDuration(0.005));
+          while (!stop()) queue->callAvailable(ros::WallDuration(0.005));
         }) {}
   ~LoopQueueThread() { join(); }
   void join() {
