@@ -14,7 +14,7 @@ if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
   set(Python3_EXECUTABLE ${PYTHON_EXECUTABLE})
 endif()
 find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs rosbag diagnostic_updater
-             diagnostic_msgs)
+             diagnostic_msgs nodelet pluginlib)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Ceres REQUIRED)
@@ -33,7 +33,7 @@ set(NCS_ROS_LIBRARIES ncs_ros_runtime ncs_ros_loop_node ncs_ros_convert ncs_ros_
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${NCS_CORE_LIBRARIES} ${NCS_ROS_LIBRARIES}
-  CATKIN_DEPENDS roscpp rosbag message_runtime std_msgs diagnostic_updater diagnostic_msgs
+  CATKIN_DEPENDS roscpp rosbag message_runtime std_msgs diagnostic_updater diagnostic_msgs nodelet
   DEPENDS EIGEN3 YAML_CPP)
 
 # Include directories of the ROS side: the package's headers, roscpp's, and the generated messages.
@@ -57,12 +57,13 @@ function(ncs_add_ros_library name)
 endfunction()
 
 foreach(dir common cli model loop results network fit stability
-            ros/runtime ros/convert ros/transport ros/bag ros/node nodes tools)
+            ros/runtime ros/convert ros/transport ros/bag ros/node ros/nodelet nodes tools)
   add_subdirectory(src/${dir})
 endforeach()
 
 install(DIRECTORY include/ncs_compensation/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   add_subdirectory(test)

@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-find_package(catkin REQUIRED COMPONENTS roscpp ncs_compensation)
+find_package(catkin REQUIRED COMPONENTS roscpp ncs_compensation nodelet pluginlib)
 find_package(Eigen3 REQUIRED NO_MODULE)
 
 catkin_package(
@@ -27,12 +27,16 @@ add_library(ncs_plant_ros src/plant_node.cpp)
 target_link_libraries(ncs_plant_ros PUBLIC ncs_plant_core ${catkin_LIBRARIES})
 add_executable(plant_node src/nodes/plant_node_main.cpp)
 target_link_libraries(plant_node ncs_plant_ros)
+# The same node as a nodelet (nodelet_plugins.xml).
+add_library(ncs_plant_nodelet src/plant_nodelet.cpp)
+target_link_libraries(ncs_plant_nodelet ncs_plant_ros)
 
-install(TARGETS ncs_plant_core ncs_plant_ros plant_node
+install(TARGETS ncs_plant_core ncs_plant_ros ncs_plant_nodelet plant_node
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(DIRECTORY include/ncs_plant/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_plant_simulator test/test_plant_simulator.cpp)

@@ -10,5 +10,10 @@
   <depend>roscpp</depend>
   <depend>ncs_compensation</depend>
   <depend>eigen</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
   <test_depend>gtest</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

@@ -18,6 +18,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # Whole-loop rostests: the nodes, launched as a user would, checked against the core.
   add_rostest_gtest(test_paper_loop rostest/paper_loop.test rostest/test_paper_loop.cpp)
+  add_rostest(rostest/paper_loop_composed.test DEPENDENCIES test_paper_loop)
   target_include_directories(test_paper_loop PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_paper_loop ${catkin_LIBRARIES})
   add_rostest_gtest(test_proxy_models rostest/proxy_models.test rostest/test_proxy_models.cpp)

@@ -19,6 +19,10 @@
   <!-- true: diagnostic_aggregator's aggregator_node with launch_scripts/config/diagnostics_aggregator.yaml
        (one per ROS graph: paper.launch starts it once for its three loops) -->
   <arg name="diagnostics_aggregator" default="false"/>
+  <!-- true: this host's loop nodes as nodelets in one manager (loop_manager: the node processes'
+       real-time setup), with intra-process zero-copy publishing; docs/ros_loop.md "Nodelets" -->
+  <arg name="composed" default="false"/>
+  <!-- each node below: its binary, or `nodelet load <plugin> loop_manager` when composed -->
   <node if="$(arg diagnostics_aggregator)" pkg="diagnostic_aggregator" type="aggregator_node"
         name="diagnostic_aggregator">
     <rosparam file="$(find ncs_launch)/config/diagnostics_aggregator.yaml" command="load"/>
@@ -26,16 +30,23 @@
 
   <group ns="$(arg variant)">
     <param name="tcp_nodelay" value="$(arg tcp_nodelay)" type="bool"/>
-    <node if="$(arg plant_side)" pkg="ncs_plant" type="plant_node" name="plant" output="$(arg output)">
+    <node if="$(arg composed)" pkg="ncs_compensation" type="loop_manager" name="loop_manager"
+          output="$(arg output)"/>
+    <node if="$(arg plant_side)" pkg="$(eval 'nodelet' if composed else 'ncs_plant')" type="$(eval 'nodelet' if composed else 'plant_node')"
+          args="$(eval 'load ncs_plant/PlantNodelet loop_manager' if composed else '')" name="plant" output="$(arg output)">
       <rosparam file="$(find ncs_plant)/config/plant.yaml" command="load"/>
       <param name="transport" value="$(arg transport)"/>
       <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
       <param name="start_delay_s" value="$(arg start_delay_s)" type="double"/>
+      <!-- in one manager the local subscribers of a topic count once (one link per process); the
+           plant also waits for the actuator's `applied`, and start_delay_s for the rest -->
+      <param if="$(arg composed)" name="expected_subscribers" value="1"/>
       <remap from="measurement" to="plant/measurement"/>
       <remap from="applied" to="actuator/applied"/>
     </node>
 
-    <node pkg="ncs_compensation" type="controller_node" name="controller" output="$(arg output)">
+    <node pkg="$(eval 'nodelet' if composed else 'ncs_compensation')" type="$(eval 'nodelet' if composed else 'controller_node')"
+          args="$(eval 'load ncs_compensation/ControllerNodelet loop_manager' if composed else '')" name="controller" output="$(arg output)">
       <param name="transport" value="$(arg transport)"/>
       <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
       <remap from="measurement" to="controller/measurement" if="$(arg proxy)"/>
@@ -43,7 +54,8 @@
       <remap from="control" to="controller/control"/>
     </node>
 
-    <node if="$(arg plant_side)" pkg="ncs_compensation" type="actuator_node" name="actuator" output="$(arg output)">
+    <node if="$(arg plant_side)" pkg="$(eval 'nodelet' if composed else 'ncs_compensation')" type="$(eval 'nodelet' if composed else 'actuator_node')"
+          args="$(eval 'load ncs_compensation/ActuatorNodelet loop_manager' if composed else '')" name="actuator" output="$(arg output)">
       <rosparam file="$(find ncs_compensation)/config/actuator.yaml" command="load"/>
       <param name="transport" value="$(arg transport)"/>
       <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
@@ -55,7 +67,8 @@
     </node>
 
     <group if="$(arg proxy)">
-      <node pkg="ncs_compensation" type="delay_proxy_node" name="proxy_measurement" output="$(arg output)">
+      <node pkg="$(eval 'nodelet' if composed else 'ncs_compensation')" type="$(eval 'nodelet' if composed else 'delay_proxy_node')"
+          args="$(eval 'load ncs_compensation/DelayProxyNodelet loop_manager' if composed else '')" name="proxy_measurement" output="$(arg output)">
         <rosparam file="$(arg proxy_measurement_config)" command="load"/>
         <param name="transport" value="$(arg transport)"/>
         <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
@@ -63,7 +76,8 @@
         <remap from="in" to="plant/measurement"/>
         <remap from="out" to="controller/measurement"/>
       </node>
-      <node pkg="ncs_compensation" type="delay_proxy_node" name="proxy_control" output="$(arg output)">
+      <node pkg="$(eval 'nodelet' if composed else 'ncs_compensation')" type="$(eval 'nodelet' if composed else 'delay_proxy_node')"
+          args="$(eval 'load ncs_compensation/DelayProxyNodelet loop_manager' if composed else '')" name="proxy_control" output="$(arg output)">
         <rosparam file="$(arg proxy_control_config)" command="load"/>
         <param name="transport" value="$(arg transport)"/>
         <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>

@@ -17,6 +17,8 @@
   <!-- true: diagnostic_aggregator's aggregator_node with launch_scripts/config/diagnostics_aggregator.yaml
        (/diagnostics_agg, for rqt_robot_monitor; docs/ros_loop.md) -->
   <arg name="diagnostics_aggregator" default="false"/>
+  <!-- true: each loop's nodes as nodelets in one manager per loop (loop.launch composed) -->
+  <arg name="composed" default="false"/>
   <!-- DDS: the unicast Cyclone config shipped in launch_scripts/cyclonedds unless CYCLONEDDS_URI is set -->
   <env name="CYCLONEDDS_URI" value="$(eval optenv('CYCLONEDDS_URI', 'file://' + find('ncs_launch') + '/cyclonedds/unicast.xml'))"/>
   <!-- rosbag record looks for new topics once a second: give it time before the first sample. -->
@@ -34,6 +36,7 @@
     <arg name="start_delay_s" value="$(arg start_delay_s)"/>
     <arg name="transport" value="$(arg transport)"/>
     <arg name="diagnostics_aggregator" value="false"/>
+    <arg name="composed" value="$(arg composed)"/>
   </include>
   <include file="$(find ncs_launch)/launch/loop.launch">
     <arg name="variant" value="uncompensated"/>
@@ -43,6 +46,7 @@
     <arg name="start_delay_s" value="$(arg start_delay_s)"/>
     <arg name="transport" value="$(arg transport)"/>
     <arg name="diagnostics_aggregator" value="false"/>
+    <arg name="composed" value="$(arg composed)"/>
   </include>
   <include file="$(find ncs_launch)/launch/loop.launch">
     <arg name="variant" value="compensated"/>
@@ -51,6 +55,7 @@
     <arg name="start_delay_s" value="$(arg start_delay_s)"/>
     <arg name="transport" value="$(arg transport)"/>
     <arg name="diagnostics_aggregator" value="false"/>
+    <arg name="composed" value="$(arg composed)"/>
   </include>
 
   <node pkg="ncs_compensation" type="run_logger_node" name="run_logger" output="screen" required="true">
