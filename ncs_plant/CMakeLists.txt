@@ -14,7 +14,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ncs_plant_core
-  CATKIN_DEPENDS roscpp ncs_compensation
+  CATKIN_DEPENDS roscpp ncs_compensation nodelet
   DEPENDS EIGEN3)
 
 # ROS-free core (DESIGN.md §4): sampling clock, simulated plant and sensor.
