@@ -32,8 +32,10 @@
     <param name="tcp_nodelay" value="$(arg tcp_nodelay)" type="bool"/>
     <node if="$(arg composed)" pkg="ncs_compensation" type="loop_manager" name="loop_manager"
           output="$(arg output)"/>
-    <node if="$(arg plant_side)" pkg="$(eval 'nodelet' if composed else 'ncs_plant')" type="$(eval 'nodelet' if composed else 'plant_node')"
-          args="$(eval 'load ncs_plant/PlantNodelet loop_manager' if composed else '')" name="plant" output="$(arg output)">
+    <node if="$(arg plant_side)" pkg="$(eval 'nodelet' if composed else 'ncs_plant')"
+          type="$(eval 'nodelet' if composed else 'plant_node')"
+          args="$(eval 'load ncs_plant/PlantNodelet loop_manager' if composed else '')"
+          name="plant" output="$(arg output)">
       <rosparam file="$(find ncs_plant)/config/plant.yaml" command="load"/>
       <param name="transport" value="$(arg transport)"/>
       <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
@@ -45,8 +47,10 @@
       <remap from="applied" to="actuator/applied"/>
     </node>
 
-    <node pkg="$(eval 'nodelet' if composed else 'ncs_compensation')" type="$(eval 'nodelet' if composed else 'controller_node')"
-          args="$(eval 'load ncs_compensation/ControllerNodelet loop_manager' if composed else '')" name="controller" output="$(arg output)">
+    <node pkg="$(eval 'nodelet' if composed else 'ncs_compensation')"
+          type="$(eval 'nodelet' if composed else 'controller_node')"
+          args="$(eval 'load ncs_compensation/ControllerNodelet loop_manager' if composed else '')"
+          name="controller" output="$(arg output)">
       <param name="transport" value="$(arg transport)"/>
       <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
       <remap from="measurement" to="controller/measurement" if="$(arg proxy)"/>
@@ -54,8 +58,10 @@
       <remap from="control" to="controller/control"/>
     </node>
 
-    <node if="$(arg plant_side)" pkg="$(eval 'nodelet' if composed else 'ncs_compensation')" type="$(eval 'nodelet' if composed else 'actuator_node')"
-          args="$(eval 'load ncs_compensation/ActuatorNodelet loop_manager' if composed else '')" name="actuator" output="$(arg output)">
+    <node if="$(arg plant_side)" pkg="$(eval 'nodelet' if composed else 'ncs_compensation')"
+          type="$(eval 'nodelet' if composed else 'actuator_node')"
+          args="$(eval 'load ncs_compensation/ActuatorNodelet loop_manager' if composed else '')"
+          name="actuator" output="$(arg output)">
       <rosparam file="$(find ncs_compensation)/config/actuator.yaml" command="load"/>
       <param name="transport" value="$(arg transport)"/>
       <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
@@ -67,8 +73,10 @@
     </node>
 
     <group if="$(arg proxy)">
-      <node pkg="$(eval 'nodelet' if composed else 'ncs_compensation')" type="$(eval 'nodelet' if composed else 'delay_proxy_node')"
-          args="$(eval 'load ncs_compensation/DelayProxyNodelet loop_manager' if composed else '')" name="proxy_measurement" output="$(arg output)">
+      <node pkg="$(eval 'nodelet' if composed else 'ncs_compensation')"
+            type="$(eval 'nodelet' if composed else 'delay_proxy_node')"
+            args="$(eval 'load ncs_compensation/DelayProxyNodelet loop_manager' if composed else '')"
+            name="proxy_measurement" output="$(arg output)">
         <rosparam file="$(arg proxy_measurement_config)" command="load"/>
         <param name="transport" value="$(arg transport)"/>
         <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
@@ -76,8 +84,10 @@
         <remap from="in" to="plant/measurement"/>
         <remap from="out" to="controller/measurement"/>
       </node>
-      <node pkg="$(eval 'nodelet' if composed else 'ncs_compensation')" type="$(eval 'nodelet' if composed else 'delay_proxy_node')"
-          args="$(eval 'load ncs_compensation/DelayProxyNodelet loop_manager' if composed else '')" name="proxy_control" output="$(arg output)">
+      <node pkg="$(eval 'nodelet' if composed else 'ncs_compensation')"
+            type="$(eval 'nodelet' if composed else 'delay_proxy_node')"
+            args="$(eval 'load ncs_compensation/DelayProxyNodelet loop_manager' if composed else '')"
+            name="proxy_control" output="$(arg output)">
         <rosparam file="$(arg proxy_control_config)" command="load"/>
         <param name="transport" value="$(arg transport)"/>
         <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>

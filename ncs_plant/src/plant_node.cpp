@@ -13,7 +13,8 @@
 namespace ncs {
 
 PlantNodeOptions parsePlantOptions(const YamlReader& r) {
-  r.rejectUnknownKeys(withChannelKeys({"start_delay_s", "connection_timeout_s", "expected_subscribers", "diagnostics"}));
+  r.rejectUnknownKeys(withChannelKeys(
+      {"start_delay_s", "connection_timeout_s", "expected_subscribers", "diagnostics"}));
   PlantNodeOptions o;
   o.start_delay_s = r.getDouble("start_delay_s", o.start_delay_s);
   if (!(o.start_delay_s >= 0)) throw ConfigError(r.where("start_delay_s"), std::to_string(o.start_delay_s), "must be >= 0 s");
@@ -31,8 +32,8 @@ PlantNodeOptions parsePlantOptions(const YamlReader& r) {
 PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : LoopNodeBase(nh, private_nh, ncs::LoopNodeTraits{},
                    DiagnosticSpec{{"applied_received"},
-                                  {"applied_stale", "applied_duplicate", "applied_malformed", "applied_future",
-                                   "rejected_bad_layout", "dds_write_failures"},
+                                  {"applied_stale", "applied_duplicate", "applied_malformed",
+                                   "applied_future", "rejected_bad_layout", "dds_write_failures"},
                                   {"samples"},
                                   {"deadline_misses", "rejected_inputs"}},
                    parseDiagnosticThresholds(privateParams(private_nh))),
@@ -47,7 +48,9 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       nh_, "applied", loopQueue(), [this](const auto& m) { onApplied(m); });
 }
 
-PlantNode::~PlantNode() { stop(); }
+PlantNode::~PlantNode() {
+  stop();
+}
 
 void PlantNode::startThreads() {
   startThread([this] { run(); });
@@ -162,16 +165,16 @@ CounterSnapshot PlantNode::snapshot() {
   // Published (by the base) outside the lock: the normal-priority thread must not hold what the
   // real-time loop threads wait for (priority inversion under load).
   return {session_,
-                                    {{"samples", samples_published_},
-                                     {"deadline_misses", sim_->deadlineMisses()},
-                                     {"rejected_inputs", sim_->rejectedInputs()},
-                                     {"applied_received", applied_received_},
-                                     {"applied_stale", applied_stale_},
-                                     {"applied_duplicate", applied_duplicate_},
-                                     {"applied_malformed", applied_malformed_},
-                                     {"applied_future", applied_future_},
-                                     {"rejected_bad_layout", rejectedBadLayout()},
-                                     {"dds_write_failures", measurement_out_->writeFailures()}}};
+          {{"samples", samples_published_},
+           {"deadline_misses", sim_->deadlineMisses()},
+           {"rejected_inputs", sim_->rejectedInputs()},
+           {"applied_received", applied_received_},
+           {"applied_stale", applied_stale_},
+           {"applied_duplicate", applied_duplicate_},
+           {"applied_malformed", applied_malformed_},
+           {"applied_future", applied_future_},
+           {"rejected_bad_layout", rejectedBadLayout()},
+           {"dds_write_failures", measurement_out_->writeFailures()}}};
 }
 
 }  // namespace ncs

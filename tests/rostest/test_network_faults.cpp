@@ -106,7 +106,8 @@ TEST_F(NetworkFaults, CollapseHoldsTheLastInputThenRecoversWithFreshPacketsOnly)
   // at the crossing, not at the next 1 s update), and OK again after the recovery.
   double hold_error_s = 0;
   ASSERT_TRUE(ros::param::get("/nf_collapse/actuator/diagnostics/hold_error_s", hold_error_s));
-  const int64_t crossing = static_cast<int64_t>(std::floor(hold_error_s / period_s_ + 1e-9)) + 1;  // instants
+  const int64_t crossing =
+      static_cast<int64_t>(std::floor(hold_error_s / period_s_ + 1e-9)) + 1;  // instants
   int64_t stretch_start = -1, error_k = -1;
   ros::WallTime error_applied_at;
   for (const auto& a : applied) {
@@ -128,7 +129,8 @@ TEST_F(NetworkFaults, CollapseHoldsTheLastInputThenRecoversWithFreshPacketsOnly)
   const ncs_test::Received<diagnostic_msgs::DiagnosticStatus>* ok_after = nullptr;
   for (const auto& s : statuses) {
     if (!first_error && s.msg.level == diagnostic_msgs::DiagnosticStatus::ERROR) first_error = &s;
-    if (first_error && !ok_after && s.msg.level == diagnostic_msgs::DiagnosticStatus::OK) ok_after = &s;
+    if (first_error && !ok_after && s.msg.level == diagnostic_msgs::DiagnosticStatus::OK)
+      ok_after = &s;
   }
   ASSERT_NE(first_error, nullptr) << statuses.size() << " actuator statuses, none ERROR";
   EXPECT_EQ(valueOf(first_error->msg, "hold state"), "holding");
@@ -141,10 +143,13 @@ TEST_F(NetworkFaults, CollapseHoldsTheLastInputThenRecoversWithFreshPacketsOnly)
   EXPECT_LT(latency_s, 0.5) << "ERROR came with the periodic update, not at the crossing";
   ASSERT_NE(ok_after, nullptr) << "no OK status after the ERROR";
   EXPECT_EQ(valueOf(ok_after->msg, "hold state"), "applying");
-  std::printf("diagnostics: hold from k = %ld, hold_error_s = %g s crossed at k = %ld; ERROR received %.1f ms "
-              "after that instant's applied message (status: held for %g s); OK again %.2f s after the ERROR\n",
-              static_cast<long>(stretch_start), hold_error_s, static_cast<long>(error_k), 1e3 * latency_s,
-              held_for_s, (ok_after->at - first_error->at).toSec());
+  std::printf(
+      "diagnostics: hold from k = %ld, hold_error_s = %g s crossed at k = %ld; ERROR received %.1f "
+      "ms "
+      "after that instant's applied message (status: held for %g s); OK again %.2f s after the "
+      "ERROR\n",
+      static_cast<long>(stretch_start), hold_error_s, static_cast<long>(error_k), 1e3 * latency_s,
+      held_for_s, (ok_after->at - first_error->at).toSec());
 
   ncs_test::expectAppliedFollowsBuffer(applied, delivered, horizon_);
   ncs_test::expectActuatorCounters(counters, applied, delivered);

@@ -30,10 +30,12 @@ ActuatorNodeOptions parseActuatorOptions(const YamlReader& r) {
 ActuatorNode::ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : LoopNodeBase(nh, private_nh, LoopNodeTraits{},
                    DiagnosticSpec{{"accepted", "dropped_"},
-                                  {"dropped_", "measurement_rejected_", "rejected_bad_layout", "dds_samples_lost"},
+                                  {"dropped_", "measurement_rejected_", "rejected_bad_layout",
+                                   "dds_samples_lost"},
                                   {"applied", "ticks_late"},
                                   {"ticks_late"}},
-                   parseDiagnosticThresholds(privateParams(private_nh), {"hold_error_s", "hold_warn_fraction"})),
+                   parseDiagnosticThresholds(privateParams(private_nh),
+                                             {"hold_error_s", "hold_warn_fraction"})),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       options_(parseActuatorOptions(privateParams(private_nh))),
       period_s_(scenario_.sampling_period_s),
@@ -51,7 +53,9 @@ ActuatorNode::ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       nh_, "measurement", loopQueue(), [this](const auto& m) { onMeasurement(m); });
 }
 
-ActuatorNode::~ActuatorNode() { stop(); }
+ActuatorNode::~ActuatorNode() {
+  stop();
+}
 
 void ActuatorNode::startThreads() {
   startThread([this] { tickLoop(); });

@@ -9,15 +9,16 @@
 namespace ncs {
 
 ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : LoopNodeBase(nh, private_nh, LoopNodeTraits{},
-                   DiagnosticSpec{{"measurement_"},
-                                  {"measurement_older", "measurement_duplicate", "measurement_malformed",
-                                   "measurement_stale_session", "measurement_zero_stamp",
-                                   "measurement_future_stamp", "measurement_past_stamp", "rejected_bad_layout",
-                                   "dds_samples_lost", "dds_write_failures"},
-                                  {},
-                                  {}},
-                   parseDiagnosticThresholds(privateParams(private_nh))),
+    : LoopNodeBase(
+          nh, private_nh, LoopNodeTraits{},
+          DiagnosticSpec{{"measurement_"},
+                         {"measurement_older", "measurement_duplicate", "measurement_malformed",
+                          "measurement_stale_session", "measurement_zero_stamp",
+                          "measurement_future_stamp", "measurement_past_stamp",
+                          "rejected_bad_layout", "dds_samples_lost", "dds_write_failures"},
+                         {},
+                         {}},
+          parseDiagnosticThresholds(privateParams(private_nh))),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       predictor_(scenario_.predictor()),
       filter_(scenario_.plant.stateSize()),
@@ -25,7 +26,8 @@ ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   const YamlReader params = privateParams(private_nh_);
   params.rejectUnknownKeys(withChannelKeys({"diagnostics"}));
   const ChannelOptions channel = parseChannelOptions(params);
-  control_out_ = std::make_unique<ChannelSender<ncs_compensation::ControlPacket>>(nh_, "control", channel);
+  control_out_ =
+      std::make_unique<ChannelSender<ncs_compensation::ControlPacket>>(nh_, "control", channel);
   receipts_pub_ = private_nh_.advertise<ncs_compensation::PacketReceipt>("receipts", 1000);
   measurement_in_ = std::make_unique<ChannelReceiver<ncs_compensation::Measurement>>(
       nh_, "measurement", loopQueue(), [this](const auto& m) { onMeasurement(m); }, channel);
@@ -34,7 +36,9 @@ ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
            control_out_->describe().c_str());
 }
 
-ControllerNode::~ControllerNode() { stop(); }
+ControllerNode::~ControllerNode() {
+  stop();
+}
 
 void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
   const Eigen::VectorXd x = measurementState(*msg, scenario_.plant.stateSize(), scenario_.plant.inputSize());

@@ -69,7 +69,8 @@ DelayProxyNode::DelayProxyNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : LoopNodeBase(nh, private_nh, LoopNodeTraits{},
                    // Emulated losses are the experiment, not faults: only refusals are drops.
                    DiagnosticSpec{{"arrived"},
-                                  {"rejected", "rejected_bad_layout", "dds_write_failures", "dds_samples_lost"},
+                                  {"rejected", "rejected_bad_layout", "dds_write_failures",
+                                   "dds_samples_lost"},
                                   {"released"},
                                   {"late"}},
                    parseDiagnosticThresholds(privateParams(private_nh))),
@@ -86,14 +87,18 @@ DelayProxyNode::DelayProxyNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     out_measurement_ = std::make_unique<ChannelSender<Msg>>(nh_, "out", channel);
     in_measurement_ = std::make_unique<ChannelReceiver<Msg>>(
         nh_, "in", loopQueue(), [this](const auto& m) { onMessage<Msg>(m); }, channel);
-    publish_out_ = [this](const boost::shared_ptr<const void>& m) { out_measurement_->send(boost::static_pointer_cast<const Msg>(m)); };
+    publish_out_ = [this](const boost::shared_ptr<const void>& m) {
+      out_measurement_->send(boost::static_pointer_cast<const Msg>(m));
+    };
     describe_ = in_measurement_->describe() + " -> " + out_measurement_->describe();
   } else {
     using Msg = ncs_compensation::ControlPacket;
     out_control_ = std::make_unique<ChannelSender<Msg>>(nh_, "out", channel);
     in_control_ = std::make_unique<ChannelReceiver<Msg>>(
         nh_, "in", loopQueue(), [this](const auto& m) { onMessage<Msg>(m); }, channel);
-    publish_out_ = [this](const boost::shared_ptr<const void>& m) { out_control_->send(boost::static_pointer_cast<const Msg>(m)); };
+    publish_out_ = [this](const boost::shared_ptr<const void>& m) {
+      out_control_->send(boost::static_pointer_cast<const Msg>(m));
+    };
     describe_ = in_control_->describe() + " -> " + out_control_->describe();
   }
   ROS_INFO("%s: %s stream, delay model %s, loss %s, %s", ros::this_node::getName().c_str(),
@@ -101,7 +106,9 @@ DelayProxyNode::DelayProxyNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
            toString(options.loss.model).c_str(), describe_.c_str());
 }
 
-DelayProxyNode::~DelayProxyNode() { stop(); }
+DelayProxyNode::~DelayProxyNode() {
+  stop();
+}
 
 void DelayProxyNode::startThreads() {
   startThread([this] { releaseLoop(); });
@@ -183,26 +190,26 @@ CounterSnapshot DelayProxyNode::snapshot() {
   // Published (by the base) outside the lock: the normal-priority thread must not hold what the
   // real-time loop threads wait for (priority inversion under load).
   return {0,
-                                    {{"arrived", c.arrived},
-                                     {"forwarded", c.forwarded},
-                                     {"duplicated", c.duplicated},
-                                     {"reordered", c.reordered},
-                                     {"lost_bernoulli", c.lost_bernoulli},
-                                     {"lost_burst", c.lost_burst},
-                                     {"lost_trace", c.lost_trace},
-                                     {"trace_exhausted", c.trace_exhausted},
-                                     {"lost_trace_end", c.lost_trace_end},
-                                     {"trace_wraps", c.trace_wraps},
-                                     {"rejected", c.rejected},
-                                     {"superseded", c.superseded},
-                                     {"late", c.late},
-                                     {"released", c.released},
-                                     {"in_flight", c.inFlight()},
-                                     {"rejected_bad_layout", rejectedBadLayout()},
-                                     {"dds_write_failures", out_measurement_ ? out_measurement_->writeFailures()
-                                                                             : out_control_->writeFailures()},
-                                     {"dds_samples_lost", in_measurement_ ? in_measurement_->samplesLost()
-                                                                          : in_control_->samplesLost()}}};
+          {{"arrived", c.arrived},
+           {"forwarded", c.forwarded},
+           {"duplicated", c.duplicated},
+           {"reordered", c.reordered},
+           {"lost_bernoulli", c.lost_bernoulli},
+           {"lost_burst", c.lost_burst},
+           {"lost_trace", c.lost_trace},
+           {"trace_exhausted", c.trace_exhausted},
+           {"lost_trace_end", c.lost_trace_end},
+           {"trace_wraps", c.trace_wraps},
+           {"rejected", c.rejected},
+           {"superseded", c.superseded},
+           {"late", c.late},
+           {"released", c.released},
+           {"in_flight", c.inFlight()},
+           {"rejected_bad_layout", rejectedBadLayout()},
+           {"dds_write_failures",
+            out_measurement_ ? out_measurement_->writeFailures() : out_control_->writeFailures()},
+           {"dds_samples_lost",
+            in_measurement_ ? in_measurement_->samplesLost() : in_control_->samplesLost()}}};
 }
 
 }  // namespace ncs

@@ -76,7 +76,9 @@ RunLoggerNode::RunLoggerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   }
 }
 
-RunLoggerNode::~RunLoggerNode() { stop(); }
+RunLoggerNode::~RunLoggerNode() {
+  stop();
+}
 
 void RunLoggerNode::startThreads() {
   startThread([this] { waitAndWrite(); });
@@ -85,7 +87,8 @@ void RunLoggerNode::startThreads() {
 void RunLoggerNode::assess(diagnostic_updater::DiagnosticStatusWrapper& status) {
   status.add("output_dir", options_.output_dir);
   if (!written_) {
-    status.summary(diagnostic_msgs::DiagnosticStatus::OK, complete() ? "run complete, writing" : "logging");
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK,
+                   complete() ? "run complete, writing" : "logging");
   } else if (missing_ > 0) {
     status.summary(diagnostic_msgs::DiagnosticStatus::ERROR,
                    "wrote the results with " + std::to_string(missing_) + " instants missing");

@@ -85,7 +85,8 @@ ros::Subscriber subscribeLoop(ros::NodeHandle& nh, const std::string& topic,
 /// @p stop is true (default: the process is asked to stop, stopRequested()).
 class LoopQueueThread {
  public:
-  explicit LoopQueueThread(ros::CallbackQueue* queue, std::function<bool()> stop = [] { return stopRequested(); })
+  explicit LoopQueueThread(
+      ros::CallbackQueue* queue, std::function<bool()> stop = [] { return stopRequested(); })
       : thread_([queue, stop] {
           promoteToRealtime("loop queue");
           while (!stop()) queue->callAvailable(ros::WallDuration(0.005));
