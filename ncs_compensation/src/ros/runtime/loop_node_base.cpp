@@ -99,7 +99,20 @@ bool LoopNodeBase::stopping() const {
 }
 
 void LoopNodeBase::startThread(std::function<void()> body) {
-  threads_.emplace_back(std::move(body));
+  // An exception must not terminate the process from a thread: it ends the node, spin() rethrows
+  // it to runNode (exit code and message as before), a nodelet logs it.
+  threads_.emplace_back([this, body = std::move(body)] {
+    try {
+      body();
+    } catch (const std::exception& e) {
+      {
+        std::lock_guard<std::mutex> lock(error_mutex_);
+        if (!error_) error_ = std::current_exception();
+      }
+      if (!own_spinner_) ROS_ERROR("%s: %s; the node stops", name_.c_str(), e.what());
+      finished_ = true;
+    }
+  });
 }
 
 void LoopNodeBase::start(bool own_spinner) {
@@ -107,6 +120,7 @@ void LoopNodeBase::start(bool own_spinner) {
   if (traits_.loop_queue) {
     loop_thread_ = std::make_unique<LoopQueueThread>(&loop_queue_, [this] { return stopping(); });
   }
+  own_spinner_ = own_spinner;
   if (own_spinner) {
     spinner_ = std::make_unique<ros::AsyncSpinner>(traits_.spinner_threads);
     spinner_->start();
@@ -124,6 +138,8 @@ void LoopNodeBase::spin() {
   start(true);
   while (!stopping() && !finished_) ros::WallDuration(0.02).sleep();
   stop();
+  std::lock_guard<std::mutex> lock(error_mutex_);
+  if (error_) std::rethrow_exception(error_);
 }
 
 void LoopNodeBase::stop() {

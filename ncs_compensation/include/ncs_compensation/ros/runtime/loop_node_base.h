@@ -25,6 +25,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <exception>
 #include <functional>
 #include <map>
 #include <memory>
@@ -97,7 +98,8 @@ class LoopNodeBase {
   LoopNodeBase(const LoopNodeBase&) = delete;
   LoopNodeBase& operator=(const LoopNodeBase&) = delete;
 
-  /// Node process: start(true), wait until stopRequested() or finish(), then stop().
+  /// Node process: start(true), wait until stopRequested() or finish(), then stop(); rethrows
+  /// what a node thread threw (which also ends the wait).
   void spin();
   /**
    * @brief Starts the loop queue thread, the node's threads (startThreads()), the counters timer
@@ -148,7 +150,10 @@ class LoopNodeBase {
   std::atomic<bool> stop_{false};
   std::atomic<bool> finished_{false};
   std::atomic<bool> started_{false};
-  std::mutex stop_mutex_;  // serialises stop()
+  bool own_spinner_ = false;
+  std::mutex error_mutex_;
+  std::exception_ptr error_;  // the first exception of a node thread
+  std::mutex stop_mutex_;     // serialises stop()
   ros::CallbackQueue loop_queue_;
   std::unique_ptr<LoopQueueThread> loop_thread_;
   std::unique_ptr<ros::AsyncSpinner> spinner_;
