@@ -14,4 +14,5 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>diagnostic_aggregator</exec_depend>
 </package>

@@ -14,7 +14,7 @@ if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
   set(Python3_EXECUTABLE ${PYTHON_EXECUTABLE})
 endif()
 find_package(catkin REQUIRED COMPONENTS roscpp message_generation std_msgs sensor_msgs rosbag roslib
-             diagnostic_updater)
+             diagnostic_updater diagnostic_msgs nodelet pluginlib)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Ceres REQUIRED)
@@ -28,12 +28,13 @@ generate_messages(DEPENDENCIES std_msgs)
 # Eigen, yaml-cpp, Ceres (fit) and CSDP (stability) only.
 set(NCS_CORE_LIBRARIES ncs_common ncs_cli ncs_model ncs_loop ncs_results ncs_network ncs_fit ncs_monitor
                        ncs_stability)
-set(NCS_ROS_LIBRARIES ncs_ros_runtime ncs_ros_convert ncs_ros_transport ncs_ros_bag ncs_ros_node)
+set(NCS_ROS_LIBRARIES ncs_ros_runtime ncs_ros_loop_node ncs_ros_convert ncs_ros_transport ncs_ros_bag ncs_ros_node)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${NCS_CORE_LIBRARIES} ${NCS_ROS_LIBRARIES}
   CATKIN_DEPENDS roscpp rosbag message_runtime std_msgs sensor_msgs diagnostic_updater
+                 diagnostic_msgs nodelet
   DEPENDS EIGEN3 YAML_CPP)
 
 # Include directories of the ROS side: the package's headers, roscpp's, and the generated messages.
@@ -61,12 +62,13 @@ function(ncs_add_ros_library name)
 endfunction()
 
 foreach(dir common cli model loop results network fit monitor stability design
-            ros/runtime ros/convert ros/transport ros/bag ros/node nodes tools)
+            ros/runtime ros/convert ros/transport ros/bag ros/node ros/nodelet nodes tools)
   add_subdirectory(src/${dir})
 endforeach()
 
 install(DIRECTORY include/ncs_compensation/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   add_subdirectory(test)

@@ -21,6 +21,9 @@
   <depend>diagnostic_updater</depend>
   <build_depend>roslib</build_depend>  <!-- bag_to_results finds the package's config at run time -->
   <exec_depend>roslib</exec_depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>libceres-dev</depend>
@@ -29,4 +32,7 @@
   <depend>cyclonedds-dev</depend>
   <exec_depend>message_runtime</exec_depend>
   <test_depend>gtest</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

@@ -11,8 +11,9 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(PYTHON_EXECUTABLE AND NOT Python3_EXECUTABLE)
   set(Python3_EXECUTABLE "${PYTHON_EXECUTABLE}")
 endif()
-find_package(catkin REQUIRED COMPONENTS ncs_compensation ncs_plant rosbag roscpp rostest std_msgs)
-catkin_package(CATKIN_DEPENDS ncs_compensation ncs_plant rosbag roscpp std_msgs)
+find_package(catkin REQUIRED COMPONENTS diagnostic_msgs ncs_compensation ncs_plant rosbag roscpp rostest
+             std_msgs)
+catkin_package(CATKIN_DEPENDS diagnostic_msgs ncs_compensation ncs_plant rosbag roscpp std_msgs)
 
 if(CATKIN_ENABLE_TESTING)
   # Runs the installed tools as a user would, checking files written and exit codes.
@@ -26,6 +27,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # Whole-loop rostests: the nodes, launched as a user would, checked against the core.
   add_rostest_gtest(test_paper_loop rostest/paper_loop.test rostest/test_paper_loop.cpp)
+  add_rostest(rostest/paper_loop_composed.test DEPENDENCIES test_paper_loop)
   target_include_directories(test_paper_loop PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_paper_loop ${catkin_LIBRARIES})
   add_rostest_gtest(test_proxy_models rostest/proxy_models.test rostest/test_proxy_models.cpp)

@@ -11,6 +11,7 @@
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
   <depend>rosbag</depend>
+  <depend>diagnostic_msgs</depend>
   <build_depend>benchmark</build_depend>
   <exec_depend>ncs_launch</exec_depend>
   <test_depend>gtest</test_depend>

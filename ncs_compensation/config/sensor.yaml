@@ -44,3 +44,23 @@ expected_subscribers: 2
 
 # The loop channel, as in actuator.yaml: transport ros | dds, dds {domain_id, history_depth}.
 # transport: ros
+
+# Diagnostics (docs/ros_loop.md): one status on /diagnostics named after the node, every
+# diagnostics/period_s. Over each window:
+#   drop fraction = new drops / new messages received (drops: input_dropped_<reason>,
+#     applied_<reason>, rejected_bad_layout, dds_write_failures; messages: inputs +
+#     applied_received),
+#   deadline-miss fraction = new misses / new instants (misses: stale_input, prev_input_missing;
+#     instants: samples + stale_input).
+#   diagnostics/period_s: update period (s, 0.05..60, default 1.0).
+#   diagnostics/drop_warn_fraction: WARN above this drop fraction (0..1, default 0.1).
+#   diagnostics/drop_error_fraction: ERROR above it (drop_warn_fraction..1, default 0.5).
+#   diagnostics/miss_warn_fraction: WARN above this deadline-miss fraction (0..1, default 0.0:
+#     any miss).
+#   diagnostics/miss_error_fraction: ERROR above it (miss_warn_fraction..1, default 0.1).
+diagnostics:
+  period_s: 1.0
+  drop_warn_fraction: 0.1
+  drop_error_fraction: 0.5
+  miss_warn_fraction: 0.0
+  miss_error_fraction: 0.1

@@ -13,8 +13,9 @@ namespace ncs {
 
 ActuatorNodeOptions parseActuatorOptions(const YamlReader& r, int inputs, double actuator_phase,
                                          bool model_has_input_delay) {
-  r.rejectUnknownKeys(withChannelKeys({"mode", "plant_silence_periods", "output_type", "apply_on_arrival",
-                                       "u_min", "u_max", "hold_timeout_s", "safe_command"}));
+  r.rejectUnknownKeys(withChannelKeys({"mode", "plant_silence_periods", "output_type",
+                                       "apply_on_arrival", "u_min", "u_max", "hold_timeout_s",
+                                       "safe_command", "diagnostics"}));
   ActuatorNodeOptions o;
   const std::string mode = r.getString("mode", "compensated");
   if (mode == "compensated") {
@@ -48,33 +49,40 @@ ActuatorNodeOptions parseActuatorOptions(const YamlReader& r, int inputs, double
 }
 
 ActuatorNode::ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : nh_(nh),
-      private_nh_(private_nh),
+    : LoopNodeBase(nh, private_nh, LoopNodeTraits{},
+                   DiagnosticSpec{{"accepted", "dropped_"},
+                                  {"dropped_", "measurement_rejected_", "rejected_bad_layout",
+                                   "dds_samples_lost"},
+                                  {"applied", "ticks_late"},
+                                  {"ticks_late"}},
+                   parseDiagnosticThresholds(privateParams(private_nh),
+                                             {"hold_error_s", "hold_warn_fraction"})),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       options_(parseActuatorOptions(privateParams(private_nh), scenario_.plant.inputSize(),
                                     scenario_.actuator_phase, scenario_.isAugmented())),
       period_s_(scenario_.sampling_period_s),
       buffer_(scenario_.plant.inputSize(), scenario_.horizon, options_.mode),
-      output_(options_.output) {
+      output_(options_.output),
+      diagnostics_(parseActuatorDiagnostics(privateParams(private_nh))) {
   applied_pub_ = nh_.advertise<ncs_compensation::AppliedControl>("applied", 100);
   if (options_.command_output) command_pub_ = nh_.advertise<std_msgs::Float64MultiArray>("command", 10);
-  counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
   receipts_pub_ = private_nh_.advertise<ncs_compensation::PacketReceipt>("receipts", 1000);
   for (const char* reason : {"malformed", "zero_stamp", "future_stamp", "past_stamp", "bad_index"}) {
     measurement_rejected_[reason] = 0;
   }
   control_in_ = std::make_unique<ChannelReceiver<ncs_compensation::ControlPacket>>(
-      nh_, "control", &loop_queue_, [this](const auto& m) { onControl(m); },
+      nh_, "control", loopQueue(), [this](const auto& m) { onControl(m); },
       parseChannelOptions(privateParams(private_nh)));
   measurement_sub_ = subscribeLoop<ncs_compensation::Measurement>(
-      nh_, "measurement", &loop_queue_, [this](const auto& m) { onMeasurement(m); });
-  counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
-    publishCounters();
-  });
+      nh_, "measurement", loopQueue(), [this](const auto& m) { onMeasurement(m); });
 }
 
 ActuatorNode::~ActuatorNode() {
-  if (tick_thread_.joinable()) tick_thread_.join();
+  stop();
+}
+
+void ActuatorNode::startThreads() {
+  startThread([this] { tickLoop(); });
 }
 
 void ActuatorNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
@@ -149,25 +157,32 @@ void ActuatorNode::onControl(const ncs_compensation::ControlPacket::ConstPtr& ms
 
 void ActuatorNode::output(AppliedControl applied, bool deadline_miss, const ros::Time& now) {
   const OutputDecision d = output_.decide(applied, now.toSec());
+  if (d.safe_state != safe_state_) {
+    safe_state_ = d.safe_state;
+    requestDiagnostics();  // ERROR on entering the safe state, OK on leaving it: at once
+  }
   if (d.entered_safe_state) {
     ROS_WARN("%s: no packet with age <= H applied for %.3f s: safe command from k = %ld",
              ros::this_node::getName().c_str(), options_.output.hold_timeout_s, static_cast<long>(applied.k));
   }
   applied.u = d.u;
-  ncs_compensation::AppliedControl msg = toMsg(applied, plant_session_, controller_session_, deadline_miss, now);
-  msg.clipped = d.clipped;
-  msg.safe_state = d.safe_state;
+  noteApplied(applied);
+  // By pointer: in one nodelet manager the plant gets it without serialization.
+  auto msg = boost::make_shared<ncs_compensation::AppliedControl>(
+      toMsg(applied, plant_session_, controller_session_, deadline_miss, now));
+  msg->clipped = d.clipped;
+  msg->safe_state = d.safe_state;
   if (options_.command_output) {
-    std_msgs::Float64MultiArray command;
-    command.data = msg.u;
-    command_pub_.publish(command);
+    auto command = boost::make_shared<std_msgs::Float64MultiArray>();
+    command->data = msg->u;
+    command_pub_.publish(boost::shared_ptr<const std_msgs::Float64MultiArray>(command));
   }
-  applied_pub_.publish(msg);
+  applied_pub_.publish(boost::shared_ptr<const ncs_compensation::AppliedControl>(msg));
 }
 
 void ActuatorNode::tickLoop() {
   promoteToRealtime("actuator tick");
-  while (!stopRequested()) {
+  while (!stopping()) {
     int64_t k;
     ros::Time target;
     {
@@ -199,7 +214,7 @@ void ActuatorNode::tickLoop() {
       ros::WallDuration(wallSlice(period_s_ / 4, 0.01)).sleep();
       continue;
     }
-    if (!sleepUntil(target, [] { return stopRequested(); })) break;
+    if (!sleepUntil(target, [this] { return stopping(); })) break;
     std::lock_guard<std::mutex> lock(mutex_);
     if (k != next_k_) continue;  // the grid was re-anchored meanwhile (plant restart)
     const ros::Time now = ros::Time::now();
@@ -213,7 +228,8 @@ void ActuatorNode::tickLoop() {
       missed.k = k;
       missed.u = buffer_.lastApplied();
       missed.held = true;
-      applied_pub_.publish(toMsg(missed, plant_session_, controller_session_, true, now));
+      applied_pub_.publish(boost::make_shared<const ncs_compensation::AppliedControl>(
+          toMsg(missed, plant_session_, controller_session_, true, now)));
       continue;
     }
     if (options_.apply_on_arrival) {
@@ -232,7 +248,7 @@ void ActuatorNode::tickLoop() {
   }
 }
 
-void ActuatorNode::publishCounters() {
+CounterSnapshot ActuatorNode::snapshot() {
   std::unique_lock<std::mutex> lock(mutex_);
   const ActuatorCounters& c = buffer_.counters();
   std::vector<std::pair<std::string, uint64_t>> out = {{"accepted", c.accepted}};
@@ -256,22 +272,9 @@ void ActuatorNode::publishCounters() {
     out.emplace_back("arrival_delay_mean_us", static_cast<uint64_t>(std::max(0.0, mean_s) * 1e6));
     out.emplace_back("arrival_delay_max_us", static_cast<uint64_t>(std::max(0.0, arrival_delay_max_s_) * 1e6));
   }
-  const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), plant_session_, out);
-  // Published outside the lock: this normal-priority thread must not hold what the real-time
-  // loop threads wait for (priority inversion under load).
-  lock.unlock();
-  counters_pub_.publish(msg);
-}
-
-void ActuatorNode::spin() {
-  loop_spinner_ = std::make_unique<LoopQueueThread>(&loop_queue_);
-  ros::AsyncSpinner main_spinner(1);
-  main_spinner.start();
-  tick_thread_ = std::thread([this] { tickLoop(); });
-  waitForStop();
-  tick_thread_.join();
-  loop_spinner_->join();
-  publishCounters();
+  // Published (by the base) outside the lock: the normal-priority thread must not hold what the
+  // real-time loop threads wait for (priority inversion under load).
+  return {plant_session_, out};
 }
 
 }  // namespace ncs

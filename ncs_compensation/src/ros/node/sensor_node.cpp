@@ -15,15 +15,21 @@ namespace {
 SensorOptions sensorOptions(const YamlReader& params, int states) {
   params.rejectUnknownKeys(
       withChannelKeys({"input_type", "state", "indices", "max_input_age_s", "start_delay_s",
-                       "connection_timeout_s", "expected_subscribers"}));
+                       "connection_timeout_s", "expected_subscribers", "diagnostics"}));
   return parseSensorOptions(params, states);
 }
 
 }  // namespace
 
 SensorNode::SensorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : nh_(nh),
-      private_nh_(private_nh),
+    : LoopNodeBase(nh, private_nh, LoopNodeTraits{},
+                   DiagnosticSpec{{"inputs", "applied_received"},
+                                  {"input_dropped_", "applied_stale", "applied_duplicate",
+                                   "applied_malformed", "applied_future", "rejected_bad_layout",
+                                   "dds_write_failures"},
+                                  {"samples", "stale_input"},
+                                  {"stale_input", "prev_input_missing"}},
+                   parseDiagnosticThresholds(privateParams(private_nh))),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       session_(newSessionId()),
       sampler_(sensorOptions(privateParams(private_nh), scenario_.measuredStates()),
@@ -31,23 +37,24 @@ SensorNode::SensorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       current_k_(-scenario_.warmup_steps - 1) {
   measurement_out_ = std::make_unique<ChannelSender<ncs_compensation::Measurement>>(
       nh_, "measurement", parseChannelOptions(privateParams(private_nh)));
-  counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
   if (sampler_.options().input_type == SensorInputType::kJointState) {
     state_sub_ = subscribeLoop<sensor_msgs::JointState>(
-        nh_, "state", &loop_queue_, [this](const auto& m) { onJointState(m); }, 10);
+        nh_, "state", loopQueue(), [this](const auto& m) { onJointState(m); }, 10);
   } else {
     state_sub_ = subscribeLoop<std_msgs::Float64MultiArray>(
-        nh_, "state", &loop_queue_, [this](const auto& m) { onArray(m); }, 10);
+        nh_, "state", loopQueue(), [this](const auto& m) { onArray(m); }, 10);
   }
   applied_sub_ = subscribeLoop<ncs_compensation::AppliedControl>(
-      nh_, "applied", &loop_queue_, [this](const auto& m) { onApplied(m); });
+      nh_, "applied", loopQueue(), [this](const auto& m) { onApplied(m); });
   checkStateTopicType();
-  counters_timer_ = nh_.createWallTimer(ros::WallDuration(1.0),
-                                        [this](const ros::WallTimerEvent&) { publishCounters(); });
 }
 
 SensorNode::~SensorNode() {
-  if (run_thread_.joinable()) run_thread_.join();
+  stop();
+}
+
+void SensorNode::startThreads() {
+  startThread([this] { run(); });
 }
 
 void SensorNode::checkStateTopicType() const {
@@ -107,7 +114,7 @@ void SensorNode::onApplied(const ncs_compensation::AppliedControl::ConstPtr& msg
 bool SensorNode::waitForConnections() {
   const SensorOptions& o = sampler_.options();
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(o.connection_timeout_s);
-  while (!stopRequested()) {
+  while (!stopping()) {
     checkStateTopicType();
     const bool ready =
         measurement_out_->subscribers() >= static_cast<uint32_t>(o.expected_subscribers) &&
@@ -142,7 +149,7 @@ void SensorNode::run() {
            state_sub_.getTopic().c_str());
   for (int64_t k = first_k; k <= scenario_.steps; ++k) {
     const ros::Time t_k = gridInstant(t0, T, k);
-    if (!sleepUntil(t_k, [] { return stopRequested(); })) return;
+    if (!sleepUntil(t_k, [this] { return stopping(); })) return;
     ncs_compensation::Measurement msg;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -184,27 +191,14 @@ void SensorNode::run() {
   publishCounters();
 }
 
-void SensorNode::publishCounters() {
-  std::unique_lock<std::mutex> lock(mutex_);
+CounterSnapshot SensorNode::snapshot() {
+  std::lock_guard<std::mutex> lock(mutex_);
   std::vector<std::pair<std::string, uint64_t>> out = sampler_.counters();
   out.emplace_back("applied_other_session", applied_other_session_);
   out.emplace_back("rejected_bad_layout", rejectedBadLayout());
   out.emplace_back("dds_write_failures", measurement_out_->writeFailures());
-  const ncs_compensation::Counters msg = countersMsg(ros::this_node::getName(), session_, out);
-  // Published outside the lock: the real-time sampling thread must not wait for this one.
-  lock.unlock();
-  counters_pub_.publish(msg);
-}
-
-void SensorNode::spin() {
-  loop_spinner_ = std::make_unique<LoopQueueThread>(&loop_queue_);
-  ros::AsyncSpinner main_spinner(1);
-  main_spinner.start();
-  run_thread_ = std::thread([this] { run(); });
-  waitForStop();
-  run_thread_.join();
-  loop_spinner_->join();
-  publishCounters();
+  // Published (by the base) outside the lock: the real-time sampling thread must not wait.
+  return {session_, out};
 }
 
 }  // namespace ncs

@@ -8,7 +8,8 @@
  * it when older than `~max_input_age_s` (no measurement for k, counted as stale_input, warned once
  * per episode) and publishes `measurement` (X(k) in the model's order, k, t_k, session, sequence,
  * u_prev = the actuator's value for k − 1) to the controller channel and the local actuator.
- * Publishes `~counters`. Parameters: config/sensor.yaml; the scenario under `scenario`.
+ * Publishes `~counters` and its status on `/diagnostics` (loop_node_base.h). Parameters:
+ * config/sensor.yaml; the scenario under `scenario`.
  */
 #pragma once
 
@@ -26,15 +27,15 @@
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/loop/sensor_sampler.h"
 #include "ncs_compensation/ros/transport/loop_channel.h"
+#include "ncs_compensation/ros/runtime/loop_node_base.h"
 #include "ncs_compensation/ros/transport/loop_subscribe.h"
 
 namespace ncs {
 
-class SensorNode {
+class SensorNode : public LoopNodeBase {
  public:
   SensorNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
-  ~SensorNode();
-  void spin();
+  ~SensorNode() override;
 
  private:
   void onJointState(const sensor_msgs::JointState::ConstPtr& msg);
@@ -44,10 +45,9 @@ class SensorNode {
   void checkStateTopicType() const;
   bool waitForConnections();
   void run();
-  void publishCounters();
+  void startThreads() override;
+  CounterSnapshot snapshot() override;
 
-  ros::NodeHandle nh_;
-  ros::NodeHandle private_nh_;
   Scenario scenario_;
   uint64_t session_;
 
@@ -57,13 +57,8 @@ class SensorNode {
   uint64_t sequence_ = 0;
   uint64_t applied_other_session_ = 0;
 
-  ros::CallbackQueue loop_queue_;
-  std::unique_ptr<LoopQueueThread> loop_spinner_;
   ros::Subscriber state_sub_, applied_sub_;
   std::unique_ptr<ChannelSender<ncs_compensation::Measurement>> measurement_out_;
-  ros::Publisher counters_pub_;
-  ros::WallTimer counters_timer_;
-  std::thread run_thread_;
 };
 
 }  // namespace ncs
