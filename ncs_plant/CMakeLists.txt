@@ -20,7 +20,7 @@ catkin_package(
 
 include_directories(include ${catkin_INCLUDE_DIRS})
 
-# ROS-free core (DESIGN.md §4): sampling clock, simulated plant and sensor.
+# ROS-free core (docs/design.md §6): sampling clock, simulated plant and sensor.
 add_library(ncs_plant_core src/plant_simulator.cpp src/cartpole.cpp)
 target_link_libraries(ncs_plant_core PUBLIC ${catkin_LIBRARIES} Eigen3::Eigen)
 

@@ -40,7 +40,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_delay_monitor_node PRIVATE
     NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation")
   add_dependencies(test_delay_monitor_node delay_monitor_node fit_delay_chain)
-  # Hostile messages and crafted raw bytes against the running nodes (README "Reliability").
+  # Hostile messages and crafted raw bytes against the running nodes (docs/testing.md "Reliability").
   add_rostest_gtest(test_hostile_input rostest/hostile_input.test rostest/test_hostile_input.cpp)
   target_include_directories(test_hostile_input PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_hostile_input ${catkin_LIBRARIES})
@@ -49,7 +49,7 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_setpoint_topic PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_setpoint_topic ${catkin_LIBRARIES})
 
-  # Lifecycle faults (README "Reliability"): the test starts, kills (by pid) and restarts the
+  # Lifecycle faults (docs/testing.md "Reliability"): the test starts, kills (by pid) and restarts the
   # nodes itself (rostest/loop_harness.h).
   add_rostest_gtest(test_lifecycle rostest/lifecycle.test rostest/test_lifecycle.cpp)
   target_include_directories(test_lifecycle PRIVATE ${catkin_INCLUDE_DIRS})
@@ -96,7 +96,7 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_report.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/report.xml"
     DEPENDENCIES run_logger_node plant_node controller_node actuator_node bag_to_results fit_delay_chain)
 
-  # Two hosts over Cyclone DDS in network namespaces (README "Cyclone DDS between hosts"); as
+  # Two hosts over Cyclone DDS in network namespaces (docs/multihost_dds.md); as
   # root only, otherwise reported as skipped.
   catkin_run_tests_target("multihost" "dds" "multihost-dds.xml"
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_multihost_dds.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/multihost-dds.xml"
@@ -108,7 +108,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_shipped_configs ncs_plant_ros ${catkin_LIBRARIES} gtest_main)
   target_compile_definitions(test_shipped_configs PRIVATE NCS_SOURCE_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/..")
 
-  # check_stability (README "Stability analysis").
+  # check_stability (docs/stability.md).
   catkin_add_gtest(test_stability_tool integration/test_stability_tool.cpp)
   target_include_directories(test_stability_tool PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_stability_tool ${catkin_LIBRARIES} gtest_main)
@@ -143,7 +143,7 @@ add_executable(generate_ages bench/generate_ages.cpp)
 target_include_directories(generate_ages PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(generate_ages ${catkin_LIBRARIES})
 
-# Benchmarks (tests/bench, README "Benchmarks"; run by `ncs bench`, not by `ncs test`).
+# Benchmarks (tests/bench, docs/benchmarks.md; run by `ncs bench`, not by `ncs test`).
 find_package(benchmark REQUIRED)
 add_executable(bench_compute bench/bench_compute.cpp)
 target_include_directories(bench_compute PRIVATE ${catkin_INCLUDE_DIRS})
@@ -166,7 +166,7 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 if(CATKIN_ENABLE_TESTING)
-  # README "Reliability": every node and tool refuses bad configuration (exit 3, parameter, value,
+  # docs/testing.md "Reliability": every node and tool refuses bad configuration (exit 3, parameter, value,
   # rule); nodes wait for /clock under /use_sim_time.
   catkin_run_tests_target("param" "refusal" "param-refusal.xml"
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_param_refusal.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/param-refusal.xml"

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- Cyclone DDS configuration of the loop's channel (README "Cyclone DDS between hosts"): unicast
+<!-- Cyclone DDS configuration of the loop's channel (docs/multihost_dds.md): unicast
      discovery to a fixed list of peers, no multicast at all (this machine's loopback has none, and
      lab networks often block it). Select it with
        export CYCLONEDDS_URI=file://$PWD/launch_scripts/cyclonedds/unicast.xml

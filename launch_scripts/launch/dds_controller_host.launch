@@ -1,4 +1,4 @@
-<!-- Two machines over Cyclone DDS (README "Cyclone DDS between hosts"), CONTROLLER HOST: the
+<!-- Two machines over Cyclone DDS (docs/multihost_dds.md), CONTROLLER HOST: the
      controller and the delay proxies of both channels, on this host's own master; rosbag records
      the proxies' ground truth (~events) and everybody's counters here. Start it first:
        export CYCLONEDDS_URI=file://<repo>/launch_scripts/cyclonedds/unicast.xml

@@ -1,4 +1,4 @@
-<!-- Two machines over Cyclone DDS (README "Cyclone DDS between hosts"), PLANT HOST: plant + sensor,
+<!-- Two machines over Cyclone DDS (docs/multihost_dds.md), PLANT HOST: plant + sensor,
      actuator, run logger and rosbag, on this host's own master. The channel to the controller host
      is DDS (unicast, no multicast, no shared master):
        export CYCLONEDDS_URI=file://<repo>/launch_scripts/cyclonedds/unicast.xml

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""ncs_plots: the report of a run (README "Reports and plots") from the results contract only.
+"""ncs_plots: the report of a run (docs/reports.md) from the results contract only.
 
 Reads <results>/summary.csv, <results>/<loop>/{trajectory,ages,proxy_events}.csv for every loop
 summary.csv names (the paper's delay_free, uncompensated, compensated, or loops by namespace such as

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""ncs_watch: a live view of the loops without rviz (README "Reports and plots").
+"""ncs_watch: a live view of the loops without rviz (docs/reports.md).
 
 One compact line per variant, refreshed REFRESH times a second, from the topics of a run (live or
 `rosbag play`): /<variant>/plant/measurement (k, y = C x, deadline misses),

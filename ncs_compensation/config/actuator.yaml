@@ -15,7 +15,7 @@ mode: compensated
 # stopped; ticking resumes, re-anchored, when a plant (session) publishes again.
 plant_silence_periods: 5
 
-# The loop channel (README "Cyclone DDS between hosts"; set by loop.launch's arg `transport`):
+# The loop channel (docs/multihost_dds.md; set by loop.launch's arg `transport`):
 #   transport: ros | dds (default ros). ros: TCPROS with tcpNoDelay, one machine or a shared
 #     master. dds: Cyclone DDS, best-effort UDP between hosts, no shared master needed; the ROS
 #     topic is still published locally (rosbag on each host captures the run), and the DDS

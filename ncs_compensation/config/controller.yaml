@@ -6,7 +6,7 @@
 # `~counters` (measurements accepted / new_session / older / duplicate / malformed (x or u_prev) /
 # stale_session / zero_stamp / future_stamp / past_stamp (stamp_check.h), packets published,
 # rejected_bad_layout: crafted bytes refused before deserialization) and `~receipts`
-# (PacketReceipt per measurement received, with its verdict; README "Results contract").
+# (PacketReceipt per measurement received, with its verdict; docs/results_contract.md).
 # Set-point topic (docs/lab_model.md "Set-point from a topic"): subscribes `setpoint`
 # (std_msgs/Float64MultiArray, exactly p finite entries; loop.launch remaps it to
 # controller/setpoint). A value is used from the next measurement s on, h(t) = value for all
@@ -16,7 +16,7 @@
 # ~counters: setpoint_accepted / setpoint_wrong_length / setpoint_non_finite.
 # A continuous plant (scenario plant.continuous, actuator_phase > 0) is predicted on the augmented
 # state [x; u_prev]: the Measurement's x (n entries) and u_prev (docs/lab_model.md).
-# The loop channel (README "Cyclone DDS between hosts"; set by loop.launch's arg `transport`):
+# The loop channel (docs/multihost_dds.md; set by loop.launch's arg `transport`):
 #   transport: ros | dds (default ros). ros: TCPROS with tcpNoDelay, one machine or a shared
 #     master. dds: Cyclone DDS, best-effort UDP between hosts, no shared master needed; the ROS
 #     topic is still published locally (rosbag on each host captures the run), and the DDS

@@ -1,4 +1,4 @@
-# The delay proxy (network emulator, DESIGN.md §2) of ONE channel, and the manual of every key.
+# The delay proxy (network emulator, docs/delay_proxy.md) of ONE channel, and the manual of every key.
 # One proxy sits on the measurement channel (plant -> controller), one on the control channel
 # (controller -> actuator); each has its own options. The node reads these keys as ROS parameters
 # of its private namespace (rosparam load this file there) and validates them like this file.
@@ -58,7 +58,7 @@ actuator_phase: 0.5
 #                 structure too). Both or neither; default: no switch. The ages before the switch
 #                 are the unswitched draw. Ground truth: the proxy logs the switch and sets its
 #                 parameter ~ground_truth/age_switch_at_k (docs/monitor.md).
-#             Semantics (README "The age model"): the ages r_k are drawn lazily but identically
+#             Semantics (docs/delay_proxy.md "The age model"): the ages r_k are drawn lazily but identically
 #             to the offline simulator; with s0 the source of the first control packet, the
 #             realized age is r_eff(k) = min(r_k, k - s0). Packet s is released at
 #             t_s + (k_s - s)*T + (theta - 0.5)*T, half a period before the tick of k_s, the first
@@ -137,7 +137,7 @@ reordering:
 #   lost_burst, lost_trace, trace_exhausted, lost_trace_end, trace_wraps, rejected, superseded,
 #   late, released; at every instant arrived + duplicated = released + lost + in_flight.
 
-# The loop channel (README "Cyclone DDS between hosts"; set by loop.launch's arg `transport`):
+# The loop channel (docs/multihost_dds.md; set by loop.launch's arg `transport`):
 #   transport: ros | dds (default ros). ros: TCPROS with tcpNoDelay, one machine or a shared
 #     master. dds: Cyclone DDS, best-effort UDP between hosts, no shared master needed; the ROS
 #     topic is still published locally (rosbag on each host captures the run), and the DDS

@@ -2,7 +2,7 @@
 # P1, P2, P3 and eps1..eps3, "obtained with the LMI toolbox" and claimed to satisfy (18).
 # Check it with:  check_stability --scenario paper_scenario.yaml --certificate paper_certificate.yaml
 # (or ./launch_scripts/ncs stability --certificate ncs_compensation/config/paper_certificate.yaml).
-# README "Stability analysis" reports what the check finds, for both formulations.
+# docs/stability.md reports what the check finds, for both formulations.
 #
 # Format (the manual of every certificate file):
 #   description: free text (optional)

@@ -16,7 +16,7 @@
 # compensated, each logged at /<variant> with that role. Give loops or variants, not both.
 # variants: [delay_free, uncompensated, compensated]
 
-# Results directory (required): the results contract is written there (see README).
+# Results directory (required): the results contract is written there (docs/results_contract.md).
 output_dir: /tmp/ncs_results
 
 # Seconds to wait for a complete run before writing what arrived (>= 0; 0 = wait until every

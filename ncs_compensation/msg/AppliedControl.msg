@@ -1,4 +1,4 @@
-# What the actuator applied at sample k (DESIGN.md §1): one message per sampling instant.
+# What the actuator applied at sample k (docs/design.md §1): one message per sampling instant.
 Header header            # header.stamp = actual actuation instant
 uint64 plant_session
 uint64 controller_session  # of the buffered packet (0 when none)

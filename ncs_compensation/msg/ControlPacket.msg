@@ -1,4 +1,4 @@
-# The controller's prediction from measurement s: U(s..s+H|s), eq. (7), (8) (DESIGN.md §1).
+# The controller's prediction from measurement s: U(s..s+H|s), eq. (7), (8) (docs/design.md §1).
 Header header            # header.stamp = send time; roscpp overwrites header.seq
 uint64 plant_session     # copied from the measurement
 uint64 controller_session  # random id of this controller process

@@ -1,4 +1,4 @@
-# One sensor sample of the plant (DESIGN.md §1). The sample index k is the clock of the loop;
+# One sensor sample of the plant (docs/design.md §1). The sample index k is the clock of the loop;
 # the stamps are carried and logged, never used to pick a control value.
 Header header            # header.stamp = sampling instant t_k; roscpp overwrites header.seq
 uint64 plant_session     # random id of this plant run; a restarted plant has a new one

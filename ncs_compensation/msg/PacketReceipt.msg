@@ -1,7 +1,7 @@
-# One loop packet as its receiver saw it (README "Results contract": <variant>/receipts.csv): the
+# One loop packet as its receiver saw it (docs/results_contract.md: <variant>/receipts.csv): the
 # controller for the measurement stream, the actuator for the control stream. Joined by (session,
 # sequence) with the sender's numbering and the delay proxy's ProxyEvent ground truth, it accounts
-# for every packet sent (README "Reliability").
+# for every packet sent (docs/testing.md "Reliability").
 Header header            # header.stamp = receipt time
 string stream            # "measurement" or "control"
 uint64 session           # the sender's session id (plant_session or controller_session)

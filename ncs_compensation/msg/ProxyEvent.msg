@@ -1,4 +1,4 @@
-# Ground truth of the delay proxy: one message per packet copy the proxy decided on (DESIGN.md §2).
+# Ground truth of the delay proxy: one message per packet copy the proxy decided on (docs/delay_proxy.md).
 Header header            # header.stamp = when the event was published
 string stream            # "measurement" or "control"
 uint64 session           # the sender's session id (plant_session or controller_session)

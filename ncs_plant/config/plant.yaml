@@ -17,7 +17,7 @@ connection_timeout_s: 30.0
 # proxy, and the local actuator). The plant also waits for a publisher of `applied`.
 expected_subscribers: 2
 
-# The loop channel (README "Cyclone DDS between hosts"; set by loop.launch's arg `transport`):
+# The loop channel (docs/multihost_dds.md; set by loop.launch's arg `transport`):
 #   transport: ros | dds (default ros). ros: TCPROS with tcpNoDelay, one machine or a shared
 #     master. dds: Cyclone DDS, best-effort UDP between hosts, no shared master needed; the ROS
 #     topic is still published locally (rosbag on each host captures the run), and the DDS

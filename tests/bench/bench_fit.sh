@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmark of fit_delay_chain (prints figures, asserts nothing; README "Fitting the delay chain").
+# Benchmark of fit_delay_chain (prints figures, asserts nothing; docs/fit.md).
 #   tests/bench/bench_fit.sh [--install-r] [--sizes "1000000 10000000"]
 # For each size: a seeded age log of the paper chain as CSV in /tmp/ncs_bench_fit, fit_delay_chain
 # under /usr/bin/time -v (wall time, peak RSS), and, when R's markovchain is installed (Debian

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmark (prints figures, asserts nothing; README "Benchmarks"): the ROS loop and its bare
+# Benchmark (prints figures, asserts nothing; docs/benchmarks.md): the ROS loop and its bare
 # transports, side by side in one run, on a master of its own (port 11391).
 #   tests/bench/bench_loop.sh [--quick] [--raw FILE]
 # Rows: loop at 100 Hz and 1 kHz with tcpNoDelay and without (zero injected delay: passthrough

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""One-way latency of the loop's measurement channel, from a run's bag (README "Cyclone DDS
-between hosts"): for every measurement of a variant, the time from the sensor's send_stamp (and
+"""One-way latency of the loop's measurement channel, from a run's bag (docs/multihost_dds.md
+): for every measurement of a variant, the time from the sensor's send_stamp (and
 from the sample stamp t_k) to its arrival at proxy_measurement (the ProxyEvent's t_in, taken on
 receipt, before any emulated delay). Prints count, mean, median, p99 and max in microseconds.
 Usage: channel_latency.py BAG [--variant compensated]

@@ -1,4 +1,4 @@
-// Machine baseline for the loop benchmark (prints figures, asserts nothing; README "Benchmarks"):
+// Machine baseline for the loop benchmark (prints figures, asserts nothing; docs/benchmarks.md):
 // how late does a bare thread wake up from an absolute sleep on this machine, with no ROS, no
 // network and no work? It runs at the loop threads' real-time priority (NCS_REALTIME_PRIORITY,
 // default 50) so only the kernel, higher-priority threads or the hypervisor can delay it. The

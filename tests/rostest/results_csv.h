@@ -1,7 +1,7 @@
 /**
  * @file results_csv.h
- * @brief Readers of the results contract files the whole-loop tests check (README "Results
- *        contract"): `<variant>/counters.csv`, `<variant>/receipts.csv` and `<variant>/proxy_events.csv`.
+ * @brief Readers of the results contract files the whole-loop tests check (docs/results_contract.md
+ *        ): `<variant>/counters.csv`, `<variant>/receipts.csv` and `<variant>/proxy_events.csv`.
  */
 #pragma once
 

@@ -1,4 +1,4 @@
-// Hostile input to a running loop (README "Reliability"): NaN/Inf and wrong lengths in states and
+// Hostile input to a running loop (docs/testing.md "Reliability"): NaN/Inf and wrong lengths in states and
 // control values, wrong q/H, zero, far-past and far-future stamps, foreign sessions and future
 // indices, published next to the real senders; and crafted raw bytes whose array length prefixes
 // claim up to 2^32 elements (finding F1). Every node refuses and counts each by reason, stays up,

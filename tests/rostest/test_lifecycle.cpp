@@ -1,4 +1,4 @@
-// Lifecycle faults of the loop (README "Reliability"): a node SIGKILLed by pid and started again
+// Lifecycle faults of the loop (docs/testing.md "Reliability"): a node SIGKILLed by pid and started again
 // (controller, plant, actuator, each proxy), and several start orders. Each case runs a loop of
 // its own in its own namespace; the test starts the nodes itself (loop_harness.h) and checks what
 // the loop published against the buffer's rules and the nodes' counters.

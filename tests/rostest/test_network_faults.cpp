@@ -1,4 +1,4 @@
-// Network faults on the control channel (README "Reliability"): a collapse replayed from a delay
+// Network faults on the control channel (docs/testing.md "Reliability"): a collapse replayed from a delay
 // trace (ages > H for a stretch: hold-last, paper §3.3, then recovery with fresh packets only),
 // and loss bursts with duplication and reordering. Predictions come from the proxy's ground truth
 // (ProxyEvent) and the order the actuator received the packets in.

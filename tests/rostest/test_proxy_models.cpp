@@ -172,7 +172,7 @@ TEST_F(ProxyModels, ControllerCountersFollowFromTheMeasurementReleases) {
   EXPECT_EQ(counters_["proxy_control.arrived"], fresh);
 }
 
-/// The conservation join of one stream (README "Reliability"): sender -> proxy -> receiver.
+/// The conservation join of one stream (docs/testing.md "Reliability"): sender -> proxy -> receiver.
 void checkConservation(const std::vector<Event>& events, const std::vector<Receipt>& receipts,
                        std::map<std::string, uint64_t>& counters, const std::string& stream,
                        const std::string& proxy, const std::string& receiver, const std::string& prefix,

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Smoke test of the benchmark binaries (README "Benchmarks"): each starts and prints its header.
+# Smoke test of the benchmark binaries (docs/benchmarks.md): each starts and prints its header.
 # Measures nothing. Usage: test_bench_smoke.sh JUNIT_XML BIN_DIR (registered with
 # catkin_run_tests_target).
 set -uo pipefail

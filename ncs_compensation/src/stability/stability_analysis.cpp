@@ -190,7 +190,7 @@ void writeStabilityYaml(const std::string& path, const StabilityReport& r) {
   if (!parent.empty()) makeDirectories(parent.string());
   std::ofstream file(path);
   if (!file) throw IoError(path, "cannot be opened for writing");
-  file << "# check_stability output (README \"Stability analysis\" describes every key)\n" << out.c_str() << "\n";
+  file << "# check_stability output (docs/stability.md describes every key)\n" << out.c_str() << "\n";
   if (!file) throw IoError(path, "writing failed");
 }
 

@@ -1,5 +1,5 @@
 // bag_to_results: a recorded run (ncs.bag) turned into the results contract by the same
-// RunRecorder as run_logger_node (README, "Reports and plots").
+// RunRecorder as run_logger_node (docs/reports.md).
 #include <ros/package.h>
 #include <rosbag/bag.h>
 #include <rosbag/exceptions.h>

@@ -1,4 +1,4 @@
-// fit_delay_chain: the age chain P^r fitted to logged ages (README, "Fitting the delay chain").
+// fit_delay_chain: the age chain P^r fitted to logged ages (docs/fit.md).
 #include "ncs_compensation/fit/fit_tool.h"
 #include "ncs_compensation/ros/bag/age_bag_reader.h"
 

@@ -67,7 +67,7 @@ TEST(Predictor, AutoFeedforwardGivesUnitDcGain) {
   const Eigen::MatrixXd N = computeFeedforward(o.A, o.B, C, o.K, "ff");
   const Eigen::MatrixXd closed = Eigen::MatrixXd::Identity(2, 2) - o.A + o.B * o.K;
   const double dc_plain = (C * closed.inverse() * o.B).value();
-  // The paper's plain h(k) (N = 1) settles y at about 0.054 for h = 1 (DESIGN.md §1).
+  // The paper's plain h(k) (N = 1) settles y at about 0.054 for h = 1 (docs/design.md §1).
   EXPECT_NEAR(dc_plain, 0.054, 0.0005);
   EXPECT_NEAR((C * closed.inverse() * o.B * N).value(), 1.0, 1e-12);
 }

@@ -1,7 +1,7 @@
 /**
  * @file plant_simulator.h
  * @brief The plant host's ROS-free core: the sampling clock and the simulated plant with its
- *        sensor (DESIGN.md §1).
+ *        sensor (docs/design.md §1).
  *
  * Sample index k is the clock of the loop: t_k = t_0 + kT. The sensor samples X(k) at t_k; the
  * plant steps at t_{k+1} with the value the actuator applied for instant k. A missing value is a

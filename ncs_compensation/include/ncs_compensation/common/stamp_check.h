@@ -1,8 +1,8 @@
 /**
  * @file stamp_check.h
- * @brief Plausibility of a message's sample stamp t_k at its receiver (README "Reliability").
+ * @brief Plausibility of a message's sample stamp t_k at its receiver (docs/testing.md "Reliability").
  *
- * The stamps are carried and logged, never used to pick a control value (DESIGN.md §1), but the
+ * The stamps are carried and logged, never used to pick a control value (docs/design.md §1), but the
  * actuator anchors its sampling grid on t_k (t_0 = t_k − kT) and the age model of the delay proxy
  * releases packet s at t_s + (k_s − s)T + ...: a zero, far-past or far-future stamp would move the
  * grid or hold a packet for ever. Every receiver of Measurement and ControlPacket therefore
@@ -25,7 +25,7 @@ const char* toString(StampVerdict verdict);
 
 /// The fixed limits (seconds). They bound clock disagreement, not network delay.
 struct StampLimits {
-  /// The hosts' clocks must agree within this (README "Cyclone DDS between hosts": chrony or PTP
+  /// The hosts' clocks must agree within this (docs/multihost_dds.md: chrony or PTP
   /// keeps them within milliseconds); a sample cannot be from the future by more.
   double max_lead_s = 1.0;
   /// A sample older than this is not from this run's loop: at the paper's T = 0.5 s it is 120

@@ -3,7 +3,7 @@
  * @brief Reading logged ages r_k (eq. 6) for the delay-chain fit, and the classes of bad input.
  *
  * Every refusal is an AgeInputError: a ConfigError (where, value, rule) with a problem class that
- * maps to a distinct exit code of fit_delay_chain (README, "Fitting the delay chain").
+ * maps to a distinct exit code of fit_delay_chain (docs/fit.md).
  */
 #pragma once
 

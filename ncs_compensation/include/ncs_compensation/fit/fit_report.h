@@ -4,8 +4,8 @@
  *
  * fit.yaml is read by the delay proxy's Markov model and by the stability tool through
  * YamlReader + MarkovChain: top-level `states: [..]` and `transition_matrix: [[..]]` (rows
- * stochastic to 1e-9), numbers with round-trip precision. The other keys are documented in the
- * README ("Fitting the delay chain").
+ * stochastic to 1e-9), numbers with round-trip precision. The other keys are documented in
+ * docs/fit.md.
  */
 #pragma once
 

@@ -1,6 +1,6 @@
 /**
  * @file loop_simulator.h
- * @brief The whole discrete loop of DESIGN §1 for a given age sequence, without ROS.
+ * @brief The whole discrete loop of docs/design.md §1 for a given age sequence, without ROS.
  *
  * It is built from the same components as the nodes (Predictor, ActuatorBuffer, PlantModel), so a
  * ROS run replayed here with its logged ages must give the same trajectory to rounding.

@@ -1,6 +1,6 @@
 /**
  * @file measurement_filter.h
- * @brief The controller's gate for measurements (DESIGN.md §1): only a measurement newer than
+ * @brief The controller's gate for measurements (docs/design.md §1): only a measurement newer than
  *        any seen from the current plant session is predicted from.
  *
  * A new plant session (the plant restarted) starts over; measurements of a session that has been

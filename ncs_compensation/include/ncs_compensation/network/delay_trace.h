@@ -1,6 +1,6 @@
 /**
  * @file delay_trace.h
- * @brief Recorded per-packet delays for trace replay by the delay proxy (DESIGN §2).
+ * @brief Recorded per-packet delays for trace replay by the delay proxy (docs/delay_proxy.md).
  *
  * A trace is one record per packet in arrival order: the delay the packet had, or that it was
  * lost. It comes from a CSV file (loadDelayTraceCsv) or from a bag of recorded ProxyEvent ground

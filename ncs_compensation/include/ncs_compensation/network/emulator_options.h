@@ -1,6 +1,6 @@
 /**
  * @file emulator_options.h
- * @brief Options of the delay proxy's network emulator (DESIGN §2) and their YAML parser.
+ * @brief Options of the delay proxy's network emulator (docs/delay_proxy.md) and their YAML parser.
  *
  * config/delay_proxy.yaml is the parameter manual: every key with meaning, unit, range and default.
  * Included by network_emulator.h; the node converts its ROS parameters to YAML and calls

@@ -1,6 +1,6 @@
 /**
  * @file network_emulator.h
- * @brief The ROS-free core of the delay proxy (DESIGN §2): decides the fate of every packet of one
+ * @brief The ROS-free core of the delay proxy (docs/delay_proxy.md): decides the fate of every packet of one
  *        channel and releases the copies when they are due.
  *
  * Per arrival, in this order, each mechanism drawing from its own seeded stream (rngFor(seed, i)),

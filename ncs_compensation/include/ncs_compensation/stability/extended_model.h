@@ -18,7 +18,7 @@
  * simulator to rounding. Formulation::kPaper follows the printed Γ(r_k) of eq. (14), whose last
  * block row is 0: it drops the nominal B K e(k|k−r_k) of e(k+1|k) (the first line of eq. (13)
  * has ΔBK where (B + ΔB)K is needed). Λ, L, D̂, F̂, Ê1 (§4 form) and Ê2(r) agree in both.
- * README "Stability analysis" lists the errata with the tests that back them.
+ * docs/stability.md lists the errata with the tests that back them.
  */
 #pragma once
 

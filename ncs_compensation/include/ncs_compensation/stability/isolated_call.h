@@ -3,7 +3,7 @@
  * @brief Runs a piece of work in a forked child process, so that a library that calls exit(),
  *        crashes, hangs or reads files from the working directory cannot take the caller with it.
  *
- * Used for CSDP (README "Stability analysis"): CSDP calls exit() on bad input or when storage
+ * Used for CSDP (docs/stability.md): CSDP calls exit() on bad input or when storage
  * runs out, prints to stdout and reads `param.csdp` from the working directory. The child first
  * chdir()s into a fresh temporary directory (so no stray `param.csdp` of the user is read),
  * sends its stdout and stderr to `solver.log` there, and returns its result through a pipe. Every

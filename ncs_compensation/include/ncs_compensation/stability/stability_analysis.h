@@ -71,7 +71,7 @@ StabilityReport analyseStability(const Scenario& scenario, const MarkovChain& ch
                                  const std::string& chain_source, const std::string& certificate_file,
                                  const StabilityOptions& options);
 
-/// Writes stability.yaml (keys: README "Stability analysis"); creates the parent directory.
+/// Writes stability.yaml (keys: docs/stability.md); creates the parent directory.
 void writeStabilityYaml(const std::string& path, const StabilityReport& report);
 /// The readable report of check_stability.
 void printStabilityReport(std::ostream& out, const StabilityReport& report);

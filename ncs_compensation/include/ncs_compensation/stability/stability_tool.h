@@ -1,6 +1,6 @@
 /**
  * @file stability_tool.h
- * @brief The command line of `check_stability` (README "Stability analysis").
+ * @brief The command line of `check_stability` (docs/stability.md).
  *
  * Exit codes: 0 analysed (whatever the verdict), 1 with --require-stable when the verdict is not
  * "nominally mean-square stable and (18) feasible", 2 usage, 3 bad configuration or input data,

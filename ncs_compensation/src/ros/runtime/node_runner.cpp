@@ -39,7 +39,7 @@ void onSignal(int) { g_stop = true; }
 // roscpp's own threads (the network poll thread that reads every loop message, XML-RPC, the
 // publication queues) carry the loop's traffic; time-shared, they wait behind any other work on
 // the machine: under load 6 the loop's p99 latency was 5.4 ms and 9 % of the 1 kHz steps missed,
-// with every thread at SCHED_FIFO 0.69 ms and none (README "Benchmarks"). So the whole process
+// with every thread at SCHED_FIFO 0.69 ms and none (docs/benchmarks.md). So the whole process
 // runs at SCHED_FIFO ten levels below the loop threads, which promoteToRealtime() lifts above it.
 // Set before ros::start() so that every thread roscpp creates inherits it.
 void promoteProcess() {

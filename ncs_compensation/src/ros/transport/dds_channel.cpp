@@ -18,7 +18,7 @@ namespace {
 int32_t check(int32_t rc, const std::string& what, const std::string& topic) {
   if (rc < 0) {
     throw std::runtime_error("DDS topic " + topic + ": " + what + " failed: " + dds_strretcode(rc) +
-                             " (is CYCLONEDDS_URI a valid Cyclone config? README \"Cyclone DDS between hosts\")");
+                             " (is CYCLONEDDS_URI a valid Cyclone config? docs/multihost_dds.md)");
   }
   return rc;
 }

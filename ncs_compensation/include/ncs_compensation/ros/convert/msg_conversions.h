@@ -2,7 +2,7 @@
  * @file msg_conversions.h
  * @brief Conversions between the loop's messages and the core types, with validation.
  *
- * Arrays in messages are validated (length, finite values) before use (DESIGN.md §4): a message
+ * Arrays in messages are validated (length, finite values) before use (docs/design.md §3): a message
  * that does not fit becomes an empty/invalid core value that the core gate rejects and counts.
  */
 #pragma once

@@ -1,6 +1,6 @@
 /**
  * @file delay_proxy_node.h
- * @brief delay_proxy_node: the network emulator on one channel of the loop (DESIGN.md §2).
+ * @brief delay_proxy_node: the network emulator on one channel of the loop (docs/delay_proxy.md).
  *
  * Subscribes `in` and publishes `out` (Measurement for stream measurement, ControlPacket for
  * stream control) unchanged, when and as often as the NetworkEmulator decides, by its own release

@@ -1,8 +1,8 @@
 /**
  * @file loop_channel.h
  * @brief The loop's channel endpoints (Measurement, ControlPacket) behind one small interface, over
- *        TCPROS (tcpNoDelay, one machine) or Cyclone DDS (best-effort UDP, between hosts); README
- *        "Cyclone DDS between hosts".
+ *        TCPROS (tcpNoDelay, one machine) or Cyclone DDS (best-effort UDP, between hosts);
+ *        docs/multihost_dds.md.
  *
  * A sender always publishes its ROS topic locally (so `rosbag record` on each host captures the
  * run) and, with `transport: dds`, also writes the sample to the DDS topic named after the

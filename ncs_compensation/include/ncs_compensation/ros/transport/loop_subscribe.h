@@ -1,14 +1,14 @@
 /**
  * @file loop_subscribe.h
  * @brief The one way the loop subscribes: tcpNoDelay (Nagle adds ~40 ms otherwise) and a callback
- *        queue of the caller's, served by its own spinner (DESIGN.md §4).
+ *        queue of the caller's, served by its own spinner (docs/design.md §3).
  *
  * Only for the benchmark (tests/bench/bench_loop.sh): a `tcp_nodelay: false` parameter found by
  * searching upwards from @p nh's namespace (loop.launch arg `tcp_nodelay`) subscribes without
  * tcpNoDelay, to measure what Nagle costs. Default and every other use: tcpNoDelay on.
  *
  * Every subscription made here checks the serialized bytes before roscpp deserializes them
- * (serialized_layout.h, README "Reliability" finding F1): a message whose length prefixes do not
+ * (serialized_layout.h, docs/testing.md "Reliability", finding F1): a message whose length prefixes do not
  * fit in its bytes is dropped, logged (throttled) and counted in rejectedBadLayout(), which every
  * loop node publishes in `~counters` as `rejected_bad_layout`.
  */

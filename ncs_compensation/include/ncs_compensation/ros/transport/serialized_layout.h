@@ -1,7 +1,7 @@
 /**
  * @file serialized_layout.h
  * @brief Checks that serialized ROS message bytes have exactly the layout of the message type
- *        before roscpp deserializes them (README "Reliability", finding F1).
+ *        before roscpp deserializes them (docs/testing.md "Reliability", finding F1).
  *
  * roscpp's vector deserializer resizes the vector to the uint32 length prefix before it checks
  * that the bytes are there: a ~92-byte ControlPacket declaring 2^32 doubles makes the subscriber
