@@ -177,6 +177,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target("install" "space" "install-space.xml"
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_install_space.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/install-space.xml ${CMAKE_BINARY_DIR}"
     DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node fit_delay_chain)
+  # ncs format --check: every C++ file as clang-format writes it, no line over 100 columns.
+  catkin_run_tests_target("format" "check" "format-check.xml"
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_format.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/format-check.xml")
   # catkin_lint over the four packages (docs/testing.md "Lint").
   catkin_run_tests_target("lint" "catkin_lint" "catkin-lint.xml"
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_catkin_lint.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/catkin-lint.xml")
