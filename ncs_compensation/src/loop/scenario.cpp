@@ -1,6 +1,7 @@
 #include "ncs_compensation/loop/scenario.h"
 
 #include <cmath>
+#include <filesystem>
 
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
@@ -46,6 +47,18 @@ UncertaintyOptions parseUncertainty(const YamlReader& r) {
   if (u.kind == UncertaintyKind::kConstant) u.constant = r.getMatrix("constant");
   if (r.has("seed")) u.seed = r.getUnsigned("seed");
   return u;
+}
+
+// controller.K: {file: gain.yaml} takes the top-level K of design_gain's output; a relative path
+// is relative to the scenario file, so a scenario and its gain move together.
+Eigen::MatrixXd parseGain(const YamlReader& c, std::string scenario_file) {
+  if (!c.has("K") || !c.node()["K"].IsMap()) return c.getMatrix("K");
+  const YamlReader k = c.child("K");
+  k.rejectUnknownKeys({"file"});
+  std::filesystem::path file = k.getString("file");
+  if (!scenario_file.empty() && scenario_file.back() == ':') scenario_file.pop_back();
+  if (file.is_relative()) file = std::filesystem::path(scenario_file).parent_path() / file;
+  return YamlReader::fromFile(file.string()).getMatrix("K");
 }
 
 SetpointSchedule parseSetpoint(const YamlReader& r, int outputs) {
@@ -96,7 +109,7 @@ Scenario parseScenario(const YamlReader& root) {
 
   const YamlReader c = root.child("controller");
   c.rejectUnknownKeys({"K", "feedforward", "m", "horizon"});
-  s.K = s.K_given = c.getMatrix("K");
+  s.K = s.K_given = parseGain(c, s.source);
   const bool augmented_k = continuous && s.K.rows() == q && s.K.cols() == n + q;
   if (s.K.rows() != q || (s.K.cols() != n && !augmented_k)) {
     throw ConfigError(c.where("K"), std::to_string(s.K.rows()) + "x" + std::to_string(s.K.cols()),

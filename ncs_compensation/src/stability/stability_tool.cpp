@@ -40,23 +40,6 @@ const char* kUsage =
     "exit codes: 0 analysed, 1 not stable (--require-stable), 2 usage, 3 config, 4 I/O,\n"
     "  5 internal, 6 solver failure, 7 out of memory\n";
 
-// The extended state Z has N = n(m+1) entries (eq. 12); the mean-square test builds the operator
-// of the second moments, (modes N^2) x (modes N^2), and CSDP's Schur complement is the square of
-// the number of LMI unknowns, modes N(N+1)/2: refused before either is allocated.
-void requireStabilitySizes(const Scenario& scenario, const MarkovChain& chain) {
-  const double n = scenario.plant.stateSize(), modes = chain.size();
-  const double N = n * (scenario.m + 1.0);
-  const double operator_side = modes * N * N, unknowns = modes * N * (N + 1.0) / 2.0;
-  const double bytes =
-      std::max(2.0 * 8.0 * operator_side * operator_side, 8.0 * unknowns * unknowns);
-  std::string where = scenario.source;
-  if (!where.empty() && where.back() == ':') where.pop_back();
-  requireMemoryWithinBound(where + ": controller.m", std::to_string(scenario.m), bytes,
-                           "extended size N = n(m+1) = " + formatDouble(N) + " with " +
-                               formatDouble(modes) +
-                               " modes: the mean-square operator and the LMI's Schur complement");
-}
-
 int run(const CliArgs& args, std::ostream& out) {
   if (!args.positional().empty()) throw UsageError("unexpected argument '" + args.positional().front() + "'");
   const std::string scenario_path = args.require("scenario");
@@ -98,6 +81,23 @@ int run(const CliArgs& args, std::ostream& out) {
 }
 
 }  // namespace
+
+// The extended state Z has N = n(m+1) entries (eq. 12); the mean-square test builds the operator
+// of the second moments, (modes N^2) x (modes N^2), and CSDP's Schur complement is the square of
+// the number of LMI unknowns, modes N(N+1)/2: refused before either is allocated.
+void requireStabilitySizes(const Scenario& scenario, const MarkovChain& chain) {
+  const double n = scenario.plant.stateSize(), modes = chain.size();
+  const double N = n * (scenario.m + 1.0);
+  const double operator_side = modes * N * N, unknowns = modes * N * (N + 1.0) / 2.0;
+  const double bytes =
+      std::max(2.0 * 8.0 * operator_side * operator_side, 8.0 * unknowns * unknowns);
+  std::string where = scenario.source;
+  if (!where.empty() && where.back() == ':') where.pop_back();
+  requireMemoryWithinBound(where + ": controller.m", std::to_string(scenario.m), bytes,
+                           "extended size N = n(m+1) = " + formatDouble(N) + " with " +
+                               formatDouble(modes) +
+                               " modes: the mean-square operator and the LMI's Schur complement");
+}
 
 int runCheckStability(int argc, char** argv, std::ostream& out, std::ostream& err) {
   const auto body = [&out](int count, char** values) {

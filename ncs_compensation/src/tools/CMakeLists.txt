@@ -5,6 +5,8 @@ add_executable(replay_check replay_check_main.cpp)
 target_link_libraries(replay_check ncs_results ncs_cli)
 add_executable(check_stability check_stability_main.cpp)
 target_link_libraries(check_stability ncs_stability)
+add_executable(design_gain design_gain_main.cpp)
+target_link_libraries(design_gain ncs_design)
 add_executable(fit_delay_chain fit_delay_chain_main.cpp)
 target_link_libraries(fit_delay_chain ncs_ros_bag)
 add_executable(bag_to_results bag_to_results_main.cpp)
@@ -15,6 +17,6 @@ target_link_libraries(evaluate_delay_monitor ncs_monitor)
 add_executable(sim_clock sim_clock_main.cpp)
 target_link_libraries(sim_clock ncs_ros_runtime)
 target_include_directories(sim_clock PRIVATE ${NCS_ROS_INCLUDE_DIRS})
-install(TARGETS simulate_scenario replay_check check_stability fit_delay_chain bag_to_results
+install(TARGETS simulate_scenario replay_check check_stability design_gain fit_delay_chain bag_to_results
                 evaluate_delay_monitor sim_clock
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -11,7 +11,15 @@
 
 #include <iosfwd>
 
+#include "ncs_compensation/loop/scenario.h"
+
 namespace ncs {
+
+/**
+ * @brief Refuses (ConfigError naming controller.m) an extended model whose mean-square operator or
+ *        LMI Schur complement would exceed the memory bound (common/resource_bound.h).
+ */
+void requireStabilitySizes(const Scenario& scenario, const MarkovChain& chain);
 
 /// The tool's main: parses @p argv, runs the analysis, prints to @p out / @p err.
 int runCheckStability(int argc, char** argv, std::ostream& out, std::ostream& err);
