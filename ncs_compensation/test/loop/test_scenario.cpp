@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -217,6 +220,34 @@ TEST(Scenario, ContinuousPlantRefusals) {
   const std::string extra =
       message(continuousScenarioText("B: [[0.0], [1.0]]}", "B: [[0.0], [1.0]], Ts: 1}"));
   EXPECT_NE(extra.find("Ts"), std::string::npos) << extra;
+}
+
+TEST(Scenario, GainFromAFileRelativeToTheScenario) {
+  // controller.K: {file: ..} takes the top-level K of a gain.yaml (design_gain's output).
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("ncs_gain_file_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "gains");
+  std::ofstream(dir / "gains" / "gain.yaml") << "K: [[7.5, 2.25]]\nms_radius: 0.9\ngamma: 0.8\n";
+  std::ofstream(dir / "s.yaml") << edited("K: [[10.3, 3.38]]", "K: {file: gains/gain.yaml}");
+  const Scenario s = loadScenario((dir / "s.yaml").string());
+  EXPECT_EQ(s.K, (Eigen::MatrixXd(1, 2) << 7.5, 2.25).finished());
+  EXPECT_EQ(s.K_given, s.K);
+  // N = auto follows the loaded K (unit DC gain), as for an inline K.
+  const Scenario inline_k = parseScenario(
+      YamlReader::fromString(edited("K: [[10.3, 3.38]]", "K: [[7.5, 2.25]]"), "i.yaml"));
+  EXPECT_NEAR((s.N - inline_k.N).norm(), 0.0, 1e-12);
+  // A missing gain file is an I/O error naming it; an unknown key of K is refused.
+  std::ofstream(dir / "missing.yaml") << edited("K: [[10.3, 3.38]]", "K: {file: nope.yaml}");
+  try {
+    loadScenario((dir / "missing.yaml").string());
+    ADD_FAILURE() << "missing gain file accepted";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("nope.yaml"), std::string::npos) << e.what();
+  }
+  const std::string typo =
+      errorOf(edited("K: [[10.3, 3.38]]", "K: {flie: gain.yaml}")).what();
+  EXPECT_NE(typo.find("flie"), std::string::npos) << typo;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
