@@ -114,6 +114,14 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_stability_tool PRIVATE
     NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
     NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
+  # design_gain (docs/stability.md "Designing a gain").
+  catkin_add_gtest(test_design_gain_tool integration/test_design_gain_tool.cpp)
+  target_include_directories(test_design_gain_tool PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_design_gain_tool ${catkin_LIBRARIES} gtest_main)
+  add_dependencies(test_design_gain_tool design_gain check_stability)
+  target_compile_definitions(test_design_gain_tool PRIVATE
+    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
+    NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
 endif()
 
 if(CATKIN_ENABLE_TESTING)
