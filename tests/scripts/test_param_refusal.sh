@@ -103,6 +103,8 @@ for bad in non_stochastic horizon_below_m period_not_positive nan_gain m_negativ
     "$bin/simulate_scenario" --scenario "$file" --out "$work/sim_$bad"
   check "check_stability_refuses_$bad" expect_refusal "check_stability: $file: $message" \
     "$bin/check_stability" --scenario "$file"
+  check "design_gain_refuses_$bad" expect_refusal "design_gain: $file: $message" \
+    "$bin/design_gain" --scenario "$file" --output "$work/gain_$bad.yaml"
   check "replay_check_refuses_$bad" expect_refusal "replay_check: $file: $message" \
     "$bin/replay_check" --scenario "$file" --results "$work"
 done
