@@ -40,6 +40,7 @@ const char* kUsage =
     "  --formulation F        derived (default) or paper, for the radius and gamma\n"
     "  --seeds SPEC           seeds of the mean IAE (default 1-20); IAE is also given for the\n"
     "                         scenario's seed; compensated variant, the same ages for every K\n"
+    "                         (drawn from the scenario's delay section, also with --chain)\n"
     "  --solver-timeout S     seconds per CSDP solve (default 300)\n"
     "  --gamma-max G          gamma search limit (default 1024)\n"
     "  --gamma-tol T          relative width of the gamma bracket (default 1e-2)\n"
