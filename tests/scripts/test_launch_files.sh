@@ -23,11 +23,16 @@ check_script=/usr/share/roslaunch/scripts/roslaunch-check
 # roslaunch --nodes needs no master; this keeps it from touching one of the user's.
 export ROS_MASTER_URI=http://localhost:11422
 
-# required_args FILE: "name:=placeholder" for every arg without a default.
+# required_args FILE: "name:=placeholder" for every arg without a default. roslaunch --ros-args
+# also lists the args that have a fixed value= (computed inside the file): those are not the
+# caller's to give, and a placeholder would replace the computed value.
 required_args() {
+  local fixed
+  fixed="$(grep -o '<arg name="[^"]*" value=' "$1" | sed 's/<arg name="\([^"]*\)".*/\1/' | tr '\n' ' ')"
   roslaunch --ros-args "$1" 2>/dev/null |
-    awk '/^Required Arguments:/ { on = 1; next } /^Optional Arguments:/ { on = 0 }
-         on && $1 ~ /:$/ { name = substr($1, 1, length($1) - 1); print name ":=" "/tmp/ncs_placeholder_" name }'
+    awk -v fixed=" $fixed " '/^Required Arguments:/ { on = 1; next } /^Optional Arguments:/ { on = 0 }
+         on && $1 ~ /:$/ { name = substr($1, 1, length($1) - 1);
+                           if (index(fixed, " " name " ") == 0) print name ":=" "/tmp/ncs_placeholder_" name }'
 }
 lists_nodes() {  # file
   local args out

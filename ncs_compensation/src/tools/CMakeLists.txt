@@ -16,7 +16,6 @@ target_link_libraries(evaluate_delay_monitor ncs_monitor)
 # /clock at a chosen rate, for runs under /use_sim_time (rostest sim_time_loop.test).
 add_executable(sim_clock sim_clock_main.cpp)
 target_link_libraries(sim_clock ncs_ros_runtime)
-target_include_directories(sim_clock PRIVATE ${NCS_ROS_INCLUDE_DIRS})
 install(TARGETS simulate_scenario replay_check check_stability design_gain fit_delay_chain bag_to_results
                 evaluate_delay_monitor sim_clock
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
