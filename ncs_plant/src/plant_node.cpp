@@ -4,11 +4,11 @@
 
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/common/config_error.h"
-#include "ncs_compensation/ros/transport/loop_clock.h"
-#include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/ros/convert/msg_conversions.h"
-#include "ncs_compensation/ros/runtime/node_runner.h"
 #include "ncs_compensation/ros/convert/param_yaml.h"
+#include "ncs_compensation/ros/runtime/node_runner.h"
+#include "ncs_compensation/ros/transport/loop_channel.h"
+#include "ncs_compensation/ros/transport/loop_clock.h"
 
 namespace ncs {
 
@@ -17,14 +17,18 @@ PlantNodeOptions parsePlantOptions(const YamlReader& r) {
       {"start_delay_s", "connection_timeout_s", "expected_subscribers", "diagnostics"}));
   PlantNodeOptions o;
   o.start_delay_s = r.getDouble("start_delay_s", o.start_delay_s);
-  if (!(o.start_delay_s >= 0)) throw ConfigError(r.where("start_delay_s"), std::to_string(o.start_delay_s), "must be >= 0 s");
+  if (!(o.start_delay_s >= 0))
+    throw ConfigError(r.where("start_delay_s"), std::to_string(o.start_delay_s), "must be >= 0 s");
   o.connection_timeout_s = r.getDouble("connection_timeout_s", o.connection_timeout_s);
   if (!(o.connection_timeout_s > 0)) {
-    throw ConfigError(r.where("connection_timeout_s"), std::to_string(o.connection_timeout_s), "must be > 0 s");
+    throw ConfigError(r.where("connection_timeout_s"), std::to_string(o.connection_timeout_s),
+                      "must be > 0 s");
   }
-  o.expected_subscribers = static_cast<int>(r.getInt("expected_subscribers", o.expected_subscribers));
+  o.expected_subscribers =
+      static_cast<int>(r.getInt("expected_subscribers", o.expected_subscribers));
   if (o.expected_subscribers < 0) {
-    throw ConfigError(r.where("expected_subscribers"), std::to_string(o.expected_subscribers), "must be >= 0");
+    throw ConfigError(r.where("expected_subscribers"), std::to_string(o.expected_subscribers),
+                      "must be >= 0");
   }
   return o;
 }
@@ -66,7 +70,8 @@ void PlantNode::onApplied(const ncs_compensation::AppliedControl::ConstPtr& msg)
   // The actuator's value for k comes at t_k + θT: an instant whose t_k is more than a period
   // ahead of the plant's clock is not its (measured against the clock, not the last sample
   // published, since the sampling thread may wake late under load while the actuator is on time).
-  const double periods = t0_.isZero() ? -1e18 : (ros::Time::now() - t0_).toSec() / scenario_.sampling_period_s;
+  const double periods =
+      t0_.isZero() ? -1e18 : (ros::Time::now() - t0_).toSec() / scenario_.sampling_period_s;
   if (static_cast<double>(msg->k) > std::floor(periods) + 1.0) {
     ++applied_future_;
     return;
@@ -85,17 +90,21 @@ void PlantNode::onApplied(const ncs_compensation::AppliedControl::ConstPtr& msg)
 }
 
 bool PlantNode::waitForConnections() {
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(options_.connection_timeout_s);
+  const ros::WallTime deadline =
+      ros::WallTime::now() + ros::WallDuration(options_.connection_timeout_s);
   while (!stopping()) {
-    const bool ready = measurement_out_->subscribers() >= static_cast<uint32_t>(options_.expected_subscribers) &&
-                       applied_sub_.getNumPublishers() >= 1;
+    const bool ready =
+        measurement_out_->subscribers() >= static_cast<uint32_t>(options_.expected_subscribers) &&
+        applied_sub_.getNumPublishers() >= 1;
     if (ready) return true;
     if (ros::WallTime::now() > deadline) {
-      ROS_WARN("%s: after %.1f s only %u of %d subscribers of %s and %u publishers of %s; starting anyway",
-               ros::this_node::getName().c_str(), options_.connection_timeout_s,
-               measurement_out_->subscribers(), options_.expected_subscribers,
-               measurement_out_->describe().c_str(), applied_sub_.getNumPublishers(),
-               applied_sub_.getTopic().c_str());
+      ROS_WARN(
+          "%s: after %.1f s only %u of %d subscribers of %s and %u publishers of %s; starting "
+          "anyway",
+          ros::this_node::getName().c_str(), options_.connection_timeout_s,
+          measurement_out_->subscribers(), options_.expected_subscribers,
+          measurement_out_->describe().c_str(), applied_sub_.getNumPublishers(),
+          applied_sub_.getTopic().c_str());
       return true;
     }
     ros::WallDuration(0.05).sleep();
@@ -109,7 +118,8 @@ void PlantNode::run() {
   const double T = scenario_.sampling_period_s;
   const int64_t first_k = -scenario_.warmup_steps;
   // t_0 is chosen so that the first sample, k = -W, is start_delay_s from now.
-  const ros::Time t0 = ros::Time::now() + ros::Duration(options_.start_delay_s - static_cast<double>(first_k) * T);
+  const ros::Time t0 =
+      ros::Time::now() + ros::Duration(options_.start_delay_s - static_cast<double>(first_k) * T);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     t0_ = t0;

@@ -14,7 +14,9 @@ PlantSimulator::PlantSimulator(PlantModel plant, int64_t first_k)
       x_(Eigen::VectorXd::Zero(plant_.matrices().stateSize())),
       last_u_(Eigen::VectorXd::Zero(plant_.matrices().inputSize())) {}
 
-Sample PlantSimulator::sample() { return Sample{k_, sequence_++, x_}; }
+Sample PlantSimulator::sample() {
+  return Sample{k_, sequence_++, x_};
+}
 
 PlantStep PlantSimulator::step(const std::optional<Eigen::VectorXd>& u) {
   PlantStep out;

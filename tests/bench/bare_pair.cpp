@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
   // A spinner thread blocks on the queue as the loop nodes' own spinners do (no polling delay).
   ros::AsyncSpinner spinner(1);
   spinner.start();
-  while (ros::ok() && received.load() < count && ros::WallTime::now() < deadline) ros::WallDuration(0.01).sleep();
+  while (ros::ok() && received.load() < count && ros::WallTime::now() < deadline)
+    ros::WallDuration(0.01).sleep();
   spinner.stop();
   latency.resize(static_cast<size_t>(received.load()));
   std::printf("ROW bare %s %s\n", label.c_str(), ncs_bench::summaryMs(latency).c_str());

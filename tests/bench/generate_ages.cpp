@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
     const ncs::Scenario scenario = ncs::loadScenario(args.require("scenario"));
     const int64_t samples = args.getInt("samples", 1000000);
     const double drop = args.getDouble("drop", 0.0);
-    if (samples < 2 || drop < 0.0 || drop >= 1.0) throw ncs::UsageError("--samples >= 2, --drop in [0, 1)");
+    if (samples < 2 || drop < 0.0 || drop >= 1.0)
+      throw ncs::UsageError("--samples >= 2, --drop in [0, 1)");
     ncs::Rng path_rng(static_cast<uint64_t>(args.getInt("seed", 1)));
     ncs::Rng drop_rng(static_cast<uint64_t>(args.getInt("seed", 1)) + 1);
     const std::vector<int> ages = scenario.age_chain.samplePath(samples, path_rng);

@@ -16,10 +16,10 @@
 #include <ros/ros.h>
 #include <unistd.h>
 
+#include <dirent.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <dirent.h>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -81,11 +81,13 @@ class Probe {
     pnh.param("tcp_nodelay", no_delay, no_delay);
     const auto hints = ros::TransportHints().tcpNoDelay(no_delay);
     const std::string ns = "/" + variant + "/";
-    subs_.push_back(nh.subscribe(ns + "plant/measurement", 1000, &Probe::onMeasurement, this, hints));
+    subs_.push_back(
+        nh.subscribe(ns + "plant/measurement", 1000, &Probe::onMeasurement, this, hints));
     subs_.push_back(nh.subscribe(ns + "actuator/control", 1000, &Probe::onControl, this, hints));
     subs_.push_back(nh.subscribe(ns + "actuator/applied", 1000, &Probe::onApplied, this, hints));
     subs_.push_back(nh.subscribe(ns + "proxy_control/events", 1000, &Probe::onEvent, this, hints));
-    subs_.push_back(nh.subscribe(ns + "proxy_measurement/events", 1000, &Probe::onEvent, this, hints));
+    subs_.push_back(
+        nh.subscribe(ns + "proxy_measurement/events", 1000, &Probe::onEvent, this, hints));
   }
 
   bool done() const { return done_; }
@@ -97,9 +99,10 @@ class Probe {
     std::printf("ROW jitter %s %s\n", label_.c_str(), ncs_bench::summaryMs(jitter_s_).c_str());
     std::printf("ROW proxy %s %s\n", label_.c_str(), ncs_bench::summaryMs(proxy_err_s_).c_str());
     const double steps = static_cast<double>(applied_count_);
-    std::printf("ROW misses %s actuator=%ld plant=%lu steps=%.0f per1e4=%.2f\n", label_.c_str(),
-                actuator_misses_, static_cast<unsigned long>(plant_misses_ - plant_misses_start_), steps,
-                steps > 0 ? 1e4 * static_cast<double>(plant_misses_ - plant_misses_start_) / steps : 0.0);
+    std::printf(
+        "ROW misses %s actuator=%ld plant=%lu steps=%.0f per1e4=%.2f\n", label_.c_str(),
+        actuator_misses_, static_cast<unsigned long>(plant_misses_ - plant_misses_start_), steps,
+        steps > 0 ? 1e4 * static_cast<double>(plant_misses_ - plant_misses_start_) / steps : 0.0);
     std::string cpu;
     for (const auto& kv : cpu_end_.cpu_s) {
       const auto it = cpu_start_.cpu_s.find(kv.first);
@@ -177,11 +180,13 @@ int main(int argc, char** argv) {
   ros::AsyncSpinner spinner(1);
   spinner.start();
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
-  while (ros::ok() && !probe.done() && ros::WallTime::now() < deadline) ros::WallDuration(0.01).sleep();
+  while (ros::ok() && !probe.done() && ros::WallTime::now() < deadline)
+    ros::WallDuration(0.01).sleep();
   // Let the last packets of the window arrive (the actuator ticks after the last sample).
   ros::WallDuration(0.3).sleep();
   spinner.stop();
-  if (!probe.done()) std::printf("loop_probe: timed out after %.0f s (started: %d)\n", timeout_s, probe.started());
+  if (!probe.done())
+    std::printf("loop_probe: timed out after %.0f s (started: %d)\n", timeout_s, probe.started());
   probe.report();
   return probe.done() ? 0 : 1;
 }

@@ -22,7 +22,9 @@
 
 namespace {
 
-double seconds(const timespec& t) { return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec); }
+double seconds(const timespec& t) {
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 // Sum of the steal column of every "cpuN" line, in milliseconds (USER_HZ ticks).
 double stealMs() {
@@ -60,8 +62,10 @@ int main(int argc, char** argv) {
   const double rate_hz = std::atof(argv[2]);
   const double duration_s = std::atof(argv[3]);
   if (!(rate_hz > 0.0 && rate_hz <= 1e5) || !(duration_s > 0.0 && duration_s <= 3600.0)) {
-    std::fprintf(stderr, "bench_timer_probe: RATE_HZ must be in (0, 1e5] and DURATION_S in (0, 3600], got %s %s\n",
-                 argv[2], argv[3]);
+    std::fprintf(
+        stderr,
+        "bench_timer_probe: RATE_HZ must be in (0, 1e5] and DURATION_S in (0, 3600], got %s %s\n",
+        argv[2], argv[3]);
     return 2;
   }
   const bool realtime = promote();

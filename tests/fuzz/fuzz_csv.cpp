@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "ncs_compensation/fit/age_log_reader.h"
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/fit/age_log_reader.h"
 #include "ncs_compensation/network/delay_trace.h"
 
 namespace {

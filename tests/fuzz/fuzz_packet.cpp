@@ -1,7 +1,8 @@
 // libFuzzer harness: serialized ControlPacket bytes -> the subscriptions' layout check
-// (serialized_layout.h, finding F1) -> ros deserialization -> fromMsg -> ActuatorBuffer::accept/apply.
-// Bytes the layout check refuses are what every loop subscription drops (counted); bytes it passes
-// must deserialize without overrun, and then be accepted only when well formed.
+// (serialized_layout.h, finding F1) -> ros deserialization -> fromMsg ->
+// ActuatorBuffer::accept/apply. Bytes the layout check refuses are what every loop subscription
+// drops (counted); bytes it passes must deserialize without overrun, and then be accepted only when
+// well formed.
 #include <ros/serialization.h>
 
 #include <cmath>
@@ -41,7 +42,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const ncs::ControlPacket packet = ncs::fromMsg(msg, kInputs, kHorizon);
   const ncs::AcceptResult result = buffer.accept(packet, current_k);
   if (result.accepted) {
-    if (packet.u.rows() != kInputs || packet.u.cols() != kHorizon + 1 || !packet.u.allFinite()) abort();
+    if (packet.u.rows() != kInputs || packet.u.cols() != kHorizon + 1 || !packet.u.allFinite())
+      abort();
     if (packet.source_k > current_k) abort();
   } else if (buffer.counters().droppedTotal() != 1) {
     abort();  // every refusal is counted once

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "ncs_compensation/common/config_error.h"
-#include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/loop/scenario.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -3,26 +3,27 @@
 // with its message and its own exit code.
 #include <gtest/gtest.h>
 
-#include "tool_runner.h"
 #include <ncs_compensation/AppliedControl.h>
 #include <rosbag/bag.h>
 #include <std_msgs/String.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "tool_runner.h"
 
 #include <array>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
-#include "ncs_compensation/model/markov_chain.h"
 #include "ncs_compensation/common/rng.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/model/markov_chain.h"
 
-// A message with the AppliedControl name but another definition (an older build's): its md5 differs.
+// A message with the AppliedControl name but another definition (an older build's): its md5
+// differs.
 struct OldAppliedControl {
   int64_t k = 0;
   int64_t age = 0;
@@ -65,7 +66,9 @@ using ncs_test::slurp;
 
 const std::string kApplied = "/ncs/compensated/actuator/applied";
 
-Outcome runTool(const std::string& args) { return ncs_test::runBinary("fit_delay_chain", args); }
+Outcome runTool(const std::string& args) {
+  return ncs_test::runBinary("fit_delay_chain", args);
+}
 
 std::string dir() {
   static const std::string d = [] {
@@ -110,7 +113,9 @@ ncs_compensation::AppliedControl applied(int64_t k, int64_t age, uint64_t sessio
   return m;
 }
 
-ros::Time at(int64_t k) { return ros::Time(1000.0 + 0.5 * static_cast<double>(k + 10)); }
+ros::Time at(int64_t k) {
+  return ros::Time(1000.0 + 0.5 * static_cast<double>(k + 10));
+}
 
 // A bag of the compensated loop: 3 start-up messages without packet, then ages; a second plant
 // session after `split`; a distractor AppliedControl topic and a String topic.
@@ -149,14 +154,15 @@ TEST(FitTool, FitsATrajectoryCsvWithGapsAndWritesAReadableFitYaml) {
   EXPECT_NE(r.output.find("CONVERGENCE"), std::string::npos);
   const ncs::YamlReader yaml = ncs::YamlReader::fromFile(out);
   const auto states = yaml.getIntList("states");
-  const ncs::MarkovChain chain(std::vector<int>(states.begin(), states.end()), yaml.getMatrix("transition_matrix"),
-                               out);
+  const ncs::MarkovChain chain(std::vector<int>(states.begin(), states.end()),
+                               yaml.getMatrix("transition_matrix"), out);
   EXPECT_EQ(chain.states(), (std::vector<int>{1, 2, 3}));
   EXPECT_EQ(chain.transitionMatrix()(0, 2), 0.0);
   EXPECT_NEAR(chain.transitionMatrix()(1, 2), 0.5, 0.03);  // 20000 samples: se about 0.007
   EXPECT_GT(yaml.getInt("n_gaps"), 2500);
   EXPECT_EQ(yaml.getInt("n_samples") + yaml.getInt("n_missing_samples"), 20000);
-  for (const char* key : {"counts", "ci_lower", "ci_upper", "stationary", "unobserved_rows", "solver"}) {
+  for (const char* key :
+       {"counts", "ci_lower", "ci_upper", "stationary", "unobserved_rows", "solver"}) {
     EXPECT_TRUE(yaml.has(key) || yaml.node()[key].IsSequence()) << key;
   }
   EXPECT_EQ(yaml.child("solver").getString("termination"), "CONVERGENCE");
@@ -164,10 +170,12 @@ TEST(FitTool, FitsATrajectoryCsvWithGapsAndWritesAReadableFitYaml) {
 
 TEST(FitTool, ReadsTheSimulatorsTrajectoryAsItIs) {
   const std::string out = dir() + "/sim";
-  const std::string sim = std::string(NCS_BIN_DIR) + "/simulate_scenario --scenario " + NCS_CONFIG_DIR +
-                          "/paper_scenario.yaml --out " + out + " > /dev/null 2>&1";
+  const std::string sim = std::string(NCS_BIN_DIR) + "/simulate_scenario --scenario " +
+                          NCS_CONFIG_DIR + "/paper_scenario.yaml --out " + out +
+                          " > /dev/null 2>&1";
   ASSERT_EQ(std::system(sim.c_str()), 0);
-  const Outcome r = runTool("--input " + out + "/compensated/trajectory.csv --output " + out + "/fit.yaml");
+  const Outcome r =
+      runTool("--input " + out + "/compensated/trajectory.csv --output " + out + "/fit.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(ncs::YamlReader::fromFile(out + "/fit.yaml").getInt("n_samples"), 200);
 }
@@ -195,7 +203,8 @@ TEST(FitTool, ReadsTheAppliedTopicOfABag) {
     for (int j = 0; j < 3; ++j) EXPECT_NEAR(P(i, j), counts(i, j) / counts.row(i).sum(), 1e-9);
   }
   // --topic picks another AppliedControl topic.
-  const Outcome other = runTool("--input " + bag + " --topic /ncs/uncompensated/actuator/applied --output " + out);
+  const Outcome other =
+      runTool("--input " + bag + " --topic /ncs/uncompensated/actuator/applied --output " + out);
   EXPECT_EQ(other.exit_code, 0) << other.output;
 }
 
@@ -217,14 +226,16 @@ TEST(FitTool, KRangeFitsOnlyTheLoggedRowsAndCountsTheRest) {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) EXPECT_NEAR(P(i, j), counts(i, j) / counts.row(i).sum(), 1e-9);
   }
-  // A bag: the start-up messages (k < 0) fall outside 0:MAX and are counted there, not as no_packet.
+  // A bag: the start-up messages (k < 0) fall outside 0:MAX and are counted there, not as
+  // no_packet.
   const std::string bag = paperBag("range.bag", ages);
   ASSERT_EQ(runTool("--input " + bag + " --k-range 0:399 --output " + out).exit_code, 0);
   const ncs::YamlReader from_bag = ncs::YamlReader::fromFile(out);
   EXPECT_EQ(from_bag.getInt("n_samples"), 400);
   EXPECT_EQ(from_bag.getInt("n_no_packet"), 3);  // age -1 is recognized before the range
   for (const char* bad : {"5", "9:1", "a:3", "1:"}) {
-    EXPECT_EQ(runTool("--input " + csv + " --k-range " + bad + " --output " + out).exit_code, 2) << bad;
+    EXPECT_EQ(runTool("--input " + csv + " --k-range " + bad + " --output " + out).exit_code, 2)
+        << bad;
   }
 }
 
@@ -233,7 +244,8 @@ TEST(FitTool, KRangeFitsOnlyTheLoggedRowsAndCountsTheRest) {
 void expectRefused(const std::string& args, int code, const std::vector<std::string>& phrases) {
   const Outcome r = runTool(args + " --output " + dir() + "/never.yaml");
   EXPECT_EQ(r.exit_code, code) << args << "\n" << r.output;
-  for (const auto& p : phrases) EXPECT_NE(r.output.find(p), std::string::npos) << "'" << p << "' in\n" << r.output;
+  for (const auto& p : phrases)
+    EXPECT_NE(r.output.find(p), std::string::npos) << "'" << p << "' in\n" << r.output;
   EXPECT_FALSE(std::filesystem::exists(dir() + "/never.yaml")) << args;
 }
 
@@ -276,13 +288,15 @@ TEST(FitTool, TruncatedBagSaysHowManyMessagesWereRead) {
 
 TEST(FitTool, WrongMessageTypeOrMd5) {
   const std::string bag = paperBag("typed.bag", paperAges(200, 8));
-  expectRefused("--input " + bag + " --topic /notes", 13, {"/notes", "std_msgs/String", "ncs_compensation/AppliedControl"});
+  expectRefused("--input " + bag + " --topic /notes", 13,
+                {"/notes", "std_msgs/String", "ncs_compensation/AppliedControl"});
   const std::string old_path = dir() + "/old.bag";
   {
     rosbag::Bag old(old_path, rosbag::bagmode::Write);
     for (int64_t k = 0; k < 10; ++k) old.write(kApplied, at(k), OldAppliedControl{k, 1});
   }
-  expectRefused("--input " + old_path, 13, {"md5 0123456789abcdef0123456789abcdef", "another definition"});
+  expectRefused("--input " + old_path, 13,
+                {"md5 0123456789abcdef0123456789abcdef", "another definition"});
 }
 
 TEST(FitTool, NoMatchingTopicOrSeveralCandidates) {
@@ -301,7 +315,8 @@ TEST(FitTool, NoMatchingTopicOrSeveralCandidates) {
     std_msgs::String s;
     b.write("/notes", at(0), s);
   }
-  expectRefused("--input " + none, 14, {"no topic of type ncs_compensation/AppliedControl", "/notes"});
+  expectRefused("--input " + none, 14,
+                {"no topic of type ncs_compensation/AppliedControl", "/notes"});
   const std::string csv = write("nocol.csv", "k,delay\n0,1\n1,2\n");
   expectRefused("--input " + csv, 14, {"'age'", "no such column", "k, delay", "--column"});
 }
@@ -347,15 +362,20 @@ TEST(FitTool, MalformedCsvLines) {
   const std::string back = write("back.csv", "k,age\n0,1\n5,1\n4,2\n");
   expectRefused("--input " + back, 18, {back + ":4", "k must increase", "previous k = 5"});
   // Allowed: CRLF line ends, no newline at the end, blank lines at the end.
-  EXPECT_EQ(runTool("--input " + write("crlf.csv", "k,age\r\n0,1\r\n1,2\r\n2,1\r\n3,2") + " --output " + dir() +
-                    "/crlf.yaml").exit_code, 0);
-  EXPECT_EQ(runTool("--input " + write("tail.csv", "k,age\n0,1\n1,2\n2,1\n\n\n") + " --output " + dir() +
-                    "/tail.yaml").exit_code, 0);
+  EXPECT_EQ(runTool("--input " + write("crlf.csv", "k,age\r\n0,1\r\n1,2\r\n2,1\r\n3,2") +
+                    " --output " + dir() + "/crlf.yaml")
+                .exit_code,
+            0);
+  EXPECT_EQ(runTool("--input " + write("tail.csv", "k,age\n0,1\n1,2\n2,1\n\n\n") + " --output " +
+                    dir() + "/tail.yaml")
+                .exit_code,
+            0);
 }
 
 TEST(FitTool, StatesThatExcludeObservedAges) {
   const std::string csv = write("states.csv", csvOf(paperAges(300, 10), false));
-  expectRefused("--input " + csv + " --states 2-3", 19, {"--states 2,3", "age 1 (", "first at " + csv + ":"});
+  expectRefused("--input " + csv + " --states 2-3", 19,
+                {"--states 2,3", "age 1 (", "first at " + csv + ":"});
   // Ages above the top state are censored, not refused.
   const Outcome r = runTool("--input " + csv + " --states 1-2 --output " + dir() + "/cens.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -364,7 +384,8 @@ TEST(FitTool, StatesThatExcludeObservedAges) {
 
 TEST(FitTool, TransitionsTheStructureForbids) {
   const std::string csv = write("jump.csv", "k,age\n0,1\n1,2\n2,1\n3,3\n");
-  expectRefused("--input " + csv + " --structure age", 20, {csv + ":5", "age 1 -> 3 over 1 sample", "--structure free"});
+  expectRefused("--input " + csv + " --structure age", 20,
+                {csv + ":5", "age 1 -> 3 over 1 sample", "--structure free"});
   EXPECT_EQ(runTool("--input " + csv + " --output " + dir() + "/jump.yaml").exit_code, 0);
 }
 
@@ -373,7 +394,9 @@ TEST(FitTool, SolverOutcomesOtherThanConvergenceAreErrors) {
   // to the 9th order: Ceres ends with NO_CONVERGENCE, which it calls "usable"; the tool does not.
   const std::string csv = write("flat.csv", "k,age\n5,1\n14,2\n15,2\n17,3\n");
   expectRefused("--input " + csv + " --states 1-2", 21, {"NO_CONVERGENCE", "--prior"});
-  EXPECT_EQ(runTool("--input " + csv + " --states 1-2 --prior 1 --output " + dir() + "/flat.yaml").exit_code, 0);
+  EXPECT_EQ(runTool("--input " + csv + " --states 1-2 --prior 1 --output " + dir() + "/flat.yaml")
+                .exit_code,
+            0);
 }
 
 TEST(FitTool, UsageErrorsAndHelp) {

@@ -2,8 +2,8 @@
 // with a message naming key, value and rule, and exits with the documented codes.
 #include <gtest/gtest.h>
 
-#include "tool_runner.h"
 #include <sys/wait.h>
+#include "tool_runner.h"
 
 #include <array>
 #include <cstdio>
@@ -16,7 +16,9 @@ namespace {
 using ncs_test::Outcome;
 using ncs_test::slurp;
 
-Outcome runTool(const std::string& args) { return ncs_test::runBinary("simulate_scenario", args); }
+Outcome runTool(const std::string& args) {
+  return ncs_test::runBinary("simulate_scenario", args);
+}
 
 int lineCount(const std::string& text) {
   int n = 0;

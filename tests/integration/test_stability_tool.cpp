@@ -3,8 +3,8 @@
 // param.csdp in the working directory, a solver that does not finish) with the documented codes.
 #include <gtest/gtest.h>
 
-#include "tool_runner.h"
 #include <sys/wait.h>
+#include "tool_runner.h"
 
 #include <array>
 #include <cstdio>
@@ -42,22 +42,25 @@ TEST(StabilityTool, PaperScenarioReportAndYaml) {
   EXPECT_NE(r.output.find("a simulation cannot prove mean-square stability"), std::string::npos);
   EXPECT_NE(r.output.find("robustness margin"), std::string::npos);
   const std::string yaml = slurp(out);
-  for (const char* key : {"ms_radius_nominal: 0.84344", "mode_radii: [", "lmi:", "  formulation: derived",
-                          "  status: infeasible", "  margin: ", "  robustness_gamma: 0.71", "  solver: CSDP 6.2.0",
-                          "certificate:", "  max_eigenvalues: [0.27", "  satisfied: false", "monte_carlo:",
-                          "  paths: 50", "  steps: 50", "  final_mean_sq: "}) {
+  for (const char* key :
+       {"ms_radius_nominal: 0.84344", "mode_radii: [", "lmi:", "  formulation: derived",
+        "  status: infeasible", "  margin: ", "  robustness_gamma: 0.71", "  solver: CSDP 6.2.0",
+        "certificate:", "  max_eigenvalues: [0.27", "  satisfied: false",
+        "monte_carlo:", "  paths: 50", "  steps: 50", "  final_mean_sq: "}) {
     EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
   }
   // --require-stable: (18) is infeasible for the paper's plant, so the script-facing verdict is 1.
-  EXPECT_EQ(runTool("--scenario " + kPaper + " --no-robustness --require-stable" + kFast).exit_code, 1);
+  EXPECT_EQ(runTool("--scenario " + kPaper + " --no-robustness --require-stable" + kFast).exit_code,
+            1);
 }
 
 TEST(StabilityTool, ChainFromAFitFileAndThePaperFormulation) {
   const std::string fit = ::testing::TempDir() + "/ncs_fit.yaml";
-  std::ofstream(fit) << "states: [1, 2]\ntransition_matrix: [[0.7, 0.3], [0.6, 0.4]]\nlog_likelihood: -3\n";
+  std::ofstream(fit)
+      << "states: [1, 2]\ntransition_matrix: [[0.7, 0.3], [0.6, 0.4]]\nlog_likelihood: -3\n";
   const std::string out = ::testing::TempDir() + "/ncs_stab_chain.yaml";
-  const Outcome r = runTool("--scenario " + kPaper + " --chain " + fit + " --formulation paper --no-robustness --output " +
-                            out + kFast);
+  const Outcome r = runTool("--scenario " + kPaper + " --chain " + fit +
+                            " --formulation paper --no-robustness --output " + out + kFast);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string yaml = slurp(out);
   EXPECT_NE(yaml.find("modes: [1, 2]"), std::string::npos) << yaml;
@@ -86,7 +89,8 @@ TEST(StabilityTool, BadInputGetsClearErrorsAndCodes) {
   EXPECT_NE(r.output.find("0..m = 0..3"), std::string::npos) << r.output;
   const std::string cert = ::testing::TempDir() + "/ncs_cert_small.yaml";
   std::ofstream(cert) << "modes:\n  - {age: 1, epsilon: 0.1, P: [[1, 0], [0, 1]]}\n"
-                         "  - {age: 2, epsilon: 0.1, P: [[1, 0], [0, 1]]}\n  - {age: 3, epsilon: 0.1, P: [[1, 0], [0, 1]]}\n";
+                         "  - {age: 2, epsilon: 0.1, P: [[1, 0], [0, 1]]}\n  - {age: 3, epsilon: "
+                         "0.1, P: [[1, 0], [0, 1]]}\n";
   r = runTool("--scenario " + kPaper + " --no-robustness --certificate " + cert + kFast);
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("modes[0].P"), std::string::npos) << r.output;
@@ -99,12 +103,14 @@ TEST(StabilityTool, StrayParamFileHasNoEffectAndASolverTimeoutIsAClearError) {
   std::ofstream(dir + "/param.csdp") << "maxiter=1\nprintlevel=5\naxtol=nonsense\n";
   const std::string a = dir + "/a.yaml", b = dir + "/b.yaml";
   const Outcome clean = runTool("--scenario " + kPaper + " --no-robustness --output " + a + kFast);
-  const Outcome stray = runTool("--scenario " + kPaper + " --no-robustness --output " + b + kFast, dir);
+  const Outcome stray =
+      runTool("--scenario " + kPaper + " --no-robustness --output " + b + kFast, dir);
   ASSERT_EQ(clean.exit_code, 0) << clean.output;
   ASSERT_EQ(stray.exit_code, 0) << stray.output;
   EXPECT_EQ(lineWith(slurp(a), "  margin:"), lineWith(slurp(b), "  margin:"));
   EXPECT_FALSE(lineWith(slurp(a), "  margin:").empty());
-  const Outcome timeout = runTool("--scenario " + kPaper + " --no-robustness --solver-timeout 0.001" + kFast);
+  const Outcome timeout =
+      runTool("--scenario " + kPaper + " --no-robustness --solver-timeout 0.001" + kFast);
   EXPECT_EQ(timeout.exit_code, 6) << timeout.output;
   EXPECT_NE(timeout.output.find("solver failure"), std::string::npos) << timeout.output;
   EXPECT_NE(timeout.output.find("time limit"), std::string::npos) << timeout.output;

@@ -22,7 +22,8 @@ struct Outcome {
 };
 
 /// Runs `NCS_BIN_DIR/<tool> <args>` (in @p cwd when given) and captures stdout and stderr.
-inline Outcome runBinary(const std::string& tool, const std::string& args, const std::string& cwd = "") {
+inline Outcome runBinary(const std::string& tool, const std::string& args,
+                         const std::string& cwd = "") {
   std::string command = std::string(NCS_BIN_DIR) + "/" + tool + " " + args + " 2>&1";
   if (!cwd.empty()) command = "cd '" + cwd + "' && " + command;
   Outcome out;

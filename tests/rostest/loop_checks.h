@@ -20,7 +20,8 @@ inline std::map<PacketKey, Eigen::MatrixXd> packetsByKey(
     const std::vector<Received<ncs_compensation::ControlPacket>>& delivered) {
   std::map<PacketKey, Eigen::MatrixXd> out;
   for (const auto& d : delivered)
-    out[PacketKey{d.msg.plant_session, d.msg.controller_session, d.msg.source_k}] = packetInputs(d.msg);
+    out[PacketKey{d.msg.plant_session, d.msg.controller_session, d.msg.source_k}] =
+        packetInputs(d.msg);
   return out;
 }
 
@@ -33,17 +34,18 @@ inline Eigen::VectorXd inputsOf(const ncs_compensation::AppliedControl& a) {
  *        packet s with 0 ≤ r_k ≤ H; held → the previous value of the plant session repeated (zero
  *        at its start) with r_k > H or no packet yet (§3.3). Within a plant session k rises by one.
  */
-inline void expectAppliedFollowsBuffer(const std::vector<Received<ncs_compensation::AppliedControl>>& applied,
-                                       const std::vector<Received<ncs_compensation::ControlPacket>>& delivered,
-                                       int horizon) {
+inline void expectAppliedFollowsBuffer(
+    const std::vector<Received<ncs_compensation::AppliedControl>>& applied,
+    const std::vector<Received<ncs_compensation::ControlPacket>>& delivered, int horizon) {
   const auto packets = packetsByKey(delivered);
   uint64_t session = 0;
   int64_t last_k = 0;
   Eigen::VectorXd last_u;
   int failures = 0;
   auto fail = [&](const ncs_compensation::AppliedControl& a, const std::string& what) {
-    if (++failures <= 5) ADD_FAILURE() << "applied k = " << a.k << " (s = " << a.source_k << ", age " << a.age
-                                       << ", held " << int(a.held) << "): " << what;
+    if (++failures <= 5)
+      ADD_FAILURE() << "applied k = " << a.k << " (s = " << a.source_k << ", age " << a.age
+                    << ", held " << int(a.held) << "): " << what;
   };
   for (const auto& r : applied) {
     const auto& a = r.msg;
@@ -83,26 +85,31 @@ inline void expectAppliedFollowsBuffer(const std::vector<Received<ncs_compensati
  *        value applied, U(s*+H|s*) unless that tick was late, flagged (§3.3).
  * @return the number of samples held on s*
  */
-inline int expectPlayOutThenHold(const std::vector<Received<ncs_compensation::AppliedControl>>& applied,
-                                 const std::vector<Received<ncs_compensation::ControlPacket>>& delivered,
-                                 uint64_t controller_session, int64_t s_last, int horizon) {
+inline int expectPlayOutThenHold(
+    const std::vector<Received<ncs_compensation::AppliedControl>>& applied,
+    const std::vector<Received<ncs_compensation::ControlPacket>>& delivered,
+    uint64_t controller_session, int64_t s_last, int horizon) {
   const auto packets = packetsByKey(delivered);
   int held = 0, played = 0;
   Eigen::VectorXd last_played;
   for (const auto& r : applied) {
     const auto& a = r.msg;
     // A late tick applies nothing (the plant held): the hold repeats what was applied before it.
-    if (a.controller_session != controller_session || a.source_k != s_last || a.deadline_miss) continue;
+    if (a.controller_session != controller_session || a.source_k != s_last || a.deadline_miss)
+      continue;
     EXPECT_EQ(a.age, a.k - s_last);
     if (a.age <= horizon) {
       EXPECT_FALSE(a.held) << "k = " << a.k << ": age " << a.age << " <= H must apply U(k|s)";
       const auto it = packets.find(PacketKey{a.plant_session, a.controller_session, s_last});
-      if (it != packets.end()) EXPECT_EQ(inputsOf(a), Eigen::VectorXd(it->second.col(a.age))) << "k = " << a.k;
+      if (it != packets.end())
+        EXPECT_EQ(inputsOf(a), Eigen::VectorXd(it->second.col(a.age))) << "k = " << a.k;
       last_played = inputsOf(a);
       ++played;
     } else {
       EXPECT_TRUE(a.held) << "k = " << a.k << ": age " << a.age << " > H must hold";
-      if (played > 0) EXPECT_EQ(inputsOf(a), last_played) << "k = " << a.k << ": the hold must repeat the last value";
+      if (played > 0)
+        EXPECT_EQ(inputsOf(a), last_played)
+            << "k = " << a.k << ": the hold must repeat the last value";
       ++held;
     }
   }
@@ -111,9 +118,10 @@ inline int expectPlayOutThenHold(const std::vector<Received<ncs_compensation::Ap
 }
 
 /// The actuator's counters equal what the applied stream and the delivery order imply.
-inline void expectActuatorCounters(const std::map<std::string, uint64_t>& c,
-                                   const std::vector<Received<ncs_compensation::AppliedControl>>& applied,
-                                   const std::vector<Received<ncs_compensation::ControlPacket>>& delivered) {
+inline void expectActuatorCounters(
+    const std::map<std::string, uint64_t>& c,
+    const std::vector<Received<ncs_compensation::AppliedControl>>& applied,
+    const std::vector<Received<ncs_compensation::ControlPacket>>& delivered) {
   ASSERT_FALSE(c.empty()) << "no actuator counters";
   uint64_t on_time = 0, held = 0, late = 0;
   for (const auto& r : applied) {
@@ -134,35 +142,42 @@ inline void expectActuatorCounters(const std::map<std::string, uint64_t>& c,
   // when its first packet does: an old packet in between is stale there, older here.
   EXPECT_EQ(c.at("dropped_older") + c.at("dropped_stale_session"), b.older + b.stale_session);
   EXPECT_GE(c.at("dropped_stale_session"), b.stale_session);
-  if (b.stale_session == 0 && c.at("plant_sessions") <= 1) EXPECT_EQ(c.at("dropped_older"), b.older);
+  if (b.stale_session == 0 && c.at("plant_sessions") <= 1)
+    EXPECT_EQ(c.at("dropped_older"), b.older);
   EXPECT_EQ(c.at("dropped_malformed"), 0u);
   EXPECT_EQ(c.at("dropped_future"), 0u);
 }
 
-/// The proxy's counters conserve every packet: arrived + duplicated = released + dropped + in flight.
-inline void expectProxyConserves(const std::map<std::string, uint64_t>& c, const std::string& proxy) {
+/// The proxy's counters conserve every packet: arrived + duplicated = released + dropped + in
+/// flight.
+inline void expectProxyConserves(const std::map<std::string, uint64_t>& c,
+                                 const std::string& proxy) {
   ASSERT_FALSE(c.empty()) << "no counters from " << proxy;
   const uint64_t dropped = c.at("lost_bernoulli") + c.at("lost_burst") + c.at("lost_trace") +
                            c.at("lost_trace_end") + c.at("rejected");
-  EXPECT_EQ(c.at("arrived") + c.at("duplicated"), c.at("released") + dropped + c.at("in_flight")) << proxy;
+  EXPECT_EQ(c.at("arrived") + c.at("duplicated"), c.at("released") + dropped + c.at("in_flight"))
+      << proxy;
 }
 
 /**
  * @brief Waits until the last @p n applied samples are all admissible (not held, 0 ≤ r_k ≤ H, not
  *        late) and satisfy @p also; false after @p timeout_s.
  */
-inline bool waitSteady(const LoopRecorder& rec, size_t n, int horizon, double timeout_s,
-                       const std::function<bool(const ncs_compensation::AppliedControl&)>& also =
-                           [](const ncs_compensation::AppliedControl&) { return true; }) {
-  return LoopRecorder::waitFor([&] {
-    const auto a = rec.applied();
-    if (a.size() < n) return false;
-    for (size_t i = a.size() - n; i < a.size(); ++i) {
-      const auto& m = a[i].msg;
-      if (m.held || m.deadline_miss || m.age < 0 || m.age > horizon || !also(m)) return false;
-    }
-    return true;
-  }, timeout_s);
+inline bool waitSteady(
+    const LoopRecorder& rec, size_t n, int horizon, double timeout_s,
+    const std::function<bool(const ncs_compensation::AppliedControl&)>& also =
+        [](const ncs_compensation::AppliedControl&) { return true; }) {
+  return LoopRecorder::waitFor(
+      [&] {
+        const auto a = rec.applied();
+        if (a.size() < n) return false;
+        for (size_t i = a.size() - n; i < a.size(); ++i) {
+          const auto& m = a[i].msg;
+          if (m.held || m.deadline_miss || m.age < 0 || m.age > horizon || !also(m)) return false;
+        }
+        return true;
+      },
+      timeout_s);
 }
 
 }  // namespace ncs_test

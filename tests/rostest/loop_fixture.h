@@ -12,8 +12,8 @@
 
 #include "loop_checks.h"
 #include "loop_harness.h"
-#include "ncs_compensation/ros/convert/param_yaml.h"
 #include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/ros/convert/param_yaml.h"
 
 namespace ncs_test {
 
@@ -25,8 +25,8 @@ inline std::string& logDir() {
 
 /// The usual start order: the plant last.
 inline const std::vector<std::string>& defaultOrder() {
-  static const std::vector<std::string> order = {"proxy_measurement", "proxy_control", "controller", "actuator",
-                                                 "plant"};
+  static const std::vector<std::string> order = {"proxy_measurement", "proxy_control", "controller",
+                                                 "actuator", "plant"};
   return order;
 }
 
@@ -56,7 +56,8 @@ class LoopFixture : public ::testing::Test {
   /// Every node registered with the master is the process the test started (getPid).
   bool allUp() {
     for (const auto& node : defaultOrder())
-      if (!loop_->running(node) || registeredPid(loop_->name(node)) != loop_->pid(node)) return false;
+      if (!loop_->running(node) || registeredPid(loop_->name(node)) != loop_->pid(node))
+        return false;
     return true;
   }
   /// SIGKILL by the pid the node itself reports over XML-RPC (the one the master knows).
@@ -67,9 +68,10 @@ class LoopFixture : public ::testing::Test {
     EXPECT_FALSE(loop_->running(node));
   }
   /// waitSteady() on this case's recorder: the last @p n applied samples admissible and @p also.
-  bool steady(size_t n = 50, double timeout_s = 20.0,
-              const std::function<bool(const ncs_compensation::AppliedControl&)>& also =
-                  [](const ncs_compensation::AppliedControl&) { return true; }) {
+  bool steady(
+      size_t n = 50, double timeout_s = 20.0,
+      const std::function<bool(const ncs_compensation::AppliedControl&)>& also =
+          [](const ncs_compensation::AppliedControl&) { return true; }) {
     return waitSteady(*rec_, n, horizon_, timeout_s, also);
   }
   /**
@@ -78,23 +80,27 @@ class LoopFixture : public ::testing::Test {
    */
   std::map<std::string, uint64_t> finish(double drain_s = 0.0) {
     loop_->signal("plant", SIGINT);
-    const ros::WallTime quiet = ros::WallTime::now() + ros::WallDuration(5 * period_s_ + 0.2 + drain_s);
+    const ros::WallTime quiet =
+        ros::WallTime::now() + ros::WallDuration(5 * period_s_ + 0.2 + drain_s);
     ros::WallDuration(quiet - ros::WallTime::now()).sleep();
     return rec_->countersAfter("actuator", quiet, 3.0);
   }
   /// Waits until the plant published its last sample k = N (the run is complete).
   bool waitRunComplete() {
     const double run_s = static_cast<double>(scenario_.steps + scenario_.warmup_steps) * period_s_;
-    return LoopRecorder::waitFor([&] {
-      const auto m = rec_->measurements();
-      return !m.empty() && m.back().msg.k == scenario_.steps;
-    }, run_s + 30.0);
+    return LoopRecorder::waitFor(
+        [&] {
+          const auto m = rec_->measurements();
+          return !m.empty() && m.back().msg.k == scenario_.steps;
+        },
+        run_s + 30.0);
   }
   /// Wait @p samples sampling periods.
   void waitSamples(int samples) { ros::WallDuration(samples * period_s_).sleep(); }
 
   int expectPlayOutThenHold(uint64_t controller_session, int64_t s_last) {
-    return ncs_test::expectPlayOutThenHold(rec_->applied(), rec_->delivered(), controller_session, s_last, horizon_);
+    return ncs_test::expectPlayOutThenHold(rec_->applied(), rec_->delivered(), controller_session,
+                                           s_last, horizon_);
   }
 
   ncs::Scenario scenario_;

@@ -46,13 +46,20 @@ struct NodeSpec {
 
 inline const std::map<std::string, NodeSpec>& loopNodeSpecs() {
   static const std::map<std::string, NodeSpec> specs = {
-      {"plant", {NCS_PLANT_BIN_DIR "/plant_node", {"measurement:=plant/measurement", "applied:=actuator/applied"}}},
-      {"controller", {NCS_BIN_DIR "/controller_node", {"measurement:=controller/measurement", "control:=controller/control"}}},
+      {"plant",
+       {NCS_PLANT_BIN_DIR "/plant_node",
+        {"measurement:=plant/measurement", "applied:=actuator/applied"}}},
+      {"controller",
+       {NCS_BIN_DIR "/controller_node",
+        {"measurement:=controller/measurement", "control:=controller/control"}}},
       {"actuator",
        {NCS_BIN_DIR "/actuator_node",
-        {"control:=actuator/control", "measurement:=plant/measurement", "applied:=actuator/applied"}}},
-      {"proxy_measurement", {NCS_BIN_DIR "/delay_proxy_node", {"in:=plant/measurement", "out:=controller/measurement"}}},
-      {"proxy_control", {NCS_BIN_DIR "/delay_proxy_node", {"in:=controller/control", "out:=actuator/control"}}},
+        {"control:=actuator/control", "measurement:=plant/measurement",
+         "applied:=actuator/applied"}}},
+      {"proxy_measurement",
+       {NCS_BIN_DIR "/delay_proxy_node", {"in:=plant/measurement", "out:=controller/measurement"}}},
+      {"proxy_control",
+       {NCS_BIN_DIR "/delay_proxy_node", {"in:=controller/control", "out:=actuator/control"}}},
       // The lab loop (lab_loop.launch): a foreign plant, its sensor, the actuator's `command`.
       {"sensor",
        {NCS_BIN_DIR "/sensor_node",
@@ -78,7 +85,8 @@ inline int registeredPid(const std::string& node) {
   XmlRpc::XmlRpcValue args, result;
   args[0] = ros::this_node::getName();
   if (!client.execute("getPid", args, result) || client.isFault()) return -1;
-  if (result.getType() != XmlRpc::XmlRpcValue::TypeArray || static_cast<int>(result[0]) != 1) return -1;
+  if (result.getType() != XmlRpc::XmlRpcValue::TypeArray || static_cast<int>(result[0]) != 1)
+    return -1;
   return static_cast<int>(result[2]);
 }
 
@@ -94,7 +102,8 @@ class LoopNodes {
     for (const auto& spec : loopNodeSpecs()) {
       for (const std::string& from : {std::string("params"), overlay}) {
         XmlRpc::XmlRpcValue params;
-        if (ros::param::get("/" + from + "/" + spec.first, params)) ros::param::set(ns_ + "/" + spec.first, params);
+        if (ros::param::get("/" + from + "/" + spec.first, params))
+          ros::param::set(ns_ + "/" + spec.first, params);
       }
     }
   }
@@ -105,7 +114,8 @@ class LoopNodes {
     const NodeSpec& spec = loopNodeSpecs().at(node);
     std::vector<std::string> args = {spec.binary, "__name:=" + node, "__ns:=" + ns_};
     args.insert(args.end(), spec.remaps.begin(), spec.remaps.end());
-    const std::string log = log_dir_ + "/" + ns_.substr(1) + "_" + node + "_" + std::to_string(++starts_[node]) + ".log";
+    const std::string log = log_dir_ + "/" + ns_.substr(1) + "_" + node + "_" +
+                            std::to_string(++starts_[node]) + ".log";
     // Everything the child needs is built before fork: after it only async-signal-safe calls.
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(&a[0]);
@@ -189,8 +199,10 @@ class LoopRecorder {
     subs_.push_back(record<ncs_compensation::ControlPacket>(nh, "controller/control", &sent_));
     subs_.push_back(record<ncs_compensation::ControlPacket>(nh, "actuator/control", &delivered_));
     subs_.push_back(record<ncs_compensation::Measurement>(nh, "plant/measurement", &measurements_));
-    subs_.push_back(record<ncs_compensation::ProxyEvent>(nh, "proxy_control/events", &control_events_));
-    subs_.push_back(record<ncs_compensation::ProxyEvent>(nh, "proxy_measurement/events", &measurement_events_));
+    subs_.push_back(
+        record<ncs_compensation::ProxyEvent>(nh, "proxy_control/events", &control_events_));
+    subs_.push_back(
+        record<ncs_compensation::ProxyEvent>(nh, "proxy_measurement/events", &measurement_events_));
     for (const auto& spec : loopNodeSpecs()) {
       const std::string node = spec.first;
       subs_.push_back(nh.subscribe<ncs_compensation::Counters>(
@@ -203,27 +215,40 @@ class LoopRecorder {
 
   std::vector<Received<ncs_compensation::AppliedControl>> applied() const { return copy(applied_); }
   std::vector<Received<ncs_compensation::ControlPacket>> sent() const { return copy(sent_); }
-  std::vector<Received<ncs_compensation::ControlPacket>> delivered() const { return copy(delivered_); }
-  std::vector<Received<ncs_compensation::Measurement>> measurements() const { return copy(measurements_); }
-  std::vector<Received<ncs_compensation::ProxyEvent>> controlEvents() const { return copy(control_events_); }
-  std::vector<Received<ncs_compensation::ProxyEvent>> measurementEvents() const { return copy(measurement_events_); }
+  std::vector<Received<ncs_compensation::ControlPacket>> delivered() const {
+    return copy(delivered_);
+  }
+  std::vector<Received<ncs_compensation::Measurement>> measurements() const {
+    return copy(measurements_);
+  }
+  std::vector<Received<ncs_compensation::ProxyEvent>> controlEvents() const {
+    return copy(control_events_);
+  }
+  std::vector<Received<ncs_compensation::ProxyEvent>> measurementEvents() const {
+    return copy(measurement_events_);
+  }
 
   /**
    * @brief Counters of @p node from a message received after @p after, waiting up to
    *        @p timeout_s (they come at 1 Hz); the map is empty when none came.
    */
   std::map<std::string, uint64_t> countersAfter(const std::string& node, const ros::WallTime& after,
-                                                double timeout_s, uint64_t* session = nullptr) const {
+                                                double timeout_s,
+                                                uint64_t* session = nullptr) const {
     std::map<std::string, uint64_t> out;
-    waitFor([&] {
-      std::lock_guard<std::mutex> lock(mutex_);
-      auto it = counters_.find(node);
-      if (it == counters_.end() || it->second.empty() || it->second.back().at < after) return false;
-      const auto& m = it->second.back().msg;
-      for (size_t i = 0; i < m.names.size() && i < m.values.size(); ++i) out[m.names[i]] = m.values[i];
-      if (session) *session = m.session;
-      return true;
-    }, timeout_s);
+    waitFor(
+        [&] {
+          std::lock_guard<std::mutex> lock(mutex_);
+          auto it = counters_.find(node);
+          if (it == counters_.end() || it->second.empty() || it->second.back().at < after)
+            return false;
+          const auto& m = it->second.back().msg;
+          for (size_t i = 0; i < m.names.size() && i < m.values.size(); ++i)
+            out[m.names[i]] = m.values[i];
+          if (session) *session = m.session;
+          return true;
+        },
+        timeout_s);
     return out;
   }
 
@@ -239,13 +264,15 @@ class LoopRecorder {
 
  private:
   template <class Msg>
-  ros::Subscriber record(ros::NodeHandle& nh, const std::string& topic, std::vector<Received<Msg>>* into) {
+  ros::Subscriber record(ros::NodeHandle& nh, const std::string& topic,
+                         std::vector<Received<Msg>>* into) {
     ros::SubscribeOptions o = ros::SubscribeOptions::create<Msg>(
         topic, 10000,
-        boost::function<void(const boost::shared_ptr<const Msg>&)>([this, into](const boost::shared_ptr<const Msg>& m) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          into->push_back({*m, ros::WallTime::now()});
-        }),
+        boost::function<void(const boost::shared_ptr<const Msg>&)>(
+            [this, into](const boost::shared_ptr<const Msg>& m) {
+              std::lock_guard<std::mutex> lock(mutex_);
+              into->push_back({*m, ros::WallTime::now()});
+            }),
         ros::VoidPtr(), nullptr);
     o.transport_hints = ros::TransportHints().tcpNoDelay();
     return nh.subscribe(o);
@@ -281,7 +308,8 @@ using PacketKey = std::tuple<uint64_t, uint64_t, int64_t>;
 struct BufferReplay {
   uint64_t accepted = 0, older = 0, duplicate = 0, stale_session = 0;
 };
-inline BufferReplay replayBuffer(const std::vector<Received<ncs_compensation::ControlPacket>>& delivered) {
+inline BufferReplay replayBuffer(
+    const std::vector<Received<ncs_compensation::ControlPacket>>& delivered) {
   BufferReplay r;
   bool have = false;
   int64_t newest = 0;

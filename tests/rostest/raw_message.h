@@ -39,14 +39,16 @@ inline void patchU32(std::vector<uint8_t>* bytes, size_t offset, uint32_t value)
 template <class M>
 ros::Publisher advertiseRaw(ros::NodeHandle& nh, const std::string& topic) {
   namespace mt = ros::message_traits;
-  ros::AdvertiseOptions o(topic, 100, mt::MD5Sum<M>::value(), mt::DataType<M>::value(), mt::Definition<M>::value());
+  ros::AdvertiseOptions o(topic, 100, mt::MD5Sum<M>::value(), mt::DataType<M>::value(),
+                          mt::Definition<M>::value());
   return nh.advertise(o);
 }
 
 template <class M>
 RawBytes rawAs(std::vector<uint8_t> data) {
   namespace mt = ros::message_traits;
-  return RawBytes{std::move(data), mt::MD5Sum<M>::value(), mt::DataType<M>::value(), mt::Definition<M>::value()};
+  return RawBytes{std::move(data), mt::MD5Sum<M>::value(), mt::DataType<M>::value(),
+                  mt::Definition<M>::value()};
 }
 
 }  // namespace ncs_test
@@ -73,11 +75,15 @@ template <>
 struct Serializer<ncs_test::RawBytes> {
   template <class Stream>
   static void write(Stream& stream, const ncs_test::RawBytes& m) {
-    if (!m.data.empty()) std::memcpy(stream.advance(static_cast<uint32_t>(m.data.size())), m.data.data(), m.data.size());
+    if (!m.data.empty())
+      std::memcpy(stream.advance(static_cast<uint32_t>(m.data.size())), m.data.data(),
+                  m.data.size());
   }
   template <class Stream>
   static void read(Stream&, ncs_test::RawBytes&) {}
-  static uint32_t serializedLength(const ncs_test::RawBytes& m) { return static_cast<uint32_t>(m.data.size()); }
+  static uint32_t serializedLength(const ncs_test::RawBytes& m) {
+    return static_cast<uint32_t>(m.data.size());
+  }
 };
 }  // namespace serialization
 }  // namespace ros

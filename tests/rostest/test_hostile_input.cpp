@@ -1,11 +1,12 @@
-// Hostile input to a running loop (docs/testing.md "Reliability"): NaN/Inf and wrong lengths in states and
-// control values, wrong q/H, zero, far-past and far-future stamps, foreign sessions and future
-// indices, published next to the real senders; and crafted raw bytes whose array length prefixes
-// claim up to 2^32 elements (finding F1). Every node refuses and counts each by reason, stays up,
-// keeps its memory (VmRSS grows < 50 MiB), and the loop's run is the one it would have been.
+// Hostile input to a running loop (docs/testing.md "Reliability"): NaN/Inf and wrong lengths in
+// states and control values, wrong q/H, zero, far-past and far-future stamps, foreign sessions and
+// future indices, published next to the real senders; and crafted raw bytes whose array length
+// prefixes claim up to 2^32 elements (finding F1). Every node refuses and counts each by reason,
+// stays up, keeps its memory (VmRSS grows < 50 MiB), and the loop's run is the one it would have
+// been.
 #include <gtest/gtest.h>
-#include <ros/ros.h>
 #include <ros/network.h>
+#include <ros/ros.h>
 #include <xmlrpcpp/XmlRpc.h>
 
 #include <atomic>
@@ -19,10 +20,10 @@
 #include "ncs_compensation/AppliedControl.h"
 #include "ncs_compensation/ControlPacket.h"
 #include "ncs_compensation/Measurement.h"
-#include "ncs_compensation/results/replay.h"
-#include "ncs_compensation/ros/transport/loop_subscribe.h"
-#include "ncs_compensation/ros/convert/param_yaml.h"
 #include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/results/replay.h"
+#include "ncs_compensation/ros/convert/param_yaml.h"
+#include "ncs_compensation/ros/transport/loop_subscribe.h"
 #include "raw_message.h"
 #include "results_csv.h"
 #include "wait_for_logger.h"
@@ -35,12 +36,12 @@ using ncs_compensation::ControlPacket;
 using ncs_compensation::Measurement;
 
 const std::string kNs = "/compensated/";
-constexpr uint64_t kFakeSession = 0x5eed5eedULL;         // a plant session nobody runs
-constexpr uint64_t kFakeController = 77;                 // a controller session nobody runs
+constexpr uint64_t kFakeSession = 0x5eed5eedULL;  // a plant session nobody runs
+constexpr uint64_t kFakeController = 77;          // a controller session nobody runs
 constexpr uint64_t kMeasurementSeq = 1000000, kControlSeq = 2000000;
-constexpr int kRawRounds = 5;                            // each crafted message is sent this often
-const std::vector<std::string> kNodes = {"plant", "controller", "actuator", "proxy_measurement", "proxy_control",
-                                         "run_logger"};
+constexpr int kRawRounds = 5;  // each crafted message is sent this often
+const std::vector<std::string> kNodes = {
+    "plant", "controller", "actuator", "proxy_measurement", "proxy_control", "run_logger"};
 
 std::string g_dir;
 Scenario g_scenario;
@@ -62,7 +63,9 @@ int pidOf(const std::string& node) {
   XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
   XmlRpc::XmlRpcValue a, r;
   a[0] = ros::this_node::getName();
-  if (!client.execute("getPid", a, r) || r.getType() != XmlRpc::XmlRpcValue::TypeArray || r.size() < 3) return -1;
+  if (!client.execute("getPid", a, r) || r.getType() != XmlRpc::XmlRpcValue::TypeArray ||
+      r.size() < 3)
+    return -1;
   return static_cast<int>(r[2]);
 }
 
@@ -95,18 +98,22 @@ class Injector {
  public:
   explicit Injector(ros::NodeHandle& nh) {
     plant_measurement_ = ncs_test::advertiseRaw<Measurement>(nh, kNs + "plant/measurement");
-    controller_measurement_ = ncs_test::advertiseRaw<Measurement>(nh, kNs + "controller/measurement");
+    controller_measurement_ =
+        ncs_test::advertiseRaw<Measurement>(nh, kNs + "controller/measurement");
     actuator_control_ = ncs_test::advertiseRaw<ControlPacket>(nh, kNs + "actuator/control");
     actuator_applied_ = ncs_test::advertiseRaw<AppliedControl>(nh, kNs + "actuator/applied");
     // Bounded like the nodes' subscriptions: our own crafted messages reach it too (intraprocess).
     watch_ = subscribeBounded<Measurement>(
-        nh, kNs + "plant/measurement", 100, [this](const Measurement::ConstPtr& m) { onMeasurement(*m); }, nullptr,
+        nh, kNs + "plant/measurement", 100,
+        [this](const Measurement::ConstPtr& m) { onMeasurement(*m); }, nullptr,
         ros::TransportHints().tcpNoDelay());
   }
   bool connected() {
     // plant/measurement: actuator, proxy_measurement, run logger and our own watcher.
-    return waitForSubscribers(plant_measurement_, 4, 30) && waitForSubscribers(controller_measurement_, 1, 30) &&
-           waitForSubscribers(actuator_control_, 1, 30) && waitForSubscribers(actuator_applied_, 2, 30);
+    return waitForSubscribers(plant_measurement_, 4, 30) &&
+           waitForSubscribers(controller_measurement_, 1, 30) &&
+           waitForSubscribers(actuator_control_, 1, 30) &&
+           waitForSubscribers(actuator_applied_, 2, 30);
   }
   /// Arms the value injection for the first measurement with k >= @p k.
   void armAt(int64_t k) { trigger_k_ = k; }
@@ -116,12 +123,14 @@ class Injector {
   void sendRaw() {
     const int n = g_scenario.plant.stateSize();
     for (int round = 0; round < kRawRounds; ++round) {
-      for (uint32_t claim : {0xFFFFFFFFu, 0x80000000u, 0x20000001u}) {  // 2^29+1 doubles: 32-bit size wraps
+      for (uint32_t claim :
+           {0xFFFFFFFFu, 0x80000000u, 0x20000001u}) {  // 2^29+1 doubles: 32-bit size wraps
         Measurement m;
         m.plant_session = kFakeSession;
         m.sample_stamp = ros::Time::now();
         std::vector<uint8_t> b = ncs_test::bytesOf(m);
-        ncs_test::patchU32(&b, b.size() - 17, claim);  // x's prefix: then u_prev (4), bool (1), uint64 (8)
+        ncs_test::patchU32(&b, b.size() - 17,
+                           claim);  // x's prefix: then u_prev (4), bool (1), uint64 (8)
         publish(plant_measurement_, ncs_test::rawAs<Measurement>(b));
         publish(controller_measurement_, ncs_test::rawAs<Measurement>(b));
         ControlPacket c;
@@ -132,7 +141,8 @@ class Injector {
         AppliedControl a;
         a.plant_session = g_plant_session;
         std::vector<uint8_t> ab = ncs_test::bytesOf(a);
-        // u's prefix: then age, source_k (int64) and held, deadline_miss, clipped, safe_state (bool)
+        // u's prefix: then age, source_k (int64) and held, deadline_miss, clipped, safe_state
+        // (bool)
         ncs_test::patchU32(&ab, ab.size() - 24, claim);
         publish(actuator_applied_, ncs_test::rawAs<AppliedControl>(ab));
       }
@@ -174,8 +184,10 @@ class Injector {
   }
 
   void injectValues(int64_t k) {
-    const int n = g_scenario.plant.stateSize(), q = g_scenario.plant.inputSize(), H = g_scenario.horizon;
-    const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+    const int n = g_scenario.plant.stateSize(), q = g_scenario.plant.inputSize(),
+              H = g_scenario.horizon;
+    const double nan = std::numeric_limits<double>::quiet_NaN(),
+                 inf = std::numeric_limits<double>::infinity();
     const ros::Time now = ros::Time::now();
     const ros::Time past = now - ros::Duration(3600.0), future = now + ros::Duration(3600.0);
     // Measurements of a foreign session on the plant's topic: the actuator and, through the
@@ -249,7 +261,8 @@ class Injector {
     bad[0] = nan;
     applied(k, bad);
     applied(k, std::vector<double>(q + 1, 0.0));
-    applied(k + 100000, std::vector<double>(q, 0.0));  // beyond the run, so the logger never logs it
+    applied(k + 100000,
+            std::vector<double>(q, 0.0));  // beyond the run, so the logger never logs it
   }
 
   ros::Publisher plant_measurement_, controller_measurement_, actuator_control_, actuator_applied_;
@@ -314,7 +327,8 @@ TEST_F(HostileInput, BadControlPacketsAreRefusedByReason) {
       EXPECT_EQ(r.verdict, g_expected_control[r.sequence]) << "control " << r.sequence;
     } else {
       ++real;
-      EXPECT_EQ(r.verdict, "accepted") << "real packet " << r.sequence << " (pass-through channels)";
+      EXPECT_EQ(r.verdict, "accepted")
+          << "real packet " << r.sequence << " (pass-through channels)";
     }
   }
   EXPECT_EQ(seen, g_expected_control.size());
@@ -339,8 +353,8 @@ TEST_F(HostileInput, CraftedLengthPrefixesAreRejectedAndMemoryStaysBounded) {
     EXPECT_GT(g_pid_before[n], 0) << n;
     EXPECT_EQ(g_pid_after[n], g_pid_before[n]) << n << " stayed up (same process)";
     ASSERT_GT(g_rss_before_kib[n], 0) << n;
-    EXPECT_LT(g_rss_after_kib[n] - g_rss_before_kib[n], 50 * 1024) << n << ": VmRSS " << g_rss_before_kib[n]
-                                                                    << " -> " << g_rss_after_kib[n] << " KiB";
+    EXPECT_LT(g_rss_after_kib[n] - g_rss_before_kib[n], 50 * 1024)
+        << n << ": VmRSS " << g_rss_before_kib[n] << " -> " << g_rss_after_kib[n] << " KiB";
   }
 }
 
@@ -358,7 +372,8 @@ TEST_F(HostileInput, TheLoopRanAsIfNothingHappened) {
   EXPECT_TRUE(r.ages_equal) << r.first_difference;
   EXPECT_LE(r.max_rel_error_x, 1e-9);
   EXPECT_LE(r.max_rel_error_u, 1e-9);
-  EXPECT_EQ(c("controller.packets_published"), c("plant.samples")) << "every real sample predicted from";
+  EXPECT_EQ(c("controller.packets_published"), c("plant.samples"))
+      << "every real sample predicted from";
   EXPECT_EQ(c("actuator.accepted"), c("controller.packets_published"));
   EXPECT_EQ(c("actuator.ticks_late"), 0u);
 }
@@ -386,11 +401,12 @@ int main(int argc, char** argv) {
     ros::WallDuration(1.0).sleep();  // let the nodes take them all
     ncs::snapshot(&ncs::g_pid_after, &ncs::g_rss_after_kib);
     for (const auto& n : ncs::kNodes) {
-      std::cout << "hostile_input: " << n << " pid " << ncs::g_pid_after[n] << " VmRSS " << ncs::g_rss_before_kib[n]
-                << " -> " << ncs::g_rss_after_kib[n] << " KiB\n";
+      std::cout << "hostile_input: " << n << " pid " << ncs::g_pid_after[n] << " VmRSS "
+                << ncs::g_rss_before_kib[n] << " -> " << ncs::g_rss_after_kib[n] << " KiB\n";
     }
     ncs::g_injected = injector.done();
-    if (!ncs_test::waitForRunLogger(120.0)) ADD_FAILURE() << "the run logger did not finish within 120 s";
+    if (!ncs_test::waitForRunLogger(120.0))
+      ADD_FAILURE() << "the run logger did not finish within 120 s";
   }
   return RUN_ALL_TESTS();
 }

@@ -105,7 +105,8 @@ TEST_F(LabLoop, SensorStampsOnTheGridReportsUPrevAndRefusesStaleInput) {
   EXPECT_GE(stale.at("stale_input"), 10u) << "1 s at T = 50 ms";
   const auto actuator = rec_->countersAfter("actuator", ros::WallTime::now(), 3.0);
   ASSERT_FALSE(actuator.empty());
-  EXPECT_EQ(actuator.at("safe_state_plant_silent"), 1u) << "the safe command once the plant's samples stop";
+  EXPECT_EQ(actuator.at("safe_state_plant_silent"), 1u)
+      << "the safe command once the plant's samples stop";
 
   // It comes back: samples resume on the same grid.
   loop_->start("cartpole");
@@ -222,8 +223,8 @@ TEST_F(LabLoop, BadConfigurationsAreRefusedOrCounted) {
   // A state topic of another type than input_type's: refused.
   makeLoop("/lab_bad_type", "bad_type");
   loop_->start("cartpole");
-  ASSERT_TRUE(
-      LoopRecorder::waitFor([&] { return ncs_test::registeredPid(loop_->name("cartpole")) > 0; }, 10.0));
+  ASSERT_TRUE(LoopRecorder::waitFor(
+      [&] { return ncs_test::registeredPid(loop_->name("cartpole")) > 0; }, 10.0));
   loop_->start("sensor");
   EXPECT_EQ(exitCode("sensor", 15.0), 3) << "float64_multi_array on a JointState topic";
   loop_->stopAll();

@@ -1,7 +1,7 @@
-// Lifecycle faults of the loop (docs/testing.md "Reliability"): a node SIGKILLed by pid and started again
-// (controller, plant, actuator, each proxy), and several start orders. Each case runs a loop of
-// its own in its own namespace; the test starts the nodes itself (loop_harness.h) and checks what
-// the loop published against the buffer's rules and the nodes' counters.
+// Lifecycle faults of the loop (docs/testing.md "Reliability"): a node SIGKILLed by pid and started
+// again (controller, plant, actuator, each proxy), and several start orders. Each case runs a loop
+// of its own in its own namespace; the test starts the nodes itself (loop_harness.h) and checks
+// what the loop published against the buffer's rules and the nodes' counters.
 #include <cstdio>
 #include <set>
 
@@ -35,20 +35,27 @@ TEST_F(Lifecycle, ControllerKilledPlaysOutBufferHoldsThenNewSessionWithinOneSeco
   const ros::WallTime restart = ros::WallTime::now();
   loop_->start("controller");
   ros::WallTime first_new;
-  ASSERT_TRUE(LoopRecorder::waitFor([&] {
-    for (const auto& a : rec_->applied())
-      if (a.msg.controller_session != old_session && a.msg.controller_session != 0 && !a.msg.held) {
-        first_new = a.at;
-        return true;
-      }
-    return false;
-  }, 5.0)) << "no packet of the restarted controller applied within 5 s";
+  ASSERT_TRUE(LoopRecorder::waitFor(
+      [&] {
+        for (const auto& a : rec_->applied())
+          if (a.msg.controller_session != old_session && a.msg.controller_session != 0 &&
+              !a.msg.held) {
+            first_new = a.at;
+            return true;
+          }
+        return false;
+      },
+      5.0))
+      << "no packet of the restarted controller applied within 5 s";
   const double latency_s = (first_new - restart).toSec();
   RecordProperty("restart_to_applied_s", std::to_string(latency_s));
   EXPECT_LT(latency_s, 1.0) << "the restarted controller's packets must be applied within 1 s";
-  std::printf("controller: s* = %ld played out, then %d samples held; restart to first applied packet %.3f s\n",
-              static_cast<long>(s_last), held, latency_s);
-  ASSERT_TRUE(steady(50, 10.0, [&](const AppliedControl& a) { return a.controller_session != old_session; }));
+  std::printf(
+      "controller: s* = %ld played out, then %d samples held; restart to first applied packet %.3f "
+      "s\n",
+      static_cast<long>(s_last), held, latency_s);
+  ASSERT_TRUE(steady(50, 10.0,
+                     [&](const AppliedControl& a) { return a.controller_session != old_session; }));
   const auto counters = finish();
 
   // Once the new session's packet is applied no packet of the old one is (stale ones: older).
@@ -62,14 +69,15 @@ TEST_F(Lifecycle, ControllerKilledPlaysOutBufferHoldsThenNewSessionWithinOneSeco
   uint64_t session = 0;
   const auto controller = rec_->countersAfter("controller", restart, 3.0, &session);
   EXPECT_NE(session, old_session);
-  EXPECT_EQ(controller.at("measurement_new_session"), 1u) << "a restarted controller joins the running plant";
+  EXPECT_EQ(controller.at("measurement_new_session"), 1u)
+      << "a restarted controller joins the running plant";
   EXPECT_EQ(controller.at("measurement_stale_session"), 0u);
 }
 
 TEST_F(Lifecycle, ControllerRestartedAtOnceOldPacketsInFlightAreDroppedAsOlder) {
-  // Control channel with 20 % of the packets held back 1 s (config/proxy_control_slow_reorder.yaml):
-  // when the controller is killed and started again at once, old packets are still in the proxy
-  // when the new session's arrive.
+  // Control channel with 20 % of the packets held back 1 s
+  // (config/proxy_control_slow_reorder.yaml): when the controller is killed and started again at
+  // once, old packets are still in the proxy when the new session's arrive.
   makeLoop("/lc_inflight", "inflight");
   start(kDefaultOrder, 0.0);
   ASSERT_TRUE(steady()) << "no steady operation; logs in " << ncs_test::logDir();
@@ -77,7 +85,8 @@ TEST_F(Lifecycle, ControllerRestartedAtOnceOldPacketsInFlightAreDroppedAsOlder) 
   killByPid("controller");
   const ros::WallTime restart = ros::WallTime::now();
   loop_->start("controller");
-  ASSERT_TRUE(steady(50, 10.0, [&](const AppliedControl& a) { return a.controller_session != old_session; }));
+  ASSERT_TRUE(steady(50, 10.0,
+                     [&](const AppliedControl& a) { return a.controller_session != old_session; }));
   const auto counters = finish(1.1);
 
   ros::WallTime first_new;
@@ -87,7 +96,9 @@ TEST_F(Lifecycle, ControllerRestartedAtOnceOldPacketsInFlightAreDroppedAsOlder) 
       seen_new = true;
       first_new = a.at;
     }
-    if (seen_new) EXPECT_NE(a.msg.controller_session, old_session) << "k = " << a.msg.k << ": an old packet applied";
+    if (seen_new)
+      EXPECT_NE(a.msg.controller_session, old_session)
+          << "k = " << a.msg.k << ": an old packet applied";
   }
   EXPECT_LT((first_new - restart).toSec(), 1.0);
   uint64_t stale = 0;
@@ -97,9 +108,11 @@ TEST_F(Lifecycle, ControllerRestartedAtOnceOldPacketsInFlightAreDroppedAsOlder) 
     if (delivered_new && d.msg.controller_session == old_session) ++stale;
   }
   EXPECT_GT(stale, 0u) << "no old packet was in flight: the case tests nothing";
-  std::printf("controller restarted at once: %lu old-session packets arrived after the new session's, all dropped; "
-              "first new packet applied %.3f s after the start\n",
-              static_cast<unsigned long>(stale), (first_new - restart).toSec());
+  std::printf(
+      "controller restarted at once: %lu old-session packets arrived after the new session's, all "
+      "dropped; "
+      "first new packet applied %.3f s after the start\n",
+      static_cast<unsigned long>(stale), (first_new - restart).toSec());
   ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
   ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered());
 }
@@ -114,13 +127,16 @@ TEST_F(Lifecycle, PlantRestartedControllerPredictsOnlyFromTheNewSession) {
   killByPid("plant");
   loop_->start("plant");
   uint64_t new_plant = 0;
-  ASSERT_TRUE(LoopRecorder::waitFor([&] {
-    const auto m = rec_->measurements();
-    if (m.empty() || m.back().msg.plant_session == old_plant) return false;
-    new_plant = m.back().msg.plant_session;
-    return true;
-  }, 15.0));
-  ASSERT_TRUE(steady(50, 20.0, [&](const AppliedControl& a) { return a.plant_session == new_plant; }));
+  ASSERT_TRUE(LoopRecorder::waitFor(
+      [&] {
+        const auto m = rec_->measurements();
+        if (m.empty() || m.back().msg.plant_session == old_plant) return false;
+        new_plant = m.back().msg.plant_session;
+        return true;
+      },
+      15.0));
+  ASSERT_TRUE(
+      steady(50, 20.0, [&](const AppliedControl& a) { return a.plant_session == new_plant; }));
   const auto counters = finish(3.1);
 
   // The new session starts at k = -W, and the controller predicts from its states only: each of its
@@ -128,7 +144,8 @@ TEST_F(Lifecycle, PlantRestartedControllerPredictsOnlyFromTheNewSession) {
   std::map<int64_t, Eigen::VectorXd> x_new;
   for (const auto& m : rec_->measurements())
     if (m.msg.plant_session == new_plant)
-      x_new[m.msg.k] = Eigen::Map<const Eigen::VectorXd>(m.msg.x.data(), static_cast<Eigen::Index>(m.msg.x.size()));
+      x_new[m.msg.k] = Eigen::Map<const Eigen::VectorXd>(m.msg.x.data(),
+                                                         static_cast<Eigen::Index>(m.msg.x.size()));
   ASSERT_FALSE(x_new.empty());
   EXPECT_EQ(x_new.begin()->first, -scenario_.warmup_steps);
   const Predictor predictor = scenario_.predictor();
@@ -137,15 +154,21 @@ TEST_F(Lifecycle, PlantRestartedControllerPredictsOnlyFromTheNewSession) {
   for (const auto& p : rec_->sent()) {
     if (p.msg.plant_session == new_plant) seen_new = true;
     if (!seen_new) continue;
-    ASSERT_EQ(p.msg.plant_session, new_plant) << "a packet from a pre-restart state after the restart";
+    ASSERT_EQ(p.msg.plant_session, new_plant)
+        << "a packet from a pre-restart state after the restart";
     const auto it = x_new.find(p.msg.source_k);
-    ASSERT_NE(it, x_new.end()) << "packet s = " << p.msg.source_k << " has no new-session measurement";
-    const Eigen::MatrixXd expected = predictor.predict(p.msg.source_k, it->second, scenario_.setpoint).u;
-    EXPECT_LE((ncs_test::packetInputs(p.msg) - expected).cwiseAbs().maxCoeff(), 1e-12) << "s = " << p.msg.source_k;
+    ASSERT_NE(it, x_new.end()) << "packet s = " << p.msg.source_k
+                               << " has no new-session measurement";
+    const Eigen::MatrixXd expected =
+        predictor.predict(p.msg.source_k, it->second, scenario_.setpoint).u;
+    EXPECT_LE((ncs_test::packetInputs(p.msg) - expected).cwiseAbs().maxCoeff(), 1e-12)
+        << "s = " << p.msg.source_k;
     ++checked;
   }
   EXPECT_GE(checked, 40u);
-  std::printf("plant restart: %zu packets of the new session equal the prediction from its own states\n", checked);
+  std::printf(
+      "plant restart: %zu packets of the new session equal the prediction from its own states\n",
+      checked);
 
   // The actuator re-anchored its grid on the new session: its first instant is -W.
   for (const auto& a : rec_->applied())
@@ -176,9 +199,12 @@ TEST_F(Lifecycle, PlantRestartedControllerPredictsOnlyFromTheNewSession) {
   EXPECT_GT(stale_measurements, 0u) << "no old measurement was in flight: the case tests less";
   EXPECT_GE(counters.at("dropped_stale_session"), stale_packets);
   EXPECT_GT(counters.at("dropped_stale_session"), 0u) << "no old packet was in flight";
-  std::printf("plant restart: %lu old measurements refused by the controller, %lu old packets by the actuator "
-              "(stale_session)\n", static_cast<unsigned long>(stale_measurements),
-              static_cast<unsigned long>(counters.at("dropped_stale_session")));
+  std::printf(
+      "plant restart: %lu old measurements refused by the controller, %lu old packets by the "
+      "actuator "
+      "(stale_session)\n",
+      static_cast<unsigned long>(stale_measurements),
+      static_cast<unsigned long>(counters.at("dropped_stale_session")));
 }
 
 TEST_F(Lifecycle, ActuatorKilledPlantHoldsAndCountsEveryMissedStep) {
@@ -208,7 +234,8 @@ TEST_F(Lifecycle, ActuatorKilledPlantHoldsAndCountsEveryMissedStep) {
     if (m.prev_deadline_miss && measurements[i].at > killed) ++gap;
     if (m.prev_deadline_miss) {
       const auto& prev = measurements[i - 1].msg;
-      if (!prev.u_prev.empty()) EXPECT_EQ(m.u_prev, prev.u_prev) << "a missed step holds the previous input";
+      if (!prev.u_prev.empty())
+        EXPECT_EQ(m.u_prev, prev.u_prev) << "a missed step holds the previous input";
     }
   }
   EXPECT_EQ(measurements.back().msg.deadline_misses, flagged) << "the plant's count";
@@ -244,16 +271,18 @@ TEST_P(ProxyRestart, LoopResumesWithFreshPacketsAndTheGapIsCounted) {
   // The gap: the last packet before it played out, then held; fresh packets after the restart.
   const int held = expectPlayOutThenHold(session, s_last);
   EXPECT_GE(held, 25 - horizon_ - 5);
-  std::printf("%s restart: s* = %ld played out, then %d samples held until fresh packets came\n", proxy.c_str(),
-              static_cast<long>(s_last), held);
+  std::printf("%s restart: s* = %ld played out, then %d samples held until fresh packets came\n",
+              proxy.c_str(), static_cast<long>(s_last), held);
   ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
   ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered());
   ncs_test::expectProxyConserves(rec_->countersAfter(proxy, restart, 3.0), proxy);
 }
 
-INSTANTIATE_TEST_SUITE_P(Proxies, ProxyRestart, ::testing::Values("proxy_control", "proxy_measurement"));
+INSTANTIATE_TEST_SUITE_P(Proxies, ProxyRestart,
+                         ::testing::Values("proxy_control", "proxy_measurement"));
 
-class StartOrder : public Lifecycle, public ::testing::WithParamInterface<std::vector<std::string>> {};
+class StartOrder : public Lifecycle,
+                   public ::testing::WithParamInterface<std::vector<std::string>> {};
 
 TEST_P(StartOrder, LoopReachesSteadyOperation) {
   static int run = 0;
@@ -261,8 +290,9 @@ TEST_P(StartOrder, LoopReachesSteadyOperation) {
   start(GetParam(), 0.7);
   const ros::WallTime all_started = ros::WallTime::now();
   ASSERT_TRUE(steady(50, 25.0)) << "no steady operation; logs in " << ncs_test::logDir();
-  std::printf("start order %s..%s: 50 admissible samples %.2f s after the last start\n", GetParam().front().c_str(),
-              GetParam().back().c_str(), (ros::WallTime::now() - all_started).toSec());
+  std::printf("start order %s..%s: 50 admissible samples %.2f s after the last start\n",
+              GetParam().front().c_str(), GetParam().back().c_str(),
+              (ros::WallTime::now() - all_started).toSec());
   EXPECT_TRUE(allUp()) << "a node died or is not the one started";
   const auto counters = finish();
   ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
@@ -273,13 +303,18 @@ INSTANTIATE_TEST_SUITE_P(
     Orders, StartOrder,
     ::testing::Values(
         // the plant first: it waits for its subscribers, then for the rest of the loop
-        std::vector<std::string>{"plant", "actuator", "proxy_measurement", "controller", "proxy_control"},
+        std::vector<std::string>{"plant", "actuator", "proxy_measurement", "controller",
+                                 "proxy_control"},
         // the actuator before the controller, the plant in the middle
-        std::vector<std::string>{"actuator", "proxy_control", "plant", "proxy_measurement", "controller"},
+        std::vector<std::string>{"actuator", "proxy_control", "plant", "proxy_measurement",
+                                 "controller"},
         // the controller before the plant, the actuator last
-        std::vector<std::string>{"controller", "proxy_measurement", "proxy_control", "plant", "actuator"}));
+        std::vector<std::string>{"controller", "proxy_measurement", "proxy_control", "plant",
+                                 "actuator"}));
 
 }  // namespace
 }  // namespace ncs
 
-int main(int argc, char** argv) { return ncs_test::runLoopTests(argc, argv, "test_lifecycle"); }
+int main(int argc, char** argv) {
+  return ncs_test::runLoopTests(argc, argv, "test_lifecycle");
+}

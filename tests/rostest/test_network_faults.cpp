@@ -1,7 +1,7 @@
-// Network faults on the control channel (docs/testing.md "Reliability"): a collapse replayed from a delay
-// trace (ages > H for a stretch: hold-last, paper §3.3, then recovery with fresh packets only),
-// and loss bursts with duplication and reordering. Predictions come from the proxy's ground truth
-// (ProxyEvent) and the order the actuator received the packets in.
+// Network faults on the control channel (docs/testing.md "Reliability"): a collapse replayed from a
+// delay trace (ages > H for a stretch: hold-last, paper §3.3, then recovery with fresh packets
+// only), and loss bursts with duplication and reordering. Predictions come from the proxy's ground
+// truth (ProxyEvent) and the order the actuator received the packets in.
 #include <diagnostic_msgs/DiagnosticArray.h>
 
 #include <cstdio>
@@ -16,7 +16,9 @@ namespace {
 using ncs_compensation::ProxyEvent;
 using NetworkFaults = ncs_test::LoopFixture;
 
-bool isLost(const ProxyEvent& e) { return e.decision.rfind("lost", 0) == 0 || e.decision == "trace_exhausted"; }
+bool isLost(const ProxyEvent& e) {
+  return e.decision.rfind("lost", 0) == 0 || e.decision == "trace_exhausted";
+}
 
 /// The statuses one node publishes on /diagnostics, with the test's receipt time.
 class StatusRecorder {
@@ -60,14 +62,16 @@ TEST_F(NetworkFaults, CollapseHoldsTheLastInputThenRecoversWithFreshPacketsOnly)
   // The collapse, from the ground truth: packets whose delay exceeds (H + 1) T.
   std::set<int64_t> collapsed;
   for (const auto& e : rec_->controlEvents())
-    if (!isLost(e.msg) && e.msg.intended_delay_s > (horizon_ + 1) * period_s_) collapsed.insert(e.msg.source_k);
+    if (!isLost(e.msg) && e.msg.intended_delay_s > (horizon_ + 1) * period_s_)
+      collapsed.insert(e.msg.source_k);
   ASSERT_EQ(collapsed.size(), 40u) << "trace_collapse.csv delays packets 100-139";
   const int64_t s1 = *collapsed.begin(), s2 = *collapsed.rbegin() + 1;
   ASSERT_EQ(s2 - s1, 40) << "the collapsed packets are consecutive";
 
   // Into the collapse: the last fresh packet s1 - 1 is played out up to age H, then held.
   const uint64_t session = applied.back().msg.controller_session;
-  const int held_before = ncs_test::expectPlayOutThenHold(applied, delivered, session, s1 - 1, horizon_);
+  const int held_before =
+      ncs_test::expectPlayOutThenHold(applied, delivered, session, s1 - 1, horizon_);
   EXPECT_GE(held_before, 1);
   // During it: the late packets are accepted (newer) but too old to apply: the value is held.
   int held_during = 0;
@@ -95,12 +99,15 @@ TEST_F(NetworkFaults, CollapseHoldsTheLastInputThenRecoversWithFreshPacketsOnly)
     if (d.msg.source_k >= s2) fresh = true;
     if (fresh && collapsed.count(d.msg.source_k)) ++stale_after_recovery;
   }
-  EXPECT_GE(stale_after_recovery, 5u) << "200 ms vs 25 ms: about 8 collapsed packets arrive after the first fresh one";
+  EXPECT_GE(stale_after_recovery, 5u)
+      << "200 ms vs 25 ms: about 8 collapsed packets arrive after the first fresh one";
   EXPECT_EQ(counters.at("dropped_older"), stale_after_recovery);
-  std::printf("collapse: packets %ld..%ld delayed > (H+1)T; held %d samples on s = %ld after its play-out, %d on "
-              "collapsed packets; %lu collapsed packets dropped as older after the first fresh one\n",
-              static_cast<long>(s1), static_cast<long>(s2 - 1), held_before, static_cast<long>(s1 - 1), held_during,
-              static_cast<unsigned long>(stale_after_recovery));
+  std::printf(
+      "collapse: packets %ld..%ld delayed > (H+1)T; held %d samples on s = %ld after its play-out, "
+      "%d on "
+      "collapsed packets; %lu collapsed packets dropped as older after the first fresh one\n",
+      static_cast<long>(s1), static_cast<long>(s2 - 1), held_before, static_cast<long>(s1 - 1),
+      held_during, static_cast<unsigned long>(stale_after_recovery));
 
   // Diagnostics: the actuator turns ERROR when the hold stretch crosses hold_error_s (reported
   // at the crossing, not at the next 1 s update), and OK again after the recovery.
@@ -191,7 +198,8 @@ TEST_F(NetworkFaults, LossBurstsDuplicationAndReorderingAreEachCounted) {
   EXPECT_GT(decisions["duplicate"], 10u);
   EXPECT_GT(decisions["reordered"], 10u);
 
-  // The actuator's refusals follow from the delivery order: copies as duplicate, overtaken as older.
+  // The actuator's refusals follow from the delivery order: copies as duplicate, overtaken as
+  // older.
   ncs_test::expectAppliedFollowsBuffer(applied, delivered, horizon_);
   ncs_test::expectActuatorCounters(counters, applied, delivered);
   EXPECT_GT(counters.at("dropped_duplicate"), 0u);
@@ -207,21 +215,26 @@ TEST_F(NetworkFaults, LossBurstsDuplicationAndReorderingAreEachCounted) {
     for (int64_t s = a.msg.source_k + 1; s <= a.msg.k; ++s) {
       const auto it = first_release.find(s);
       EXPECT_TRUE(lost.count(s) || it == first_release.end() || it->second > tick - 0.005)
-          << "k = " << a.msg.k << " held on s = " << a.msg.source_k << " although s = " << s << " was released "
-          << (tick - it->second) << " s before the tick";
+          << "k = " << a.msg.k << " held on s = " << a.msg.source_k << " although s = " << s
+          << " was released " << (tick - it->second) << " s before the tick";
     }
   }
   EXPECT_GT(held, 0) << "no loss burst outlasted the buffer";
-  std::printf("bursts: %lu lost in bursts, %lu duplicated, %lu reordered at the proxy; actuator dropped %lu "
-              "duplicate, %lu older; %d samples held, each explained by the losses\n",
-              static_cast<unsigned long>(decisions["lost_burst"]), static_cast<unsigned long>(decisions["duplicate"]),
-              static_cast<unsigned long>(decisions["reordered"]),
-              static_cast<unsigned long>(counters.at("dropped_duplicate")),
-              static_cast<unsigned long>(counters.at("dropped_older")), held);
+  std::printf(
+      "bursts: %lu lost in bursts, %lu duplicated, %lu reordered at the proxy; actuator dropped "
+      "%lu "
+      "duplicate, %lu older; %d samples held, each explained by the losses\n",
+      static_cast<unsigned long>(decisions["lost_burst"]),
+      static_cast<unsigned long>(decisions["duplicate"]),
+      static_cast<unsigned long>(decisions["reordered"]),
+      static_cast<unsigned long>(counters.at("dropped_duplicate")),
+      static_cast<unsigned long>(counters.at("dropped_older")), held);
   EXPECT_GE(applied.back().msg.k, scenario_.steps) << "the loop ran to the end";
 }
 
 }  // namespace
 }  // namespace ncs
 
-int main(int argc, char** argv) { return ncs_test::runLoopTests(argc, argv, "test_network_faults"); }
+int main(int argc, char** argv) {
+  return ncs_test::runLoopTests(argc, argv, "test_network_faults");
+}

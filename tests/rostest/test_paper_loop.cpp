@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/results/replay.h"
 #include "ncs_compensation/ros/convert/param_yaml.h"
-#include "ncs_compensation/loop/scenario.h"
 #include "wait_for_logger.h"
 
 namespace ncs {
@@ -64,7 +64,8 @@ TEST_F(PaperLoop, TheAgeModelRealizesTheOfflineAgeSequence) {
     size_t compared = 0;
     for (const AgeRecord& a : logged) {
       if (a.k < 0 || a.k >= scenario_.steps) continue;  // warm-up ages are clipped at start-up
-      EXPECT_EQ(a.age, drawn.at(static_cast<size_t>(a.k + scenario_.warmup_steps))) << toString(v) << " k=" << a.k;
+      EXPECT_EQ(a.age, drawn.at(static_cast<size_t>(a.k + scenario_.warmup_steps)))
+          << toString(v) << " k=" << a.k;
       ++compared;
     }
     EXPECT_EQ(compared, static_cast<size_t>(scenario_.steps)) << toString(v);

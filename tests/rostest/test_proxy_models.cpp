@@ -12,12 +12,12 @@
 #include <set>
 #include <sstream>
 
-#include "ncs_compensation/loop/actuator_buffer.h"
 #include "ncs_compensation/common/chi_square.h"
+#include "ncs_compensation/loop/actuator_buffer.h"
 #include "ncs_compensation/loop/measurement_filter.h"
+#include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/network/network_emulator.h"
 #include "ncs_compensation/ros/convert/param_yaml.h"
-#include "ncs_compensation/loop/scenario.h"
 #include "results_csv.h"
 #include "wait_for_logger.h"
 
@@ -30,16 +30,21 @@ using ncs_test::Event;
 using ncs_test::Receipt;
 using ncs_test::split;
 
-bool isLost(const Event& e) { return e.decision.rfind("lost", 0) == 0; }
+bool isLost(const Event& e) {
+  return e.decision.rfind("lost", 0) == 0;
+}
 /// Every decision of the ground truth that drops the packet (network_emulator.h).
-bool isDropped(const Event& e) { return isLost(e) || e.decision == "rejected" || e.decision == "trace_exhausted"; }
+bool isDropped(const Event& e) {
+  return isLost(e) || e.decision == "rejected" || e.decision == "trace_exhausted";
+}
 
 /// One event per arrival (originals and losses), in the sender's order.
 std::vector<Event> arrivals(const std::vector<Event>& events, const std::string& stream) {
   std::vector<Event> out;
   for (const auto& e : events)
     if (e.stream == stream && e.decision != "duplicate") out.push_back(e);
-  std::sort(out.begin(), out.end(), [](const Event& a, const Event& b) { return a.sequence < b.sequence; });
+  std::sort(out.begin(), out.end(),
+            [](const Event& a, const Event& b) { return a.sequence < b.sequence; });
   return out;
 }
 
@@ -85,7 +90,8 @@ TEST_F(ProxyModels, MarkovDelayTransitionsMatchTheMatrix) {
   ASSERT_GT(a.size(), 500u);
   std::vector<int> path;
   for (const auto& e : a) path.push_back(e.state);
-  const ChiSquareResult r = chiSquareTransitions(transitionCounts(path, 3), control_.delay.chain.transitionMatrix());
+  const ChiSquareResult r =
+      chiSquareTransitions(transitionCounts(path, 3), control_.delay.chain.transitionMatrix());
   EXPECT_EQ(r.impossible, 0u);
   EXPECT_GT(r.p_value, kAlpha) << "chi2 = " << r.statistic << " dof " << r.dof;
 }
@@ -119,9 +125,11 @@ TEST_F(ProxyModels, ProxyCountersConserveEveryPacket) {
   for (const char* proxy : {"proxy_control", "proxy_measurement"}) {
     const std::string p = std::string(proxy) + ".";
     const uint64_t lost = counters_[p + "lost_bernoulli"] + counters_[p + "lost_burst"] +
-                          counters_[p + "lost_trace"] + counters_[p + "lost_trace_end"] + counters_[p + "rejected"];
+                          counters_[p + "lost_trace"] + counters_[p + "lost_trace_end"] +
+                          counters_[p + "rejected"];
     EXPECT_EQ(counters_[p + "arrived"] + counters_[p + "duplicated"],
-              counters_[p + "released"] + lost + counters_[p + "in_flight"]) << proxy;
+              counters_[p + "released"] + lost + counters_[p + "in_flight"])
+        << proxy;
     EXPECT_EQ(counters_[p + "in_flight"], 0u) << proxy << ": the run is over";
   }
   EXPECT_GT(counters_["proxy_control.duplicated"], 20u);
@@ -166,20 +174,26 @@ TEST_F(ProxyModels, ControllerCountersFollowFromTheMeasurementReleases) {
       have = true;
     }
   }
-  EXPECT_EQ(counters_["controller.measurement_accepted"] + counters_["controller.measurement_new_session"], fresh);
-  EXPECT_EQ(counters_["controller.measurement_older"] + counters_["controller.measurement_duplicate"], stale);
+  EXPECT_EQ(counters_["controller.measurement_accepted"] +
+                counters_["controller.measurement_new_session"],
+            fresh);
+  EXPECT_EQ(
+      counters_["controller.measurement_older"] + counters_["controller.measurement_duplicate"],
+      stale);
   EXPECT_EQ(counters_["controller.packets_published"], fresh);
   EXPECT_EQ(counters_["proxy_control.arrived"], fresh);
 }
 
-/// The conservation join of one stream (docs/testing.md "Reliability"): sender -> proxy -> receiver.
+/// The conservation join of one stream (docs/testing.md "Reliability"): sender -> proxy ->
+/// receiver.
 void checkConservation(const std::vector<Event>& events, const std::vector<Receipt>& receipts,
                        std::map<std::string, uint64_t>& counters, const std::string& stream,
-                       const std::string& proxy, const std::string& receiver, const std::string& prefix,
-                       uint64_t sent, const std::vector<std::string>& verdict_counters) {
+                       const std::string& proxy, const std::string& receiver,
+                       const std::string& prefix, uint64_t sent,
+                       const std::vector<std::string>& verdict_counters) {
   using Key = std::pair<uint64_t, uint64_t>;  // (session, sequence)
   std::set<uint64_t> sessions;
-  std::map<Key, const Event*> arrival;        // the one non-duplicate event per packet
+  std::map<Key, const Event*> arrival;         // the one non-duplicate event per packet
   std::map<Key, uint64_t> released, received;  // copies released by the proxy / received
   for (const auto& e : events) {
     if (e.stream != stream) continue;
@@ -217,12 +231,14 @@ void checkConservation(const std::vector<Event>& events, const std::vector<Recei
     if (isDropped(*a->second)) {
       ++dropped[a->second->decision];
       EXPECT_EQ(released.count(key), 0u) << stream << " " << seq << ": dropped and released";
-      EXPECT_EQ(received.count(key), 0u) << stream << " " << seq << ": dropped by the proxy but received";
+      EXPECT_EQ(received.count(key), 0u)
+          << stream << " " << seq << ": dropped by the proxy but received";
       continue;
     }
     ++delivered;
     copies += released[key];
-    EXPECT_EQ(received[key], released[key]) << stream << " " << seq << ": copies released vs received";
+    EXPECT_EQ(received[key], released[key])
+        << stream << " " << seq << ": copies released vs received";
   }
   uint64_t dropped_total = 0;
   for (const auto& d : dropped) dropped_total += d.second;
@@ -232,7 +248,8 @@ void checkConservation(const std::vector<Event>& events, const std::vector<Recei
   // Nothing outside the sender's numbering, and every receipt matches a proxy release.
   for (const auto& a : arrival) EXPECT_LT(a.first.second, sent) << stream << ": unknown sequence";
   for (const auto& r : received) {
-    EXPECT_EQ(released.count(r.first), 1u) << stream << " " << r.first.second << ": receipt without release";
+    EXPECT_EQ(released.count(r.first), 1u)
+        << stream << " " << r.first.second << ": receipt without release";
   }
   // Counts per reason equal the nodes' counters.
   const std::string p = proxy + ".";
@@ -242,8 +259,9 @@ void checkConservation(const std::vector<Event>& events, const std::vector<Recei
   for (const char* reason : {"lost_bernoulli", "lost_burst", "lost_trace", "rejected"}) {
     EXPECT_EQ(dropped[reason], counters[p + reason]) << stream << " " << reason;
   }
-  EXPECT_EQ(dropped_total, counters[p + "lost_bernoulli"] + counters[p + "lost_burst"] + counters[p + "lost_trace"] +
-                               counters[p + "lost_trace_end"] + counters[p + "rejected"])
+  EXPECT_EQ(dropped_total, counters[p + "lost_bernoulli"] + counters[p + "lost_burst"] +
+                               counters[p + "lost_trace"] + counters[p + "lost_trace_end"] +
+                               counters[p + "rejected"])
       << stream << ": every drop of the proxy has its ground-truth event";
   uint64_t receipts_total = 0;
   for (const auto& v : verdicts) {

@@ -43,8 +43,8 @@ double gammaQContinuedFraction(double a, double x) {
 
 void checkGammaArguments(double a, double x) {
   if (!(a > 0.0) || !(x >= 0.0) || !std::isfinite(a)) {
-    throw std::invalid_argument("incomplete gamma needs a > 0 and x >= 0, got a = " + std::to_string(a) +
-                                ", x = " + std::to_string(x));
+    throw std::invalid_argument("incomplete gamma needs a > 0 and x >= 0, got a = " +
+                                std::to_string(a) + ", x = " + std::to_string(x));
   }
 }
 
@@ -65,7 +65,8 @@ double regularizedGammaQ(double a, double x) {
 }
 
 double chiSquareSurvival(double statistic, double dof) {
-  if (!(dof > 0.0)) throw std::invalid_argument("chi-square needs dof > 0, got " + std::to_string(dof));
+  if (!(dof > 0.0))
+    throw std::invalid_argument("chi-square needs dof > 0, got " + std::to_string(dof));
   if (std::isnan(statistic)) throw std::invalid_argument("chi-square statistic is NaN");
   if (statistic <= 0.0) return 1.0;
   return regularizedGammaQ(0.5 * dof, 0.5 * statistic);

@@ -6,11 +6,16 @@ namespace ncs {
 
 const char* toString(StampVerdict verdict) {
   switch (verdict) {
-    case StampVerdict::kPlausible: return "plausible";
-    case StampVerdict::kZero: return "zero_stamp";
-    case StampVerdict::kFuture: return "future_stamp";
-    case StampVerdict::kPast: return "past_stamp";
-    case StampVerdict::kCount: break;
+    case StampVerdict::kPlausible:
+      return "plausible";
+    case StampVerdict::kZero:
+      return "zero_stamp";
+    case StampVerdict::kFuture:
+      return "future_stamp";
+    case StampVerdict::kPast:
+      return "past_stamp";
+    case StampVerdict::kCount:
+      break;
   }
   return "unknown";
 }

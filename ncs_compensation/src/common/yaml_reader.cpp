@@ -102,7 +102,8 @@ void YamlReader::rejectUnknownKeys(const std::vector<std::string>& known) const 
   for (const auto& entry : node_) {
     // A complex key ("? [a, b]") has no string form: refuse it rather than let yaml-cpp throw
     // an exception without a location (found by fuzz_scenario).
-    if (!entry.first.IsScalar()) throw ConfigError(location_, describe(entry.first), "keys must be plain names");
+    if (!entry.first.IsScalar())
+      throw ConfigError(location_, describe(entry.first), "keys must be plain names");
     const std::string key = entry.first.Scalar();
     if (!allowed.count(key)) {
       std::string list;
@@ -181,7 +182,8 @@ Eigen::VectorXd YamlReader::getVector(const std::string& key) const {
   YAML::Node n = required(key);
   const std::string at = where(key);
   if (n.IsScalar()) return Eigen::VectorXd::Constant(1, yamlToDouble(n, at));
-  if (!n.IsSequence() || n.size() == 0) throw ConfigError(at, describe(n), "must be a non-empty list of numbers");
+  if (!n.IsSequence() || n.size() == 0)
+    throw ConfigError(at, describe(n), "must be a non-empty list of numbers");
   Eigen::VectorXd v(static_cast<Eigen::Index>(n.size()));
   for (size_t i = 0; i < n.size(); ++i) {
     v(static_cast<Eigen::Index>(i)) = yamlToDouble(n[i], at + "[" + std::to_string(i) + "]");
@@ -192,9 +194,11 @@ Eigen::VectorXd YamlReader::getVector(const std::string& key) const {
 std::vector<int64_t> YamlReader::getIntList(const std::string& key) const {
   YAML::Node n = required(key);
   const std::string at = where(key);
-  if (!n.IsSequence() || n.size() == 0) throw ConfigError(at, describe(n), "must be a non-empty list of integers");
+  if (!n.IsSequence() || n.size() == 0)
+    throw ConfigError(at, describe(n), "must be a non-empty list of integers");
   std::vector<int64_t> out;
-  for (size_t i = 0; i < n.size(); ++i) out.push_back(yamlToInt(n[i], at + "[" + std::to_string(i) + "]"));
+  for (size_t i = 0; i < n.size(); ++i)
+    out.push_back(yamlToInt(n[i], at + "[" + std::to_string(i) + "]"));
   return out;
 }
 

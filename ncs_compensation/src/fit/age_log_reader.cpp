@@ -12,18 +12,30 @@ namespace ncs {
 
 int exitCodeFor(AgeInputProblem problem) {
   switch (problem) {
-    case AgeInputProblem::kMissingFile: return kExitIo;
-    case AgeInputProblem::kNotABag: return 10;
-    case AgeInputProblem::kUnindexedBag: return 11;
-    case AgeInputProblem::kTruncatedBag: return 12;
-    case AgeInputProblem::kWrongType: return 13;
-    case AgeInputProblem::kNoTopic: return 14;
-    case AgeInputProblem::kEmpty: return 15;
-    case AgeInputProblem::kNegativeAge: return 16;
-    case AgeInputProblem::kBadValue: return 17;
-    case AgeInputProblem::kMalformed: return 18;
-    case AgeInputProblem::kStatesExcludeAges: return 19;
-    case AgeInputProblem::kImpossibleTransition: return 20;
+    case AgeInputProblem::kMissingFile:
+      return kExitIo;
+    case AgeInputProblem::kNotABag:
+      return 10;
+    case AgeInputProblem::kUnindexedBag:
+      return 11;
+    case AgeInputProblem::kTruncatedBag:
+      return 12;
+    case AgeInputProblem::kWrongType:
+      return 13;
+    case AgeInputProblem::kNoTopic:
+      return 14;
+    case AgeInputProblem::kEmpty:
+      return 15;
+    case AgeInputProblem::kNegativeAge:
+      return 16;
+    case AgeInputProblem::kBadValue:
+      return 17;
+    case AgeInputProblem::kMalformed:
+      return 18;
+    case AgeInputProblem::kStatesExcludeAges:
+      return 19;
+    case AgeInputProblem::kImpossibleTransition:
+      return 20;
   }
   return kExitConfig;
 }
@@ -31,13 +43,17 @@ int exitCodeFor(AgeInputProblem problem) {
 void requireReadableFile(const std::string& path) {
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0) {
-    throw AgeInputError(AgeInputProblem::kMissingFile, path, "(file)", "does not exist: check the path");
+    throw AgeInputError(AgeInputProblem::kMissingFile, path, "(file)",
+                        "does not exist: check the path");
   }
   if (!S_ISREG(info.st_mode)) {
-    throw AgeInputError(AgeInputProblem::kMissingFile, path, "(not a regular file)", "must be a .csv or .bag file");
+    throw AgeInputError(AgeInputProblem::kMissingFile, path, "(not a regular file)",
+                        "must be a .csv or .bag file");
   }
   std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw AgeInputError(AgeInputProblem::kMissingFile, path, "(file)", "cannot be opened for reading");
+  if (!f)
+    throw AgeInputError(AgeInputProblem::kMissingFile, path, "(file)",
+                        "cannot be opened for reading");
   std::fclose(f);
 }
 
@@ -106,7 +122,8 @@ class CsvAgeParser {
                 "every line must have the header's " + std::to_string(columns_) + " fields");
     }
     const int64_t age = value(age_begin, age_end, options_.column, line_number);
-    const int64_t k = k_column_ >= 0 ? value(k_begin, k_end, options_.k_column, line_number) : line_number;
+    const int64_t k =
+        k_column_ >= 0 ? value(k_begin, k_end, options_.k_column, line_number) : line_number;
     tally_.add(k, age, line_number);
   }
 
@@ -143,8 +160,9 @@ class CsvAgeParser {
 
   AgeTally finish() {
     if (columns_ == 0) {
-      throw AgeInputError(AgeInputProblem::kEmpty, path_, "(empty file)",
-                          "a CSV needs a header line naming the columns, e.g. k,age, and data lines");
+      throw AgeInputError(
+          AgeInputProblem::kEmpty, path_, "(empty file)",
+          "a CSV needs a header line naming the columns, e.g. k,age, and data lines");
     }
     tally_.k_marks_gaps = k_column_ >= 0;
     return std::move(tally_);
@@ -161,23 +179,27 @@ class CsvAgeParser {
       list += (i ? ", " : "") + names[i];
     }
     if (age_column_ < 0) {
-      throw AgeInputError(AgeInputProblem::kNoTopic, path_ + ":1", "'" + options_.column + "'",
-                          "no such column; the header has: " + list + " (choose one with --column)");
+      throw AgeInputError(
+          AgeInputProblem::kNoTopic, path_ + ":1", "'" + options_.column + "'",
+          "no such column; the header has: " + list + " (choose one with --column)");
     }
   }
 
-  int64_t value(const char* begin, const char* end, const std::string& column, int64_t line_number) {
+  int64_t value(const char* begin, const char* end, const std::string& column,
+                int64_t line_number) {
     int64_t v = 0;
     if (!parseInt64(begin, end, &v)) {
       throw AgeInputError(AgeInputProblem::kBadValue, path_ + ":" + std::to_string(line_number),
-                          column + " = '" + std::string(begin, end) + "'", "must be a whole number (integer)");
+                          column + " = '" + std::string(begin, end) + "'",
+                          "must be a whole number (integer)");
     }
     return v;
   }
 
   [[noreturn]] void malformed(int64_t line_number, const std::string& value,
                               const std::string& rule = "blank lines are allowed only at the end") {
-    throw AgeInputError(AgeInputProblem::kMalformed, path_ + ":" + std::to_string(line_number), value, rule);
+    throw AgeInputError(AgeInputProblem::kMalformed, path_ + ":" + std::to_string(line_number),
+                        value, rule);
   }
 
   std::string path_;
@@ -230,7 +252,8 @@ AgeTally readAgeCsv(const std::string& path, const CsvAgeOptions& options) {
     }
   }
   if (std::ferror(file.get())) {
-    throw AgeInputError(AgeInputProblem::kMissingFile, path, "(read error)", "could not be read to the end");
+    throw AgeInputError(AgeInputProblem::kMissingFile, path, "(read error)",
+                        "could not be read to the end");
   }
   if (!carry.empty()) parser.line(carry.data(), carry.data() + carry.size(), ++line_number);
   if (options.progress) options.progress(1.0);

@@ -17,29 +17,41 @@ namespace {
 
 const char* kUsage =
     "usage: fit_delay_chain --input PATH [options]\n"
-    "Fits the age chain P^r (paper eq. 6) to logged ages by maximum likelihood (Ceres) and writes fit.yaml.\n"
-    "  --input PATH        .bag (ncs_compensation/AppliedControl messages) or .csv with a header line\n"
-    "  --topic T           bag topic (default: the AppliedControl topic ending in compensated/actuator/applied,\n"
+    "Fits the age chain P^r (paper eq. 6) to logged ages by maximum likelihood (Ceres) and writes "
+    "fit.yaml.\n"
+    "  --input PATH        .bag (ncs_compensation/AppliedControl messages) or .csv with a header "
+    "line\n"
+    "  --topic T           bag topic (default: the AppliedControl topic ending in "
+    "compensated/actuator/applied,\n"
     "                      else the only AppliedControl topic)\n"
-    "  --column NAME       CSV column with the ages (default age); a column k, if present, marks gaps\n"
+    "  --column NAME       CSV column with the ages (default age); a column k, if present, marks "
+    "gaps\n"
     "  --states SPEC       states, e.g. 1-3 or 0,1,2,3 (default: the observed range min..max);\n"
-    "                      ages above the top state are kept as censored observations of the top state\n"
-    "  --structure S       free (default) | age: P(i,j) = 0 for j > i+1 (an age grows by at most 1)\n"
-    "  --prior ALPHA       pseudo-count per allowed entry: symmetric Dirichlet(ALPHA+1) posterior mode (default 0)\n"
+    "                      ages above the top state are kept as censored observations of the top "
+    "state\n"
+    "  --structure S       free (default) | age: P(i,j) = 0 for j > i+1 (an age grows by at most "
+    "1)\n"
+    "  --prior ALPHA       pseudo-count per allowed entry: symmetric Dirichlet(ALPHA+1) posterior "
+    "mode (default 0)\n"
     "  --confidence C      two-sided level of the Wald intervals, in (0, 1) (default 0.95)\n"
     "  --output FILE       fit.yaml to write (default fit.yaml)\n"
-    "  --k-range MIN:MAX   fit only samples with MIN <= k <= MAX (e.g. 0:199, the logged rows of a run\n"
+    "  --k-range MIN:MAX   fit only samples with MIN <= k <= MAX (e.g. 0:199, the logged rows of a "
+    "run\n"
     "                      without warm-up); the others are skipped and counted (default: all)\n"
     "  --progress          show the progress bar even when stderr is not a terminal\n"
     "exit codes: 0 ok, 2 usage, 3 config, 4 missing/unreadable input or unwritable output,\n"
     "  5 internal, 7 out of memory, 10 not a bag,\n"
-    "  11 unindexed bag (rosbag reindex), 12 truncated bag, 13 wrong message type or md5, 14 no matching\n"
-    "  topic/column (or several candidates), 15 empty input, 16 negative age, 17 non-integer or NaN value,\n"
-    "  18 malformed CSV line or k not increasing, 19 --states excludes observed ages, 20 a transition the\n"
+    "  11 unindexed bag (rosbag reindex), 12 truncated bag, 13 wrong message type or md5, 14 no "
+    "matching\n"
+    "  topic/column (or several candidates), 15 empty input, 16 negative age, 17 non-integer or "
+    "NaN value,\n"
+    "  18 malformed CSV line or k not increasing, 19 --states excludes observed ages, 20 a "
+    "transition the\n"
     "  --structure forbids, 21 the solver did not converge or the data do not identify the chain\n";
 
 bool endsWith(const std::string& text, const std::string& suffix) {
-  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 bool looksLikeBag(const std::string& path) {
@@ -62,7 +74,8 @@ class ProgressBar {
     const int percent = static_cast<int>(fraction * 100 + 0.5);
     if (percent == last_percent_) return;
     last_percent_ = percent;
-    std::fprintf(stderr, "\r%s [%s%s] %3d%%", what_, std::string(static_cast<size_t>(filled), '#').c_str(),
+    std::fprintf(stderr, "\r%s [%s%s] %3d%%", what_,
+                 std::string(static_cast<size_t>(filled), '#').c_str(),
                  std::string(static_cast<size_t>(width - filled), ' ').c_str(), percent);
     std::fflush(stderr);
     drawn_ = true;
@@ -89,7 +102,8 @@ int run(const CliArgs& args, const BagAgeReader& read_bag) {
     std::cout << kUsage;
     return kExitOk;
   }
-  if (!args.positional().empty()) throw UsageError("unexpected argument '" + args.positional().front() + "'");
+  if (!args.positional().empty())
+    throw UsageError("unexpected argument '" + args.positional().front() + "'");
   MarkovFitOptions options;
   const std::string input = args.require("input");
   if (args.has("states")) {
@@ -99,10 +113,12 @@ int run(const CliArgs& args, const BagAgeReader& read_bag) {
   }
   options.structure = parseChainStructure(args.get("structure", "free"), "--structure");
   options.prior_alpha = args.getDouble("prior", 0.0);
-  if (options.prior_alpha < 0.0) throw UsageError("--prior: value '" + args.get("prior", "") + "' must be >= 0");
+  if (options.prior_alpha < 0.0)
+    throw UsageError("--prior: value '" + args.get("prior", "") + "' must be >= 0");
   options.confidence = args.getDouble("confidence", 0.95);
   if (!(options.confidence > 0.0 && options.confidence < 1.0)) {
-    throw UsageError("--confidence: value '" + args.get("confidence", "") + "' must be in (0, 1), e.g. 0.95");
+    throw UsageError("--confidence: value '" + args.get("confidence", "") +
+                     "' must be in (0, 1), e.g. 0.95");
   }
   const std::string output = args.get("output", "fit.yaml");
   KRange k_range;
@@ -112,7 +128,8 @@ int run(const CliArgs& args, const BagAgeReader& read_bag) {
     int64_t lo = 0, hi = 0;
     if (colon == std::string::npos || !parseInt64(spec.data(), spec.data() + colon, &lo) ||
         !parseInt64(spec.data() + colon + 1, spec.data() + spec.size(), &hi) || hi < lo) {
-      throw UsageError("--k-range: value '" + spec + "' must be MIN:MAX with integers MIN <= MAX, e.g. 0:199");
+      throw UsageError("--k-range: value '" + spec +
+                       "' must be MIN:MAX with integers MIN <= MAX, e.g. 0:199");
     }
     k_range.min_k = lo;
     k_range.max_k = hi;
@@ -120,8 +137,10 @@ int run(const CliArgs& args, const BagAgeReader& read_bag) {
 
   requireReadableFile(input);
   const bool bag = looksLikeBag(input);
-  if (bag && args.has("column")) throw UsageError("--column applies to CSV input; " + input + " is a bag (use --topic)");
-  if (!bag && args.has("topic")) throw UsageError("--topic applies to bags; " + input + " is read as CSV (use --column)");
+  if (bag && args.has("column"))
+    throw UsageError("--column applies to CSV input; " + input + " is a bag (use --topic)");
+  if (!bag && args.has("topic"))
+    throw UsageError("--topic applies to bags; " + input + " is read as CSV (use --column)");
   FitSource source{input, bag ? "bag" : "csv", "", false};
   ProgressBar bar(args.has("progress") || (isatty(STDERR_FILENO) && bigFile(input)), "reading");
   const ProgressCallback progress = [&bar](double f) { bar.update(f); };
@@ -152,20 +171,24 @@ int run(const CliArgs& args, const BagAgeReader& read_bag) {
 
 }  // namespace
 
-const char* fitDelayChainUsage() { return kUsage; }
+const char* fitDelayChainUsage() {
+  return kUsage;
+}
 
 int runFitDelayChain(int argc, char** argv, const BagAgeReader& read_bag) {
   const auto body = [&read_bag](int count, char** values) {
     return run(CliArgs(count, values,
-                       {"input", "topic", "column", "states", "structure", "prior", "confidence", "output", "k-range"},
+                       {"input", "topic", "column", "states", "structure", "prior", "confidence",
+                        "output", "k-range"},
                        {"progress", "help"}),
                read_bag);
   };
-  return runTool(argc, argv, "fit_delay_chain", kUsage, body, [](const std::exception& e, std::ostream& err) {
-    if (!dynamic_cast<const MarkovFitError*>(&e)) return -1;
-    err << "fit_delay_chain: fit failed: " << e.what() << "\n";
-    return static_cast<int>(kExitFitFailed);
-  });
+  return runTool(argc, argv, "fit_delay_chain", kUsage, body,
+                 [](const std::exception& e, std::ostream& err) {
+                   if (!dynamic_cast<const MarkovFitError*>(&e)) return -1;
+                   err << "fit_delay_chain: fit failed: " << e.what() << "\n";
+                   return static_cast<int>(kExitFitFailed);
+                 });
 }
 
 }  // namespace ncs

@@ -7,8 +7,8 @@
 #include <limits>
 
 #include "ncs_compensation/common/config_error.h"
-#include "ncs_compensation/model/markov_chain.h"
 #include "ncs_compensation/common/matrix_format.h"
+#include "ncs_compensation/model/markov_chain.h"
 
 namespace ncs {
 
@@ -117,9 +117,13 @@ class Objective {
 // The objective is divided by `scale` so that gradient tolerances mean the same for any log size.
 class SimplexRowsFunction : public ceres::FirstOrderFunction {
  public:
-  SimplexRowsFunction(const Objective& objective, const Eigen::MatrixXd& fixed, const BoolMatrix& allowed,
-                      std::vector<Eigen::Index> free_rows, double scale)
-      : objective_(objective), fixed_(fixed), allowed_(allowed), free_rows_(std::move(free_rows)), scale_(scale) {
+  SimplexRowsFunction(const Objective& objective, const Eigen::MatrixXd& fixed,
+                      const BoolMatrix& allowed, std::vector<Eigen::Index> free_rows, double scale)
+      : objective_(objective),
+        fixed_(fixed),
+        allowed_(allowed),
+        free_rows_(std::move(free_rows)),
+        scale_(scale) {
     for (Eigen::Index i : free_rows_) parameters_ += static_cast<int>(allowed_.row(i).count());
   }
 
@@ -213,24 +217,32 @@ namespace {
 
 const char* terminationName(ceres::TerminationType t) {
   switch (t) {
-    case ceres::CONVERGENCE: return "CONVERGENCE";
-    case ceres::NO_CONVERGENCE: return "NO_CONVERGENCE";
-    case ceres::FAILURE: return "FAILURE";
-    case ceres::USER_SUCCESS: return "USER_SUCCESS";
-    case ceres::USER_FAILURE: return "USER_FAILURE";
+    case ceres::CONVERGENCE:
+      return "CONVERGENCE";
+    case ceres::NO_CONVERGENCE:
+      return "NO_CONVERGENCE";
+    case ceres::FAILURE:
+      return "FAILURE";
+    case ceres::USER_SUCCESS:
+      return "USER_SUCCESS";
+    case ceres::USER_FAILURE:
+      return "USER_FAILURE";
   }
   return "UNKNOWN";
 }
 
 // Wald intervals from the inverse observed information in the free entries of each fitted row.
-void computeIntervals(const Objective& objective, const BoolMatrix& allowed, const std::vector<Eigen::Index>& free_rows,
-                      const Eigen::VectorXd& outgoing, double confidence, MarkovFitResult* result) {
+void computeIntervals(const Objective& objective, const BoolMatrix& allowed,
+                      const std::vector<Eigen::Index>& free_rows, const Eigen::VectorXd& outgoing,
+                      double confidence, MarkovFitResult* result) {
   const Eigen::MatrixXd& P = result->P;
   const Eigen::Index n = P.rows();
   const double z = normalQuantileTwoSided(confidence);
   // An estimate this close to 0 is on the boundary, where the curvature says nothing.
   constexpr double kBoundary = 1e-9;
-  struct Coordinate { Eigen::Index i, j, ref; };
+  struct Coordinate {
+    Eigen::Index i, j, ref;
+  };
   std::vector<Coordinate> coords;
   std::vector<Eigen::Index> refs(static_cast<size_t>(n), -1);
   for (Eigen::Index i : free_rows) {
@@ -245,9 +257,11 @@ void computeIntervals(const Objective& objective, const BoolMatrix& allowed, con
   auto freeGradient = [&](const Eigen::MatrixXd& Q) {
     double cost = 0.0;
     Eigen::MatrixXd G;
-    if (!objective.evaluate(Q, &cost, &G)) throw MarkovFitError("the objective is undefined next to the estimate");
+    if (!objective.evaluate(Q, &cost, &G))
+      throw MarkovFitError("the objective is undefined next to the estimate");
     Eigen::VectorXd g(m);
-    for (Eigen::Index k = 0; k < m; ++k) g(k) = G(coords[k].i, coords[k].j) - G(coords[k].i, coords[k].ref);
+    for (Eigen::Index k = 0; k < m; ++k)
+      g(k) = G(coords[k].i, coords[k].j) - G(coords[k].i, coords[k].ref);
     return g;
   };
   Eigen::MatrixXd H(m, m);
@@ -284,7 +298,8 @@ void computeIntervals(const Objective& objective, const BoolMatrix& allowed, con
   }
   const double alpha_tail = 0.5 * (1.0 - confidence);
   for (Eigen::Index i : free_rows) {
-    result->standard_error(i, refs[static_cast<size_t>(i)]) = std::sqrt(std::max(0.0, ref_variance(i)));
+    result->standard_error(i, refs[static_cast<size_t>(i)]) =
+        std::sqrt(std::max(0.0, ref_variance(i)));
     for (Eigen::Index j = 0; j < n; ++j) {
       if (!allowed(i, j)) continue;
       if (P(i, j) <= kBoundary) {
@@ -309,7 +324,8 @@ MarkovFitResult fitMarkovChain(const TransitionStatistics& stats, const MarkovFi
     throw ConfigError("prior", formatDouble(options.prior_alpha), "must be a finite number >= 0");
   }
   const auto n = static_cast<Eigen::Index>(stats.states.size());
-  if (n == 0 || stats.n_transitions == 0) throw MarkovFitError("no transition to fit (validate with summarize())");
+  if (n == 0 || stats.n_transitions == 0)
+    throw MarkovFitError("no transition to fit (validate with summarize())");
   const BoolMatrix allowed = allowedEntries(stats.states, options.structure);
   const Eigen::VectorXd outgoing = stats.outgoing();
 
@@ -341,8 +357,9 @@ MarkovFitResult fitMarkovChain(const TransitionStatistics& stats, const MarkovFi
   }
 
   const Objective objective(stats, prior_entries, options.prior_alpha);
-  const double scale = std::max(1.0, static_cast<double>(stats.n_transitions) +
-                                         options.prior_alpha * static_cast<double>(prior_entries.count()));
+  const double scale =
+      std::max(1.0, static_cast<double>(stats.n_transitions) +
+                        options.prior_alpha * static_cast<double>(prior_entries.count()));
   auto* function = new SimplexRowsFunction(objective, fixed, allowed, free_rows, scale);
   std::vector<double> y;
   for (Eigen::Index i : free_rows) {
@@ -358,7 +375,8 @@ MarkovFitResult fitMarkovChain(const TransitionStatistics& stats, const MarkovFi
     result.P = fixed;
     result.solver = {"NO_FREE_PARAMETERS", 0, 0.0};
     double cost = 0.0;
-    if (!objective.evaluate(fixed, &cost, nullptr)) throw MarkovFitError("the data have probability 0 under the structure");
+    if (!objective.evaluate(fixed, &cost, nullptr))
+      throw MarkovFitError("the data have probability 0 under the structure");
     result.solver.final_cost = cost;
   } else {
     ceres::GradientProblem problem(function);
@@ -366,7 +384,8 @@ MarkovFitResult fitMarkovChain(const TransitionStatistics& stats, const MarkovFi
     solver_options.line_search_direction_type = ceres::BFGS;
     solver_options.max_num_iterations = options.max_iterations;
     solver_options.logging_type = ceres::SILENT;
-    // The scaled objective is O(1); tolerances tight enough for 1e-9 agreement with the closed form.
+    // The scaled objective is O(1); tolerances tight enough for 1e-9 agreement with the closed
+    // form.
     solver_options.gradient_tolerance = 1e-13;
     solver_options.function_tolerance = 1e-16;
     solver_options.parameter_tolerance = 1e-14;
@@ -377,10 +396,11 @@ MarkovFitResult fitMarkovChain(const TransitionStatistics& stats, const MarkovFi
     result.solver.final_cost = summary.final_cost * scale;
     // IsSolutionUsable() is true for NO_CONVERGENCE too: only CONVERGENCE is an estimate.
     if (summary.termination_type != ceres::CONVERGENCE) {
-      throw MarkovFitError("Ceres stopped with " + result.solver.termination + " after " +
-                           std::to_string(result.solver.iterations) + " iterations (" + summary.message +
-                           "); no estimate is written. The likelihood is too flat near its maximum (typically "
-                           "few samples, maxima on the boundary): use more data or a prior (--prior 1)");
+      throw MarkovFitError(
+          "Ceres stopped with " + result.solver.termination + " after " +
+          std::to_string(result.solver.iterations) + " iterations (" + summary.message +
+          "); no estimate is written. The likelihood is too flat near its maximum (typically "
+          "few samples, maxima on the boundary): use more data or a prior (--prior 1)");
     }
     result.P = function->matrixFrom(y.data());
   }
@@ -389,7 +409,8 @@ MarkovFitResult fitMarkovChain(const TransitionStatistics& stats, const MarkovFi
 
   computeIntervals(objective, allowed, free_rows, outgoing, options.confidence, &result);
   for (int64_t s : result.unobserved_rows) {
-    const auto i = std::lower_bound(stats.states.begin(), stats.states.end(), s) - stats.states.begin();
+    const auto i =
+        std::lower_bound(stats.states.begin(), stats.states.end(), s) - stats.states.begin();
     for (Eigen::Index j = 0; j < n; ++j) result.ci_upper(i, j) = allowed(i, j) ? 1.0 : 0.0;
     result.ci_lower.row(i).setZero();
   }

@@ -32,23 +32,27 @@ std::string RecordLocation::format(int64_t record) const {
 // AgeTally
 
 AgeTally::AgeTally(RecordLocation location)
-    : location_(std::move(location)), dense_ages_(kDenseAges), dense_(kDenseGaps * kDenseAges * kDenseAges) {}
+    : location_(std::move(location)),
+      dense_ages_(kDenseAges),
+      dense_(kDenseGaps * kDenseAges * kDenseAges) {}
 
 void AgeTally::addSlow(int64_t k, int64_t age, int64_t record) {
   if (age < 0) {
-    throw AgeInputError(AgeInputProblem::kNegativeAge, location_.format(record), std::to_string(age),
-                        "an age r_k = k - s counts samples and must be >= 0");
+    throw AgeInputError(AgeInputProblem::kNegativeAge, location_.format(record),
+                        std::to_string(age), "an age r_k = k - s counts samples and must be >= 0");
   }
   if (has_previous_) {
     const int64_t gap = k - previous_k_;
     if (gap <= 0) {
-      throw AgeInputError(AgeInputProblem::kMalformed, location_.format(record), "k = " + std::to_string(k),
+      throw AgeInputError(AgeInputProblem::kMalformed, location_.format(record),
+                          "k = " + std::to_string(k),
                           "k must increase from one record to the next (previous k = " +
                               std::to_string(previous_k_) + ")");
     }
     Entry* entry;
     if (gap <= kDenseGaps && previous_age_ < kDenseAges && age < kDenseAges) {
-      entry = &dense_[static_cast<size_t>(((gap - 1) * kDenseAges + previous_age_) * kDenseAges + age)];
+      entry =
+          &dense_[static_cast<size_t>(((gap - 1) * kDenseAges + previous_age_) * kDenseAges + age)];
     } else {
       entry = &sparse_[TransitionKey{gap, previous_age_, age}];
     }
@@ -146,11 +150,12 @@ std::string statesText(const std::vector<int64_t>& states) {
 TransitionStatistics summarize(const AgeTally& tally, const MarkovFitOptions& options) {
   const RecordLocation& where = tally.location();
   if (tally.samples() == 0) {
-    throw AgeInputError(AgeInputProblem::kEmpty, where.source, "(no samples)",
-                        "the input must contain at least two age samples" +
-                            std::string(tally.no_packet ? " (all " + std::to_string(tally.no_packet) +
-                                                              " messages had age -1, no packet yet)"
-                                                        : ""));
+    throw AgeInputError(
+        AgeInputProblem::kEmpty, where.source, "(no samples)",
+        "the input must contain at least two age samples" +
+            std::string(tally.no_packet ? " (all " + std::to_string(tally.no_packet) +
+                                              " messages had age -1, no packet yet)"
+                                        : ""));
   }
   TransitionStatistics stats;
   stats.n_no_packet = tally.no_packet;
@@ -171,8 +176,9 @@ TransitionStatistics summarize(const AgeTally& tally, const MarkovFitOptions& op
   }
   for (int64_t s : stats.states) {
     if (s < 0 || s > std::numeric_limits<int>::max()) {
-      throw AgeInputError(AgeInputProblem::kBadValue, where.source + ": states", std::to_string(s),
-                          "states are ages in samples, in 0.." + std::to_string(std::numeric_limits<int>::max()));
+      throw AgeInputError(
+          AgeInputProblem::kBadValue, where.source + ": states", std::to_string(s),
+          "states are ages in samples, in 0.." + std::to_string(std::numeric_limits<int>::max()));
     }
   }
   const int64_t top = stats.states.back();
@@ -189,14 +195,16 @@ TransitionStatistics summarize(const AgeTally& tally, const MarkovFitOptions& op
       stats.censored_ages[age] = entry.count;
     } else if (indexOf(age) < 0) {
       excluded += std::string(excluded.empty() ? "" : "; ") + "age " + std::to_string(age) + " (" +
-                  std::to_string(entry.count) + " samples, first at " + where.format(entry.first_record) + ")";
+                  std::to_string(entry.count) + " samples, first at " +
+                  where.format(entry.first_record) + ")";
     }
   }
   if (!excluded.empty()) {
-    throw AgeInputError(AgeInputProblem::kStatesExcludeAges, where.source + ": --states " + statesText(stats.states),
-                        excluded,
-                        "every observed age up to the top state must be a state (ages above the top state "
-                        "are kept as the censored top state); widen --states");
+    throw AgeInputError(
+        AgeInputProblem::kStatesExcludeAges,
+        where.source + ": --states " + statesText(stats.states), excluded,
+        "every observed age up to the top state must be a state (ages above the top state "
+        "are kept as the censored top state); widen --states");
   }
 
   const auto n = static_cast<Eigen::Index>(stats.states.size());
@@ -218,16 +226,19 @@ TransitionStatistics summarize(const AgeTally& tally, const MarkovFitOptions& op
     if (!reach[g](i, j)) {
       throw AgeInputError(
           AgeInputProblem::kImpossibleTransition, where.format(entry.first_record),
-          "age " + std::to_string(from) + " -> " + std::to_string(to) + " over " + std::to_string(g) +
-              " sample(s) (" + std::to_string(entry.count) + " times)",
+          "age " + std::to_string(from) + " -> " + std::to_string(to) + " over " +
+              std::to_string(g) + " sample(s) (" + std::to_string(entry.count) + " times)",
           "--structure age allows an age to grow by at most one per sample (r_{k+1} <= r_k + 1)" +
-              std::string(to > top ? "; ages above " + std::to_string(top) + " count as " + std::to_string(top) : "") +
+              std::string(to > top ? "; ages above " + std::to_string(top) + " count as " +
+                                         std::to_string(top)
+                                   : "") +
               "; use --structure free to fit such data");
     }
   }
   if (stats.n_transitions == 0) {
-    throw AgeInputError(AgeInputProblem::kEmpty, where.source, std::to_string(stats.n_samples) + " sample(s)",
-                        "needs at least one transition (two consecutive observations of one segment)");
+    throw AgeInputError(
+        AgeInputProblem::kEmpty, where.source, std::to_string(stats.n_samples) + " sample(s)",
+        "needs at least one transition (two consecutive observations of one segment)");
   }
   return stats;
 }

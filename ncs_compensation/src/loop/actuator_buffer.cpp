@@ -6,15 +6,24 @@ namespace ncs {
 
 const char* toString(DropReason reason) {
   switch (reason) {
-    case DropReason::kOlder: return "older";
-    case DropReason::kDuplicate: return "duplicate";
-    case DropReason::kMalformed: return "malformed";
-    case DropReason::kFuture: return "future";
-    case DropReason::kStaleSession: return "stale_session";
-    case DropReason::kZeroStamp: return "zero_stamp";
-    case DropReason::kFutureStamp: return "future_stamp";
-    case DropReason::kPastStamp: return "past_stamp";
-    case DropReason::kCount: break;
+    case DropReason::kOlder:
+      return "older";
+    case DropReason::kDuplicate:
+      return "duplicate";
+    case DropReason::kMalformed:
+      return "malformed";
+    case DropReason::kFuture:
+      return "future";
+    case DropReason::kStaleSession:
+      return "stale_session";
+    case DropReason::kZeroStamp:
+      return "zero_stamp";
+    case DropReason::kFutureStamp:
+      return "future_stamp";
+    case DropReason::kPastStamp:
+      return "past_stamp";
+    case DropReason::kCount:
+      break;
   }
   return "unknown";
 }
@@ -26,7 +35,10 @@ uint64_t ActuatorCounters::droppedTotal() const {
 }
 
 ActuatorBuffer::ActuatorBuffer(int inputs, int horizon, ActuatorMode mode)
-    : inputs_(inputs), horizon_(horizon), mode_(mode), last_applied_(Eigen::VectorXd::Zero(inputs)) {}
+    : inputs_(inputs),
+      horizon_(horizon),
+      mode_(mode),
+      last_applied_(Eigen::VectorXd::Zero(inputs)) {}
 
 void ActuatorBuffer::resetForPlantSession(uint64_t session) {
   plant_session_ = session;
@@ -76,7 +88,8 @@ AppliedControl ActuatorBuffer::apply(int64_t k) {
   out.source_k = packet_.source_k;
   // A foreign source index near INT64_MIN would overflow k - s (undefined): such an age is
   // beyond any horizon, so it is held like a collapse.
-  if (__builtin_sub_overflow(k, packet_.source_k, &out.age)) out.age = std::numeric_limits<int64_t>::max();
+  if (__builtin_sub_overflow(k, packet_.source_k, &out.age))
+    out.age = std::numeric_limits<int64_t>::max();
   if (mode_ == ActuatorMode::kUncompensated) {
     out.u = packet_.u.col(0);
   } else if (out.age >= 0 && out.age <= horizon_) {

@@ -1,15 +1,17 @@
 #include "ncs_compensation/loop/loop_simulator.h"
 
-
 #include "ncs_compensation/common/config_error.h"
 
 namespace ncs {
 
 std::string toString(Variant variant) {
   switch (variant) {
-    case Variant::kDelayFree: return "delay_free";
-    case Variant::kUncompensated: return "uncompensated";
-    case Variant::kCompensated: return "compensated";
+    case Variant::kDelayFree:
+      return "delay_free";
+    case Variant::kUncompensated:
+      return "uncompensated";
+    case Variant::kCompensated:
+      return "compensated";
   }
   return "unknown";
 }
@@ -17,7 +19,8 @@ std::string toString(Variant variant) {
 Variant parseVariant(const std::string& text, const std::string& where) {
   for (Variant v : allVariants())
     if (toString(v) == text) return v;
-  throw ConfigError(where, "'" + text + "'", "must be one of delay_free, uncompensated, compensated");
+  throw ConfigError(where, "'" + text + "'",
+                    "must be one of delay_free, uncompensated, compensated");
 }
 
 std::vector<Variant> allVariants() {
@@ -49,8 +52,9 @@ LoopResult simulateLoop(Variant variant, const PlantModel& plant, const Predicto
   const int H = predictor.horizon();
   if (N <= 0) throw ConfigError("steps", std::to_string(N), "must be > 0");
   if (W < H + 1) {
-    throw ConfigError("warmup_steps", std::to_string(W),
-                      "must be >= H + 1 = " + std::to_string(H + 1) + " so the buffer is full at k = 0");
+    throw ConfigError(
+        "warmup_steps", std::to_string(W),
+        "must be >= H + 1 = " + std::to_string(H + 1) + " so the buffer is full at k = 0");
   }
   if (variant != Variant::kDelayFree) {
     if (static_cast<int64_t>(ages.size()) != W + N) {
@@ -64,8 +68,9 @@ LoopResult simulateLoop(Variant variant, const PlantModel& plant, const Predicto
   LoopResult result;
   result.variant = variant;
   result.rows.reserve(static_cast<size_t>(N));
-  ActuatorBuffer buffer(q, H, variant == Variant::kUncompensated ? ActuatorMode::kUncompensated
-                                                                   : ActuatorMode::kCompensated);
+  ActuatorBuffer buffer(q, H,
+                        variant == Variant::kUncompensated ? ActuatorMode::kUncompensated
+                                                           : ActuatorMode::kCompensated);
   // States before the run are the rest state: a measurement older than the warm-up is still 0.
   std::vector<Eigen::VectorXd> history;  // X(k) at index k + W
   history.reserve(static_cast<size_t>(W + N));

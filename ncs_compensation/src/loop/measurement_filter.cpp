@@ -4,16 +4,26 @@ namespace ncs {
 
 const char* toString(MeasurementVerdict verdict) {
   switch (verdict) {
-    case MeasurementVerdict::kAccepted: return "accepted";
-    case MeasurementVerdict::kNewSession: return "new_session";
-    case MeasurementVerdict::kOlder: return "older";
-    case MeasurementVerdict::kDuplicate: return "duplicate";
-    case MeasurementVerdict::kMalformed: return "malformed";
-    case MeasurementVerdict::kStaleSession: return "stale_session";
-    case MeasurementVerdict::kZeroStamp: return "zero_stamp";
-    case MeasurementVerdict::kFutureStamp: return "future_stamp";
-    case MeasurementVerdict::kPastStamp: return "past_stamp";
-    case MeasurementVerdict::kCount: break;
+    case MeasurementVerdict::kAccepted:
+      return "accepted";
+    case MeasurementVerdict::kNewSession:
+      return "new_session";
+    case MeasurementVerdict::kOlder:
+      return "older";
+    case MeasurementVerdict::kDuplicate:
+      return "duplicate";
+    case MeasurementVerdict::kMalformed:
+      return "malformed";
+    case MeasurementVerdict::kStaleSession:
+      return "stale_session";
+    case MeasurementVerdict::kZeroStamp:
+      return "zero_stamp";
+    case MeasurementVerdict::kFutureStamp:
+      return "future_stamp";
+    case MeasurementVerdict::kPastStamp:
+      return "past_stamp";
+    case MeasurementVerdict::kCount:
+      break;
   }
   return "unknown";
 }
@@ -30,8 +40,9 @@ MeasurementVerdict MeasurementFilter::offer(uint64_t plant_session, int64_t k,
   } else if (stamp == StampVerdict::kPast) {
     v = MeasurementVerdict::kPastStamp;
   } else if (has_session_ && plant_session == session_) {
-    v = k > newest_k_ ? MeasurementVerdict::kAccepted
-        : k == newest_k_ ? MeasurementVerdict::kDuplicate : MeasurementVerdict::kOlder;
+    v = k > newest_k_    ? MeasurementVerdict::kAccepted
+        : k == newest_k_ ? MeasurementVerdict::kDuplicate
+                         : MeasurementVerdict::kOlder;
   } else if (retired_.count(plant_session)) {
     v = MeasurementVerdict::kStaleSession;
   } else {

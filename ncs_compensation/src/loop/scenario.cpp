@@ -71,7 +71,8 @@ SetpointSchedule parseSetpoint(const YamlReader& r, int outputs) {
   std::vector<SetpointStep> steps;
   for (size_t i = 0; i < list.size(); ++i) {
     const YamlReader item(list[i], r.where("steps") + "[" + std::to_string(i) + "]");
-    if (!list[i].IsMap()) throw ConfigError(item.location(), "(not a mapping)", "must be {k: ..., value: [...]}");
+    if (!list[i].IsMap())
+      throw ConfigError(item.location(), "(not a mapping)", "must be {k: ..., value: [...]}");
     item.rejectUnknownKeys({"k", "value"});
     steps.push_back({item.getInt("k"), item.getVector("value")});
   }
@@ -81,14 +82,15 @@ SetpointSchedule parseSetpoint(const YamlReader& r, int outputs) {
 }  // namespace
 
 Scenario parseScenario(const YamlReader& root) {
-  root.rejectUnknownKeys({"name", "sampling_period_s", "actuator_phase", "steps", "warmup_steps", "seed", "plant",
-                          "uncertainty", "controller", "delay", "setpoint"});
+  root.rejectUnknownKeys({"name", "sampling_period_s", "actuator_phase", "steps", "warmup_steps",
+                          "seed", "plant", "uncertainty", "controller", "delay", "setpoint"});
   Scenario s;
   s.source = root.location();
   s.name = root.getString("name");
   s.sampling_period_s = root.getDouble("sampling_period_s");
   if (!(s.sampling_period_s > 0.0)) {
-    throw ConfigError(root.where("sampling_period_s"), std::to_string(s.sampling_period_s), "must be > 0 (seconds)");
+    throw ConfigError(root.where("sampling_period_s"), std::to_string(s.sampling_period_s),
+                      "must be > 0 (seconds)");
   }
   s.actuator_phase = root.getDouble("actuator_phase", s.actuator_phase);
   if (!(s.actuator_phase >= 0.0 && s.actuator_phase < 1.0)) {
@@ -137,8 +139,8 @@ Scenario parseScenario(const YamlReader& root) {
                            "(m + 2) packets of H + 1 predicted steps and H + 1 warm-up ages");
   s.m = static_cast<int>(m);
   s.horizon = static_cast<int>(horizon);
-  const std::string ff = c.has("feedforward") && c.node()["feedforward"].IsScalar()
-                             ? c.getString("feedforward") : "";
+  const std::string ff =
+      c.has("feedforward") && c.node()["feedforward"].IsScalar() ? c.getString("feedforward") : "";
   s.feedforward_auto = !c.has("feedforward") || ff == "auto";
   if (continuous) {
     if (!s.feedforward_auto) s.N = c.getMatrix("feedforward");
@@ -150,7 +152,8 @@ Scenario parseScenario(const YamlReader& root) {
   } else {
     s.N = c.getMatrix("feedforward");
     if (s.N.rows() != q || s.N.cols() != p) {
-      throw ConfigError(c.where("feedforward"), std::to_string(s.N.rows()) + "x" + std::to_string(s.N.cols()),
+      throw ConfigError(c.where("feedforward"),
+                        std::to_string(s.N.rows()) + "x" + std::to_string(s.N.cols()),
                         "must be 'auto' or a " + std::to_string(q) + "x" + std::to_string(p) +
                             " matrix (inputs x outputs)");
     }
@@ -194,14 +197,17 @@ Scenario parseScenario(const YamlReader& root) {
     const int64_t initial = d.getInt("initial_state");
     s.initial_age_index = s.age_chain.indexOf(static_cast<int>(initial));
     if (s.initial_age_index < 0) {
-      throw ConfigError(d.where("initial_state"), std::to_string(initial), "must be one of delay.states");
+      throw ConfigError(d.where("initial_state"), std::to_string(initial),
+                        "must be one of delay.states");
     }
   }
   s.setpoint = parseSetpoint(root.child("setpoint"), p);
   return s;
 }
 
-Scenario loadScenario(const std::string& path) { return parseScenario(YamlReader::fromFile(path)); }
+Scenario loadScenario(const std::string& path) {
+  return parseScenario(YamlReader::fromFile(path));
+}
 
 void Scenario::discretize(const std::string& where) {
   if (!isContinuous()) return;

@@ -16,13 +16,15 @@ MarkovChain::MarkovChain(std::vector<int> states, Eigen::MatrixXd P, const std::
   if (states_.empty()) throw ConfigError(where + ".states", "[]", "must list at least one state");
   if (std::set<int>(states_.begin(), states_.end()).size() != states_.size()) {
     std::string text = "[";
-    for (size_t i = 0; i < states_.size(); ++i) text += (i ? ", " : "") + std::to_string(states_[i]);
+    for (size_t i = 0; i < states_.size(); ++i)
+      text += (i ? ", " : "") + std::to_string(states_[i]);
     throw ConfigError(where + ".states", text + "]", "states must be distinct");
   }
   const auto n = static_cast<Eigen::Index>(states_.size());
   if (P_.rows() != n || P_.cols() != n) {
     throw ConfigError(where_p, shapeString(P_),
-                      "must be " + std::to_string(n) + "x" + std::to_string(n) + " (one row and column per state)");
+                      "must be " + std::to_string(n) + "x" + std::to_string(n) +
+                          " (one row and column per state)");
   }
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index j = 0; j < n; ++j) {
@@ -34,7 +36,8 @@ MarkovChain::MarkovChain(std::vector<int> states, Eigen::MatrixXd P, const std::
     }
     const double sum = P_.row(i).sum();
     if (std::abs(sum - 1.0) > tolerance) {
-      throw ConfigError(where_p + "[" + std::to_string(i) + "]", vectorString(P_.row(i).transpose()),
+      throw ConfigError(where_p + "[" + std::to_string(i) + "]",
+                        vectorString(P_.row(i).transpose()),
                         "row sums to " + formatDouble(sum) + "; each row must sum to 1");
     }
   }

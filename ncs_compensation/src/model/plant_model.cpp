@@ -13,8 +13,9 @@ namespace {
 void requireShape(const Eigen::MatrixXd& m, int rows, int cols, const std::string& where,
                   const std::string& rule) {
   if (m.rows() != rows || m.cols() != cols) {
-    throw ConfigError(where, shapeString(m), "must be " + std::to_string(rows) + "x" +
-                                                 std::to_string(cols) + " (" + rule + ")");
+    throw ConfigError(
+        where, shapeString(m),
+        "must be " + std::to_string(rows) + "x" + std::to_string(cols) + " (" + rule + ")");
   }
 }
 
@@ -22,14 +23,18 @@ void requireShape(const Eigen::MatrixXd& m, int rows, int cols, const std::strin
 
 void PlantMatrices::validate(const std::string& where) const {
   const int n = static_cast<int>(A.rows());
-  if (n == 0 || A.cols() != n) throw ConfigError(where + ".A", shapeString(A), "must be square and non-empty");
-  if (B.cols() == 0) throw ConfigError(where + ".B", shapeString(B), "must have at least one column");
+  if (n == 0 || A.cols() != n)
+    throw ConfigError(where + ".A", shapeString(A), "must be square and non-empty");
+  if (B.cols() == 0)
+    throw ConfigError(where + ".B", shapeString(B), "must have at least one column");
   requireShape(B, n, static_cast<int>(B.cols()), where + ".B", "rows = rows of A");
   if (C.rows() == 0) throw ConfigError(where + ".C", shapeString(C), "must have at least one row");
   requireShape(C, static_cast<int>(C.rows()), n, where + ".C", "columns = rows of A");
-  if (D.cols() == 0) throw ConfigError(where + ".D", shapeString(D), "must have at least one column");
+  if (D.cols() == 0)
+    throw ConfigError(where + ".D", shapeString(D), "must have at least one column");
   requireShape(D, n, static_cast<int>(D.cols()), where + ".D", "rows = rows of A");
-  if (E1.rows() == 0) throw ConfigError(where + ".E1", shapeString(E1), "must have at least one row");
+  if (E1.rows() == 0)
+    throw ConfigError(where + ".E1", shapeString(E1), "must have at least one row");
   requireShape(E1, static_cast<int>(E1.rows()), n, where + ".E1", "columns = rows of A");
   requireShape(E2, static_cast<int>(E1.rows()), static_cast<int>(B.cols()), where + ".E2",
                "rows = rows of E1, columns = columns of B");
@@ -53,10 +58,14 @@ UncertaintyKind parseUncertaintyKind(const std::string& text, const std::string&
 
 std::string toString(UncertaintyKind kind) {
   switch (kind) {
-    case UncertaintyKind::kZero: return "zero";
-    case UncertaintyKind::kSin: return "sin";
-    case UncertaintyKind::kConstant: return "constant";
-    case UncertaintyKind::kRandom: return "random";
+    case UncertaintyKind::kZero:
+      return "zero";
+    case UncertaintyKind::kSin:
+      return "sin";
+    case UncertaintyKind::kConstant:
+      return "constant";
+    case UncertaintyKind::kRandom:
+      return "random";
   }
   return "unknown";
 }
@@ -65,14 +74,17 @@ Uncertainty::Uncertainty(const UncertaintyOptions& options, int rows, int cols,
                          const std::string& where)
     : options_(options), rows_(rows), cols_(cols) {
   if (options_.kind == UncertaintyKind::kConstant) {
-    requireShape(options_.constant, rows, cols, where + ".constant", "F is s1 x s2: columns of D x rows of E1");
+    requireShape(options_.constant, rows, cols, where + ".constant",
+                 "F is s1 x s2: columns of D x rows of E1");
     if (!options_.constant.allFinite()) {
-      throw ConfigError(where + ".constant", matrixString(options_.constant), "entries must be finite");
+      throw ConfigError(where + ".constant", matrixString(options_.constant),
+                        "entries must be finite");
     }
     const double norm = spectralNorm(options_.constant);
     if (norm > 1.0 + 1e-12) {
-      throw ConfigError(where + ".constant", matrixString(options_.constant),
-                        "spectral norm " + std::to_string(norm) + " must be <= 1 (eq. 4: F'F <= I)");
+      throw ConfigError(
+          where + ".constant", matrixString(options_.constant),
+          "spectral norm " + std::to_string(norm) + " must be <= 1 (eq. 4: F'F <= I)");
     }
   }
 }
@@ -86,7 +98,8 @@ Eigen::MatrixXd Uncertainty::at(int64_t k) const {
     case UncertaintyKind::kConstant:
       return options_.constant;
     case UncertaintyKind::kRandom: {
-      // Keyed by k, not by call count: the ROS plant and the offline replay must draw the same F(k).
+      // Keyed by k, not by call count: the ROS plant and the offline replay must draw the same
+      // F(k).
       Rng rng = rngFor(options_.seed, static_cast<uint64_t>(k) ^ 0x8000000000000000ULL);
       Eigen::MatrixXd f(rows_, cols_);
       for (int i = 0; i < rows_; ++i)

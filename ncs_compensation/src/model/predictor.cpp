@@ -30,19 +30,25 @@ Predictor::Predictor(PredictorOptions options, const std::string& where)
     : options_(std::move(options)) {
   const auto& o = options_;
   const Eigen::Index n = o.A.rows(), q = o.B.cols();
-  if (o.A.cols() != n || n == 0) throw ConfigError(where + ".A", shapeString(o.A), "must be square");
-  if (o.B.rows() != n) throw ConfigError(where + ".B", shapeString(o.B), "rows must equal rows of A");
+  if (o.A.cols() != n || n == 0)
+    throw ConfigError(where + ".A", shapeString(o.A), "must be square");
+  if (o.B.rows() != n)
+    throw ConfigError(where + ".B", shapeString(o.B), "rows must equal rows of A");
   if (o.K.rows() != q || o.K.cols() != n) {
-    throw ConfigError(where + ".K", shapeString(o.K),
-                      "must be " + std::to_string(q) + "x" + std::to_string(n) + " (inputs x states)");
+    throw ConfigError(
+        where + ".K", shapeString(o.K),
+        "must be " + std::to_string(q) + "x" + std::to_string(n) + " (inputs x states)");
   }
   if (o.N.rows() != q) {
     throw ConfigError(where + ".feedforward", shapeString(o.N),
                       "must have one row per input (" + std::to_string(q) + ")");
   }
-  if (!o.K.allFinite()) throw ConfigError(where + ".K", matrixString(o.K), "entries must be finite");
-  if (!o.N.allFinite()) throw ConfigError(where + ".feedforward", matrixString(o.N), "entries must be finite");
-  if (o.horizon < 0) throw ConfigError(where + ".horizon", std::to_string(o.horizon), "must be >= 0");
+  if (!o.K.allFinite())
+    throw ConfigError(where + ".K", matrixString(o.K), "entries must be finite");
+  if (!o.N.allFinite())
+    throw ConfigError(where + ".feedforward", matrixString(o.N), "entries must be finite");
+  if (o.horizon < 0)
+    throw ConfigError(where + ".horizon", std::to_string(o.horizon), "must be >= 0");
 }
 
 Prediction Predictor::predict(int64_t s, const Eigen::VectorXd& x_s,

@@ -29,9 +29,9 @@ SetpointSchedule::SetpointSchedule(std::vector<SetpointStep> steps, int outputs,
 }
 
 SetpointSchedule SetpointSchedule::squareWave(double high, int64_t back_at_k) {
-  return SetpointSchedule({{0, Eigen::VectorXd::Constant(1, high)},
-                           {back_at_k, Eigen::VectorXd::Zero(1)}},
-                          1, "square wave");
+  return SetpointSchedule(
+      {{0, Eigen::VectorXd::Constant(1, high)}, {back_at_k, Eigen::VectorXd::Zero(1)}}, 1,
+      "square wave");
 }
 
 SetpointSchedule::ValueCheck SetpointSchedule::check(const Eigen::VectorXd& value) const {

@@ -25,17 +25,18 @@ void AgeSchedule::scheduleSwitch(int64_t switch_k, MarkovChain after) {
 
 int64_t AgeSchedule::drawnAge(int64_t k) {
   if (k < first_k_) {
-    throw std::out_of_range("age model: k = " + std::to_string(k) + " is before first_k = " +
-                            std::to_string(first_k_));
+    throw std::out_of_range("age model: k = " + std::to_string(k) +
+                            " is before first_k = " + std::to_string(first_k_));
   }
   const auto index = static_cast<size_t>(k - first_k_);
   // Exactly the call sequence of MarkovChain::samplePath, one step at a time, so the lazily drawn
   // ages equal the offline simulator's for the same seed.
   while (ages_.size() <= index) {
     const bool switched = switch_k_ && first_k_ + static_cast<int64_t>(ages_.size()) >= *switch_k_;
-    current_index_ = ages_.empty()
-                         ? (initial_index_ >= 0 ? initial_index_ : MarkovChain::sampleIndex(chain_.stationary(), rng_))
-                         : (switched ? *after_ : chain_).sampleNextIndex(current_index_, rng_);
+    current_index_ =
+        ages_.empty() ? (initial_index_ >= 0 ? initial_index_
+                                             : MarkovChain::sampleIndex(chain_.stationary(), rng_))
+                      : (switched ? *after_ : chain_).sampleNextIndex(current_index_, rng_);
     ages_.push_back(chain_.states()[static_cast<size_t>(current_index_)]);
   }
   return ages_[index];
@@ -60,8 +61,9 @@ AgePlan AgeSchedule::plan(int64_t source_k, double sample_stamp_s) {
   // binary search in what is known, or by extending the table.
   size_t index = 0;
   if (!applied_source_.empty() && applied_source_.back() >= source_k) {
-    index = static_cast<size_t>(std::lower_bound(applied_source_.begin(), applied_source_.end(), source_k) -
-                                applied_source_.begin());
+    index = static_cast<size_t>(
+        std::lower_bound(applied_source_.begin(), applied_source_.end(), source_k) -
+        applied_source_.begin());
   } else {
     index = applied_source_.size();
     while (appliedSourceAt(index) < source_k) ++index;

@@ -24,7 +24,8 @@ std::vector<std::string> splitFields(const std::string& line) {
   size_t start = 0;
   while (true) {
     const size_t comma = line.find(',', start);
-    fields.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    fields.push_back(
+        trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -43,8 +44,8 @@ bool parseNumber(const std::string& text, double* value) {
 std::vector<TraceRecord> loadDelayTraceCsv(const std::string& path) {
   std::ifstream in(path);
   if (!in) {
-    throw IoError(path,
-                  std::string("cannot be opened for reading (delay.file): ") + std::strerror(errno));
+    throw IoError(
+        path, std::string("cannot be opened for reading (delay.file): ") + std::strerror(errno));
   }
   std::vector<TraceRecord> records;
   std::string line;
@@ -96,13 +97,16 @@ std::vector<TraceRecord> loadDelayTraceCsv(const std::string& path) {
     }
     records.push_back(record);
   }
-  if (columns == 0) throw ConfigError(path, "(empty file)", "needs a header line with a 'delay_s' column");
-  if (records.empty()) throw ConfigError(path, "(no records)", "a delay trace needs at least one record");
+  if (columns == 0)
+    throw ConfigError(path, "(empty file)", "needs a header line with a 'delay_s' column");
+  if (records.empty())
+    throw ConfigError(path, "(no records)", "a delay trace needs at least one record");
   return records;
 }
 
 void validateTrace(const std::vector<TraceRecord>& trace, const std::string& where) {
-  if (trace.empty()) throw ConfigError(where, "(no records)", "a delay trace needs at least one record");
+  if (trace.empty())
+    throw ConfigError(where, "(no records)", "a delay trace needs at least one record");
   for (size_t i = 0; i < trace.size(); ++i) {
     const TraceRecord& r = trace[i];
     if (!r.lost && (!std::isfinite(r.delay_s) || r.delay_s < 0.0)) {

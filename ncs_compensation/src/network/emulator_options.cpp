@@ -20,15 +20,18 @@ std::string join(const std::vector<std::string>& items) {
 /// Refuses typos and keys that belong to another model than the selected one: both would
 /// otherwise be silently ignored.
 void rejectKeysOfOtherModels(const YamlReader& r, const std::string& what, const std::string& model,
-                             const std::vector<std::string>& own, const std::vector<std::string>& all) {
+                             const std::vector<std::string>& own,
+                             const std::vector<std::string>& all) {
   for (const auto& entry : r.node()) {
-    if (!entry.first.IsScalar()) throw ConfigError(r.location(), "(complex key)", "keys must be plain names");
+    if (!entry.first.IsScalar())
+      throw ConfigError(r.location(), "(complex key)", "keys must be plain names");
     const std::string key = entry.first.Scalar();
     if (std::find(own.begin(), own.end(), key) != own.end()) continue;
     const bool of_other_model = std::find(all.begin(), all.end(), key) != all.end();
     const std::string takes = what + " model '" + model + "' takes: " + join(own);
-    throw ConfigError(r.where(key), "(key)",
-                      of_other_model ? "belongs to another model; " + takes : "is not a known key; " + takes);
+    throw ConfigError(
+        r.where(key), "(key)",
+        of_other_model ? "belongs to another model; " + takes : "is not a known key; " + takes);
   }
 }
 
@@ -45,9 +48,9 @@ Kind parseName(const std::string& text, const std::string& where,
 
 const std::vector<std::pair<std::string, DelayModelKind>>& delayModelNames() {
   static const std::vector<std::pair<std::string, DelayModelKind>> names = {
-      {"none", DelayModelKind::kNone},   {"constant", DelayModelKind::kConstant},
+      {"none", DelayModelKind::kNone},    {"constant", DelayModelKind::kConstant},
       {"iid", DelayModelKind::kIidTable}, {"markov", DelayModelKind::kMarkov},
-      {"age", DelayModelKind::kAge},     {"trace", DelayModelKind::kTrace}};
+      {"age", DelayModelKind::kAge},      {"trace", DelayModelKind::kTrace}};
   return names;
 }
 
@@ -60,10 +63,20 @@ const std::vector<std::pair<std::string, LossModelKind>>& lossModelNames() {
 }
 
 DelayOptions parseDelay(const YamlReader& d) {
-  static const std::vector<std::string> all = {"model", "delay_s", "delays_s", "probabilities",
-                                               "states_periods", "states", "transition_matrix",
-                                               "jitter_s", "initial_state", "first_k", "file",
-                                               "at_end", "topic", "switch_at_k",
+  static const std::vector<std::string> all = {"model",
+                                               "delay_s",
+                                               "delays_s",
+                                               "probabilities",
+                                               "states_periods",
+                                               "states",
+                                               "transition_matrix",
+                                               "jitter_s",
+                                               "initial_state",
+                                               "first_k",
+                                               "file",
+                                               "at_end",
+                                               "topic",
+                                               "switch_at_k",
                                                "switch_transition_matrix"};
   DelayOptions o;
   const std::string model = d.getString("model");
@@ -84,8 +97,9 @@ DelayOptions parseDelay(const YamlReader& d) {
       break;
     }
     case DelayModelKind::kMarkov: {
-      rejectKeysOfOtherModels(d, "delay", model,
-                              {"model", "states_periods", "transition_matrix", "jitter_s", "initial_state"}, all);
+      rejectKeysOfOtherModels(
+          d, "delay", model,
+          {"model", "states_periods", "transition_matrix", "jitter_s", "initial_state"}, all);
       const Eigen::VectorXd states = d.getVector("states_periods");
       o.states_periods.assign(states.data(), states.data() + states.size());
       std::vector<int> indices(o.states_periods.size());
@@ -111,7 +125,8 @@ DelayOptions parseDelay(const YamlReader& d) {
       std::vector<int> ages;
       for (int64_t age : d.getIntList("states")) {
         if (age < 0 || age > std::numeric_limits<int>::max()) {
-          throw ConfigError(d.where("states"), std::to_string(age), "ages must be integers >= 0 (sampling periods)");
+          throw ConfigError(d.where("states"), std::to_string(age),
+                            "ages must be integers >= 0 (sampling periods)");
         }
         ages.push_back(static_cast<int>(age));
       }
@@ -119,16 +134,19 @@ DelayOptions parseDelay(const YamlReader& d) {
       if (d.has("initial_state")) {
         const int64_t initial = d.getInt("initial_state");
         o.initial_index = initial < 0 || initial > std::numeric_limits<int>::max()
-                              ? -1 : o.chain.indexOf(static_cast<int>(initial));
+                              ? -1
+                              : o.chain.indexOf(static_cast<int>(initial));
         if (o.initial_index < 0) {
-          throw ConfigError(d.where("initial_state"), std::to_string(initial), "must be one of delay.states");
+          throw ConfigError(d.where("initial_state"), std::to_string(initial),
+                            "must be one of delay.states");
         }
       }
       o.first_k = d.getInt("first_k");
       // A scheduled change of network (issue 16): the same ages, another matrix from k on.
       if (d.has("switch_at_k") != d.has("switch_transition_matrix")) {
-        throw ConfigError(d.where(d.has("switch_at_k") ? "switch_transition_matrix" : "switch_at_k"),
-                          "(missing)", "switch_at_k and switch_transition_matrix go together");
+        throw ConfigError(
+            d.where(d.has("switch_at_k") ? "switch_transition_matrix" : "switch_at_k"), "(missing)",
+            "switch_at_k and switch_transition_matrix go together");
       }
       if (d.has("switch_at_k")) {
         o.switch_at_k = d.getInt("switch_at_k");
@@ -145,8 +163,8 @@ DelayOptions parseDelay(const YamlReader& d) {
       rejectKeysOfOtherModels(d, "delay", model, {"model", "file", "at_end", "topic"}, all);
       o.file = d.getString("file");
       const std::string at_end = d.getString("at_end", "error");
-      o.at_end = parseName<TraceAtEnd>(at_end, d.where("at_end"),
-                                       {{"error", TraceAtEnd::kError}, {"wrap", TraceAtEnd::kWrap}});
+      o.at_end = parseName<TraceAtEnd>(
+          at_end, d.where("at_end"), {{"error", TraceAtEnd::kError}, {"wrap", TraceAtEnd::kWrap}});
       o.topic = d.getString("topic", o.topic);
       break;
     }
@@ -155,8 +173,8 @@ DelayOptions parseDelay(const YamlReader& d) {
 }
 
 LossOptions parseLoss(const YamlReader& l) {
-  static const std::vector<std::string> all = {"model", "probability", "p_good_to_bad", "p_bad_to_good",
-                                               "loss_in_good", "loss_in_bad"};
+  static const std::vector<std::string> all = {"model",         "probability",  "p_good_to_bad",
+                                               "p_bad_to_good", "loss_in_good", "loss_in_bad"};
   LossOptions o;
   const std::string model = l.getString("model");
   o.model = parseLossModelKind(model, l.where("model"));
@@ -169,8 +187,9 @@ LossOptions parseLoss(const YamlReader& l) {
       o.probability = l.getDouble("probability");
       break;
     case LossModelKind::kGilbertElliott:
-      rejectKeysOfOtherModels(l, "loss", model,
-                              {"model", "p_good_to_bad", "p_bad_to_good", "loss_in_good", "loss_in_bad"}, all);
+      rejectKeysOfOtherModels(
+          l, "loss", model,
+          {"model", "p_good_to_bad", "p_bad_to_good", "loss_in_good", "loss_in_bad"}, all);
       o.p_good_to_bad = l.getDouble("p_good_to_bad");
       o.p_bad_to_good = l.getDouble("p_bad_to_good");
       o.loss_in_good = l.getDouble("loss_in_good", o.loss_in_good);
@@ -208,17 +227,21 @@ void validateDelay(const EmulatorOptions& o, const WhereFunction& where) {
       checkNonNegative(d.delay_s, where("delay.delay_s"), "seconds");
       break;
     case DelayModelKind::kIidTable: {
-      if (d.delays_s.empty()) throw ConfigError(where("delay.delays_s"), "[]", "must list at least one delay");
+      if (d.delays_s.empty())
+        throw ConfigError(where("delay.delays_s"), "[]", "must list at least one delay");
       for (size_t i = 0; i < d.delays_s.size(); ++i) {
-        checkNonNegative(d.delays_s[i], where("delay.delays_s") + "[" + std::to_string(i) + "]", "seconds");
+        checkNonNegative(d.delays_s[i], where("delay.delays_s") + "[" + std::to_string(i) + "]",
+                         "seconds");
       }
       if (static_cast<size_t>(d.probabilities.size()) != d.delays_s.size()) {
-        throw ConfigError(where("delay.probabilities"), std::to_string(d.probabilities.size()) + " entries",
+        throw ConfigError(where("delay.probabilities"),
+                          std::to_string(d.probabilities.size()) + " entries",
                           "needs one probability per entry of delay.delays_s (" +
                               std::to_string(d.delays_s.size()) + ")");
       }
       for (Eigen::Index i = 0; i < d.probabilities.size(); ++i) {
-        checkProbability(d.probabilities(i), where("delay.probabilities") + "[" + std::to_string(i) + "]");
+        checkProbability(d.probabilities(i),
+                         where("delay.probabilities") + "[" + std::to_string(i) + "]");
       }
       const double sum = d.probabilities.sum();
       if (std::abs(sum - 1.0) > 1e-9) {
@@ -229,10 +252,12 @@ void validateDelay(const EmulatorOptions& o, const WhereFunction& where) {
     }
     case DelayModelKind::kMarkov: {
       if (d.states_periods.empty()) {
-        throw ConfigError(where("delay.states_periods"), "[]", "must list at least one delay state");
+        throw ConfigError(where("delay.states_periods"), "[]",
+                          "must list at least one delay state");
       }
       for (size_t i = 0; i < d.states_periods.size(); ++i) {
-        checkNonNegative(d.states_periods[i], where("delay.states_periods") + "[" + std::to_string(i) + "]",
+        checkNonNegative(d.states_periods[i],
+                         where("delay.states_periods") + "[" + std::to_string(i) + "]",
                          "sampling periods");
       }
       if (static_cast<size_t>(d.chain.size()) != d.states_periods.size()) {
@@ -249,13 +274,16 @@ void validateDelay(const EmulatorOptions& o, const WhereFunction& where) {
         throw ConfigError(where("delay.model"), "'age'",
                           "the age model shapes the control stream only (needs stream: control)");
       }
-      if (d.chain.size() == 0) throw ConfigError(where("delay.states"), "[]", "must list at least one age");
+      if (d.chain.size() == 0)
+        throw ConfigError(where("delay.states"), "[]", "must list at least one age");
       for (int age : d.chain.states()) {
-        if (age < 0) throw ConfigError(where("delay.states"), std::to_string(age), "ages must be >= 0");
+        if (age < 0)
+          throw ConfigError(where("delay.states"), std::to_string(age), "ages must be >= 0");
       }
       std::string violation;
       if (!d.chain.respectsAgeStructure(&violation)) {
-        throw ConfigError(where("delay.transition_matrix"), matrixString(d.chain.transitionMatrix()), violation);
+        throw ConfigError(where("delay.transition_matrix"),
+                          matrixString(d.chain.transitionMatrix()), violation);
       }
       checkInitialIndex(d, where);
       if (d.switch_chain.size() > 0) {
@@ -282,18 +310,23 @@ void validateDelay(const EmulatorOptions& o, const WhereFunction& where) {
       break;
     }
     case DelayModelKind::kTrace:
-      if (d.file.empty()) throw ConfigError(where("delay.file"), "''", "must name a CSV or bag file");
-      if (d.topic.empty()) throw ConfigError(where("delay.topic"), "''", "must name the ProxyEvent topic");
+      if (d.file.empty())
+        throw ConfigError(where("delay.file"), "''", "must name a CSV or bag file");
+      if (d.topic.empty())
+        throw ConfigError(where("delay.topic"), "''", "must name the ProxyEvent topic");
       break;
   }
 }
 
 }  // namespace
 
-std::string toString(Stream stream) { return stream == Stream::kControl ? "control" : "measurement"; }
+std::string toString(Stream stream) {
+  return stream == Stream::kControl ? "control" : "measurement";
+}
 
 Stream parseStream(const std::string& text, const std::string& where) {
-  return parseName<Stream>(text, where, {{"measurement", Stream::kMeasurement}, {"control", Stream::kControl}});
+  return parseName<Stream>(text, where,
+                           {{"measurement", Stream::kMeasurement}, {"control", Stream::kControl}});
 }
 
 std::string toString(DelayModelKind kind) {
@@ -320,14 +353,16 @@ LossModelKind parseLossModelKind(const std::string& text, const std::string& whe
 
 void validateEmulatorOptions(const EmulatorOptions& o, const WhereFunction& where) {
   if (!std::isfinite(o.sampling_period_s) || o.sampling_period_s <= 0.0) {
-    throw ConfigError(where("sampling_period_s"), formatDouble(o.sampling_period_s), "must be > 0 (seconds)");
+    throw ConfigError(where("sampling_period_s"), formatDouble(o.sampling_period_s),
+                      "must be > 0 (seconds)");
   }
   if (!std::isfinite(o.actuator_phase) || o.actuator_phase < 0.0 || o.actuator_phase >= 1.0) {
     throw ConfigError(where("actuator_phase"), formatDouble(o.actuator_phase),
                       "must be in [0, 1): the actuator ticks at t_k + actuator_phase * T");
   }
   const LossOptions& l = o.loss;
-  if (l.model == LossModelKind::kBernoulli) checkProbability(l.probability, where("loss.probability"));
+  if (l.model == LossModelKind::kBernoulli)
+    checkProbability(l.probability, where("loss.probability"));
   if (l.model == LossModelKind::kGilbertElliott) {
     checkProbability(l.p_good_to_bad, where("loss.p_good_to_bad"));
     checkProbability(l.p_bad_to_good, where("loss.p_bad_to_good"));

@@ -10,7 +10,13 @@ namespace {
 
 // One generator per mechanism: the index is part of the reproducibility contract (changing it
 // changes every seeded run).
-enum RngStream : uint64_t { kDelayRng = 0, kJitterRng = 1, kLossRng = 2, kReorderRng = 3, kDuplicateRng = 4 };
+enum RngStream : uint64_t {
+  kDelayRng = 0,
+  kJitterRng = 1,
+  kLossRng = 2,
+  kReorderRng = 3,
+  kDuplicateRng = 4
+};
 
 }  // namespace
 
@@ -18,7 +24,9 @@ uint64_t EmulatorCounters::lost() const {
   return lost_bernoulli + lost_burst + lost_trace + lost_trace_end + rejected;
 }
 
-uint64_t EmulatorCounters::inFlight() const { return arrived + duplicated - lost() - released; }
+uint64_t EmulatorCounters::inFlight() const {
+  return arrived + duplicated - lost() - released;
+}
 
 NetworkEmulator::NetworkEmulator(EmulatorOptions options, std::vector<TraceRecord> trace)
     : options_(std::move(options)),
@@ -28,7 +36,8 @@ NetworkEmulator::NetworkEmulator(EmulatorOptions options, std::vector<TraceRecor
       loss_rng_(rngFor(options_.seed, kLossRng)),
       reorder_rng_(rngFor(options_.seed, kReorderRng)),
       duplicate_rng_(rngFor(options_.seed, kDuplicateRng)) {
-  validateEmulatorOptions(options_, [](const std::string& key) { return "EmulatorOptions." + key; });
+  validateEmulatorOptions(options_,
+                          [](const std::string& key) { return "EmulatorOptions." + key; });
   const DelayOptions& d = options_.delay;
   if (d.model == DelayModelKind::kTrace) validateTrace(trace_, "delay trace " + d.file);
   if (d.model == DelayModelKind::kMarkov) stationary_ = d.chain.stationary();
@@ -58,13 +67,16 @@ NetworkEmulator::DelayDraw NetworkEmulator::drawDelay() {
       draw.delay_s = d.delays_s[static_cast<size_t>(draw.state)];
       break;
     case DelayModelKind::kMarkov: {
-      markov_index_ = markov_index_ < 0
-                          ? (d.initial_index >= 0 ? d.initial_index : MarkovChain::sampleIndex(stationary_, delay_rng_))
-                          : d.chain.sampleNextIndex(markov_index_, delay_rng_);
+      markov_index_ = markov_index_ < 0 ? (d.initial_index >= 0
+                                               ? d.initial_index
+                                               : MarkovChain::sampleIndex(stationary_, delay_rng_))
+                                        : d.chain.sampleNextIndex(markov_index_, delay_rng_);
       draw.state = markov_index_;
       // Drawn even when jitter_s = 0 so that the jitter stream stays aligned with the packets.
       const double jitter = d.jitter_s * jitter_rng_.uniform();
-      draw.delay_s = d.states_periods[static_cast<size_t>(markov_index_)] * options_.sampling_period_s + jitter;
+      draw.delay_s =
+          d.states_periods[static_cast<size_t>(markov_index_)] * options_.sampling_period_s +
+          jitter;
       break;
     }
     case DelayModelKind::kTrace: {
@@ -117,11 +129,16 @@ const char* NetworkEmulator::drawLoss(int loss_state) {
 
 EmulatorEvent NetworkEmulator::drop(EmulatorEvent event, const char* why) {
   const std::string d = why;
-  if (d == decision::kLostBernoulli) ++counters_.lost_bernoulli;
-  else if (d == decision::kLostBurst) ++counters_.lost_burst;
-  else if (d == decision::kLostTrace) ++counters_.lost_trace;
-  else if (d == decision::kTraceExhausted) ++counters_.lost_trace_end;
-  else ++counters_.rejected;
+  if (d == decision::kLostBernoulli)
+    ++counters_.lost_bernoulli;
+  else if (d == decision::kLostBurst)
+    ++counters_.lost_burst;
+  else if (d == decision::kLostTrace)
+    ++counters_.lost_trace;
+  else if (d == decision::kTraceExhausted)
+    ++counters_.lost_trace_end;
+  else
+    ++counters_.rejected;
   event.handle = 0;
   event.decision = d;
   event.intended_delay_s = NAN;
@@ -138,8 +155,8 @@ void NetworkEmulator::schedule(EmulatorEvent& event, double t_out_s, double dela
   pending_.emplace(std::make_pair(t_out_s, event.handle), event);
 }
 
-std::vector<EmulatorEvent> NetworkEmulator::scheduleCopies(EmulatorEvent event, double t_out_s, double delay_s,
-                                                           double u_duplicate) {
+std::vector<EmulatorEvent> NetworkEmulator::scheduleCopies(EmulatorEvent event, double t_out_s,
+                                                           double delay_s, double u_duplicate) {
   ++counters_.forwarded;
   schedule(event, t_out_s, delay_s);
   std::vector<EmulatorEvent> events{event};
@@ -186,12 +203,14 @@ std::vector<EmulatorEvent> NetworkEmulator::onArrival(const ArrivingPacket& pack
   return scheduleCopies(event, packet.t_in_s + delay, delay, u_duplicate);
 }
 
-std::vector<EmulatorEvent> NetworkEmulator::arriveAgeModel(const ArrivingPacket& packet, EmulatorEvent event,
+std::vector<EmulatorEvent> NetworkEmulator::arriveAgeModel(const ArrivingPacket& packet,
+                                                           EmulatorEvent event,
                                                            double u_duplicate) {
   if (!std::isfinite(packet.sample_stamp_s)) return {drop(event, decision::kRejected)};
   // t_s sets the release: a stamp ahead of the arrival by more than the hosts' clocks can
   // disagree (stamp_check.h) would hold the packet for ever.
-  if (packet.sample_stamp_s > packet.t_in_s + StampLimits().max_lead_s) return {drop(event, decision::kRejected)};
+  if (packet.sample_stamp_s > packet.t_in_s + StampLimits().max_lead_s)
+    return {drop(event, decision::kRejected)};
   // The schedule draws one age per sample up to s: an index far ahead (a corrupt or foreign
   // packet) would make it draw for ever.
   const int64_t reference = largest_source_ ? *largest_source_ : options_.delay.first_k;

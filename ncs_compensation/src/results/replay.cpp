@@ -63,16 +63,18 @@ std::vector<int64_t> agesForReplay(const std::vector<AgeRecord>& ages, int64_t w
     // A miss means the plant held its input without the actuator applying one, which the loop
     // simulator has no input for: say so instead of failing later on the age rule.
     if (a.deadline_miss && a.k >= -warmup_steps && a.k < steps) {
-      throw ConfigError(where, "k = " + std::to_string(a.k),
-                        "it was a deadline miss (the plant held its previous input); an exact replay "
-                        "needs a run without deadline misses (see the plant's deadline_misses counter)");
+      throw ConfigError(
+          where, "k = " + std::to_string(a.k),
+          "it was a deadline miss (the plant held its previous input); an exact replay "
+          "needs a run without deadline misses (see the plant's deadline_misses counter)");
     }
     by_k[a.k] = a.age;
   }
   std::vector<int64_t> out;
   for (int64_t k = -warmup_steps; k < steps; ++k) {
     const auto it = by_k.find(k);
-    if (it == by_k.end()) throw ConfigError(where, "k = " + std::to_string(k), "instant missing from the log");
+    if (it == by_k.end())
+      throw ConfigError(where, "k = " + std::to_string(k), "instant missing from the log");
     out.push_back(it->second < 0 ? k + warmup_steps + 1 : it->second);
   }
   return out;
@@ -81,7 +83,8 @@ std::vector<int64_t> agesForReplay(const std::vector<AgeRecord>& ages, int64_t w
 ReplayReport replayVariant(const Scenario& scenario, const std::string& dir, Variant variant,
                            const std::string& loop) {
   const std::string vdir = dir + "/" + (loop.empty() ? toString(variant) : loop);
-  const int n = scenario.plant.stateSize(), p = scenario.plant.outputSize(), q = scenario.plant.inputSize();
+  const int n = scenario.plant.stateSize(), p = scenario.plant.outputSize(),
+            q = scenario.plant.inputSize();
   const LoopResult logged = readTrajectory(vdir + "/trajectory.csv", variant, n, p, q);
   const std::vector<AgeRecord> records = readAges(vdir + "/ages.csv");
   const std::vector<int64_t> ages =
@@ -90,7 +93,7 @@ ReplayReport replayVariant(const Scenario& scenario, const std::string& dir, Var
   // with its logged ages (0 when the network kept up) checks both the physics and the ages.
   const Variant simulated = variant == Variant::kDelayFree ? Variant::kCompensated : variant;
   LoopResult sim = simulateLoop(simulated, scenario.plantModel(), scenario.predictor(),
-                                      scenario.setpoint, ages, scenario.loopOptions());
+                                scenario.setpoint, ages, scenario.loopOptions());
   sim.variant = variant;
   ReplayReport report;
   report.variant = variant;
@@ -112,10 +115,11 @@ ReplayReport replayVariant(const Scenario& scenario, const std::string& dir, Var
     const bool same = a.k == b.k && a.age == b.age && a.source_k == b.source_k && a.held == b.held;
     if (!same && report.ages_equal) {
       report.ages_equal = false;
-      report.first_difference = "k = " + std::to_string(a.k) + ": logged age " + std::to_string(a.age) +
-                                " source " + std::to_string(a.source_k) + " held " + std::to_string(a.held) +
-                                ", replay age " + std::to_string(b.age) + " source " +
-                                std::to_string(b.source_k) + " held " + std::to_string(b.held);
+      report.first_difference = "k = " + std::to_string(a.k) + ": logged age " +
+                                std::to_string(a.age) + " source " + std::to_string(a.source_k) +
+                                " held " + std::to_string(a.held) + ", replay age " +
+                                std::to_string(b.age) + " source " + std::to_string(b.source_k) +
+                                " held " + std::to_string(b.held);
     }
   }
   report.max_rel_error_x = scale_x > 0 ? err_x / scale_x : err_x;

@@ -78,9 +78,10 @@ void writeTrajectory(const std::string& dir, const LoopResult& result, const Run
   std::ofstream steps = openForWrite(variant_dir + "/steps.csv");
   steps << "start_k,end_k,change,iae,ise,overshoot_pct,settling_steps,steady_state_error\n";
   for (const auto& s : metrics.steps) {
-    steps << s.start_k << "," << s.end_k << "," << formatDouble(s.change) << "," << formatDouble(s.iae)
-          << "," << formatDouble(s.ise) << "," << formatDouble(s.overshoot_pct) << ","
-          << formatDouble(s.settling_steps) << "," << formatDouble(s.steady_state_error) << "\n";
+    steps << s.start_k << "," << s.end_k << "," << formatDouble(s.change) << ","
+          << formatDouble(s.iae) << "," << formatDouble(s.ise) << ","
+          << formatDouble(s.overshoot_pct) << "," << formatDouble(s.settling_steps) << ","
+          << formatDouble(s.steady_state_error) << "\n";
   }
 }
 
@@ -95,7 +96,8 @@ void writeSummary(const std::string& dir, const std::vector<LoopResult>& results
      << "- seed: " << info.seed << "\n"
      << "- sampling period: " << formatDouble(info.sampling_period_s) << " s\n"
      << "- produced by: " << info.source << "\n\n"
-     << "| variant | IAE | ISE | overshoot % | settling steps (2 %) | max age | held steps | deadline misses |\n"
+     << "| variant | IAE | ISE | overshoot % | settling steps (2 %) | max age | held steps | "
+        "deadline misses |\n"
      << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
   char cell[64];
   auto fixed = [&cell](double v, int digits) {
@@ -106,8 +108,8 @@ void writeSummary(const std::string& dir, const std::vector<LoopResult>& results
     const RunMetrics& m = metrics[i];
     const std::string name = loopName(results[i]);
     csv << name << "," << formatDouble(m.iae) << "," << formatDouble(m.ise) << ","
-        << formatDouble(m.overshoot_pct) << "," << formatDouble(m.settling_steps) << "," << m.max_age
-        << "," << m.held_steps << "," << m.deadline_misses << "\n";
+        << formatDouble(m.overshoot_pct) << "," << formatDouble(m.settling_steps) << ","
+        << m.max_age << "," << m.held_steps << "," << m.deadline_misses << "\n";
     md << "| " << name << " | " << fixed(m.iae, 3) << " | " << fixed(m.ise, 3) << " | "
        << fixed(m.overshoot_pct, 1) << " | "
        << (std::isnan(m.settling_steps) ? std::string("not settled") : fixed(m.settling_steps, 0))
@@ -134,7 +136,11 @@ void writeSeedSummary(const std::string& dir, const std::vector<SeedMetrics>& ru
     int count = 0;
     void add(double v) {
       if (std::isnan(v)) return;
-      sum += v; sq += v * v; lo = std::min(lo, v); hi = std::max(hi, v); ++count;
+      sum += v;
+      sq += v * v;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      ++count;
     }
     double mean() const { return count ? sum / count : NAN; }
     double stddev() const {
@@ -163,19 +169,21 @@ void writeSeedSummary(const std::string& dir, const std::vector<SeedMetrics>& ru
       not_settled += std::isnan(r.metrics.settling_steps) ? 1 : 0;
     }
     if (seeds == 0) continue;
-    const std::pair<const char*, const Stat*> stats[] = {
-        {"iae", &iae}, {"ise", &ise}, {"overshoot_pct", &overshoot}, {"settling_steps", &settling},
-        {"max_age", &age}};
+    const std::pair<const char*, const Stat*> stats[] = {{"iae", &iae},
+                                                         {"ise", &ise},
+                                                         {"overshoot_pct", &overshoot},
+                                                         {"settling_steps", &settling},
+                                                         {"max_age", &age}};
     for (const auto& s : stats) {
       out << toString(v) << "," << seeds << "," << s.first << "," << formatDouble(s.second->mean())
           << "," << formatDouble(s.second->stddev()) << "," << formatDouble(s.second->lo) << ","
           << formatDouble(s.second->hi) << "," << (s.second == &settling ? not_settled : 0) << "\n";
     }
-    std::snprintf(cell, sizeof(cell),
-                  "| %s | %d | %.3f ± %.3f | %.3f ± %.3f | %.1f ± %.1f | %.1f (%.0f) | %d | %.0f |\n",
-                  toString(v).c_str(), seeds, iae.mean(), iae.stddev(), ise.mean(), ise.stddev(),
-                  overshoot.mean(), overshoot.stddev(), settling.mean(), settling.hi, not_settled,
-                  age.hi);
+    std::snprintf(
+        cell, sizeof(cell),
+        "| %s | %d | %.3f ± %.3f | %.3f ± %.3f | %.1f ± %.1f | %.1f (%.0f) | %d | %.0f |\n",
+        toString(v).c_str(), seeds, iae.mean(), iae.stddev(), ise.mean(), ise.stddev(),
+        overshoot.mean(), overshoot.stddev(), settling.mean(), settling.hi, not_settled, age.hi);
     md << cell;
   }
 }

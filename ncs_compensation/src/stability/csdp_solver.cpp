@@ -110,19 +110,22 @@ std::string solveInChild(const SdpProblem& p, const SdpSettings& settings) {
   double pobj = 0.0, dobj = 0.0;
   initsoln(n, k, C, a, constraints, &X, &y, &Z);
   const int32_t code = easy_sdp(n, k, C, a, constraints, 0.0, &X, &y, &Z, &pobj, &dobj);
-  std::string out(sizeof(code) + 2 * sizeof(double) + static_cast<size_t>(k) * sizeof(double), '\0');
+  std::string out(sizeof(code) + 2 * sizeof(double) + static_cast<size_t>(k) * sizeof(double),
+                  '\0');
   char* w = &out[0];
   std::memcpy(w, &code, sizeof(code));
   std::memcpy(w + sizeof(code), &pobj, sizeof(double));
   std::memcpy(w + sizeof(code) + sizeof(double), &dobj, sizeof(double));
-  std::memcpy(w + sizeof(code) + 2 * sizeof(double), y + 1, static_cast<size_t>(k) * sizeof(double));
+  std::memcpy(w + sizeof(code) + 2 * sizeof(double), y + 1,
+              static_cast<size_t>(k) * sizeof(double));
   // No free_prob(): the process ends right after, and the kernel reclaims everything at once.
   return out;
 }
 
 std::string explainCsdpExit(int code) {
   if (code == 205) return "CSDP: storage allocation failed";
-  if (code == 206) return "CSDP: invalid problem data (empty constraint, bad block size or asymmetric C)";
+  if (code == 206)
+    return "CSDP: invalid problem data (empty constraint, bad block size or asymmetric C)";
   return "";
 }
 
@@ -133,14 +136,15 @@ void SdpProblem::validate() const {
   if (blocks.empty()) throw ConfigError(where + ".blocks", "[]", "need at least one block");
   for (size_t b = 0; b < blocks.size(); ++b) {
     if (blocks[b].size <= 0) {
-      throw ConfigError(where + ".blocks[" + std::to_string(b) + "]", std::to_string(blocks[b].size),
-                        "block sizes must be >= 1");
+      throw ConfigError(where + ".blocks[" + std::to_string(b) + "]",
+                        std::to_string(blocks[b].size), "block sizes must be >= 1");
     }
   }
   if (A.empty()) throw ConfigError(where + ".A", "0 variables", "need at least one variable");
   if (objective.size() != static_cast<Eigen::Index>(A.size()) || !objective.allFinite()) {
-    throw ConfigError(where + ".objective", std::to_string(objective.size()) + " entries",
-                      "need one finite objective coefficient per variable (" + std::to_string(A.size()) + ")");
+    throw ConfigError(
+        where + ".objective", std::to_string(objective.size()) + " entries",
+        "need one finite objective coefficient per variable (" + std::to_string(A.size()) + ")");
   }
   auto check = [&](const SdpEntry& e, const std::string& at) {
     if (e.block < 0 || e.block >= static_cast<int>(blocks.size())) {
@@ -148,25 +152,30 @@ void SdpProblem::validate() const {
     }
     const SdpBlockShape& shape = blocks[static_cast<size_t>(e.block)];
     if (e.i < 0 || e.i > e.j || e.j >= shape.size) {
-      throw ConfigError(at, "(" + std::to_string(e.i) + ", " + std::to_string(e.j) + ")",
-                        "entries must satisfy 0 <= i <= j < block size " + std::to_string(shape.size));
+      throw ConfigError(
+          at, "(" + std::to_string(e.i) + ", " + std::to_string(e.j) + ")",
+          "entries must satisfy 0 <= i <= j < block size " + std::to_string(shape.size));
     }
     if (shape.kind == SdpBlockKind::kDiagonal && e.i != e.j) {
       throw ConfigError(at, "(" + std::to_string(e.i) + ", " + std::to_string(e.j) + ")",
                         "a diagonal block has only (i, i) entries");
     }
-    if (!std::isfinite(e.value)) throw ConfigError(at, formatDouble(e.value), "entries must be finite");
+    if (!std::isfinite(e.value))
+      throw ConfigError(at, formatDouble(e.value), "entries must be finite");
   };
   for (size_t v = 0; v < A.size(); ++v) {
     const std::string at = where + ".A[" + std::to_string(v) + "]";
     // CSDP exit()s on an empty constraint: a variable that appears nowhere is a modelling error.
-    if (A[v].empty()) throw ConfigError(at, "(no entries)", "every variable must appear in some block");
+    if (A[v].empty())
+      throw ConfigError(at, "(no entries)", "every variable must appear in some block");
     std::set<std::tuple<int, int, int>> seen;
     for (const SdpEntry& e : A[v]) {
       check(e, at);
       if (!seen.insert({e.block, e.i, e.j}).second) {
-        throw ConfigError(at, "(" + std::to_string(e.i) + ", " + std::to_string(e.j) + ") of block " +
-                                  std::to_string(e.block), "each entry may appear once");
+        throw ConfigError(at,
+                          "(" + std::to_string(e.i) + ", " + std::to_string(e.j) + ") of block " +
+                              std::to_string(e.block),
+                          "each entry may appear once");
       }
     }
   }
@@ -175,21 +184,34 @@ void SdpProblem::validate() const {
 
 std::string csdpReturnCodeText(int code) {
   switch (code) {
-    case 0: return "success";
-    case 1: return "primal infeasible";
-    case 2: return "dual infeasible";
-    case 3: return "partial success (reduced accuracy)";
-    case 4: return "maximum iterations reached";
-    case 5: return "stuck at the edge of primal feasibility";
-    case 6: return "stuck at the edge of dual feasibility";
-    case 7: return "lack of progress";
-    case 8: return "X, Z or O singular";
-    case 9: return "NaN or Inf detected";
-    default: return "unknown return code";
+    case 0:
+      return "success";
+    case 1:
+      return "primal infeasible";
+    case 2:
+      return "dual infeasible";
+    case 3:
+      return "partial success (reduced accuracy)";
+    case 4:
+      return "maximum iterations reached";
+    case 5:
+      return "stuck at the edge of primal feasibility";
+    case 6:
+      return "stuck at the edge of dual feasibility";
+    case 7:
+      return "lack of progress";
+    case 8:
+      return "X, Z or O singular";
+    case 9:
+      return "NaN or Inf detected";
+    default:
+      return "unknown return code";
   }
 }
 
-std::string csdpVersion() { return NCS_CSDP_VERSION; }  // from dpkg (CMakeLists.txt)
+std::string csdpVersion() {
+  return NCS_CSDP_VERSION;
+}  // from dpkg (CMakeLists.txt)
 
 SdpSolution solveSdp(const SdpProblem& problem, const SdpSettings& settings) {
   if (settings.check_input) problem.validate();
@@ -202,8 +224,9 @@ SdpSolution solveSdp(const SdpProblem& problem, const SdpSettings& settings) {
   const size_t k = static_cast<size_t>(problem.variables());
   const size_t expected = sizeof(int32_t) + 2 * sizeof(double) + k * sizeof(double);
   if (outcome.payload.size() != expected) {
-    throw SolverError("CSDP solve: the solver process returned " + std::to_string(outcome.payload.size()) +
-                      " bytes, expected " + std::to_string(expected));
+    throw SolverError("CSDP solve: the solver process returned " +
+                      std::to_string(outcome.payload.size()) + " bytes, expected " +
+                      std::to_string(expected));
   }
   SdpSolution s;
   int32_t code = 0;
@@ -217,8 +240,9 @@ SdpSolution solveSdp(const SdpProblem& problem, const SdpSettings& settings) {
   s.seconds = outcome.seconds;
   s.log = outcome.log;
   if (code != 0 && code != 3) {
-    throw SolverError("CSDP returned code " + std::to_string(code) + " (" + csdpReturnCodeText(code) +
-                      ") after " + formatDouble(outcome.seconds) + " s; no usable solution");
+    throw SolverError("CSDP returned code " + std::to_string(code) + " (" +
+                      csdpReturnCodeText(code) + ") after " + formatDouble(outcome.seconds) +
+                      " s; no usable solution");
   }
   return s;
 }

@@ -22,8 +22,9 @@ ExtendedModel::ExtendedModel(const PlantMatrices& plant, const Eigen::MatrixXd& 
   n_ = plant_.stateSize();
   q_ = plant_.inputSize();
   if (K_.rows() != q_ || K_.cols() != n_) {
-    throw ConfigError(where + ".K", shapeString(K_),
-                      "must be " + std::to_string(q_) + "x" + std::to_string(n_) + " (inputs x states)");
+    throw ConfigError(
+        where + ".K", shapeString(K_),
+        "must be " + std::to_string(q_) + "x" + std::to_string(n_) + " (inputs x states)");
   }
   if (!K_.allFinite()) throw ConfigError(where + ".K", matrixString(K_), "entries must be finite");
   if (m_ < 1) {
@@ -94,15 +95,20 @@ Eigen::MatrixXd ExtendedModel::Fhat(const Eigen::MatrixXd& F) const {
   return out;
 }
 
-Eigen::MatrixXd ExtendedModel::nominal(int r) const { return lambda_ + Gamma(r) * L_; }
+Eigen::MatrixXd ExtendedModel::nominal(int r) const {
+  return lambda_ + Gamma(r) * L_;
+}
 
-Eigen::MatrixXd ExtendedModel::uncertaintyOutput(int r) const { return E1hat_ + E2hat(r) * L_; }
+Eigen::MatrixXd ExtendedModel::uncertaintyOutput(int r) const {
+  return E1hat_ + E2hat(r) * L_;
+}
 
 Eigen::MatrixXd ExtendedModel::Pi(int r, const Eigen::MatrixXd& F) const {
   return nominal(r) + Dhat_ * Fhat(F) * uncertaintyOutput(r);
 }
 
-Eigen::VectorXd extendedState(const Eigen::VectorXd& x, const std::vector<Eigen::VectorXd>& predictions) {
+Eigen::VectorXd extendedState(const Eigen::VectorXd& x,
+                              const std::vector<Eigen::VectorXd>& predictions) {
   const int n = static_cast<int>(x.size()), m = static_cast<int>(predictions.size());
   Eigen::VectorXd z(n * (m + 1));
   z.head(n) = x;

@@ -54,7 +54,8 @@ bool writeAll(int fd, const char* data, size_t size) {
   // _exit, never exit: the parent's stdio buffers and atexit handlers are not the child's to run.
   if (::chdir(dir.c_str()) != 0) _exit(kChildSetupFailed);
   const int log = ::open("solver.log", O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  if (log < 0 || ::dup2(log, STDOUT_FILENO) < 0 || ::dup2(log, STDERR_FILENO) < 0) _exit(kChildSetupFailed);
+  if (log < 0 || ::dup2(log, STDOUT_FILENO) < 0 || ::dup2(log, STDERR_FILENO) < 0)
+    _exit(kChildSetupFailed);
   ::close(log);
   std::string payload;
   try {
@@ -83,7 +84,8 @@ std::string makeTempDir() {
   std::vector<char> buffer(pattern.begin(), pattern.end());
   buffer.push_back('\0');
   if (!::mkdtemp(buffer.data())) {
-    throw SolverError("cannot create a temporary directory from " + pattern + ": " + std::strerror(errno));
+    throw SolverError("cannot create a temporary directory from " + pattern + ": " +
+                      std::strerror(errno));
   }
   return buffer.data();
 }
@@ -150,22 +152,25 @@ IsolatedOutcome runIsolated(const std::string& what,
   cleanup();
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  const std::string log_tail = outcome.log.empty() ? "" : "; its last output:\n" + tail(outcome.log, 12);
+  const std::string log_tail =
+      outcome.log.empty() ? "" : "; its last output:\n" + tail(outcome.log, 12);
   if (timed_out) {
-    throw SolverError(what + ": no result within the time limit of " + std::to_string(options.timeout_s) +
-                      " s; the solver process was killed" + log_tail);
+    throw SolverError(what + ": no result within the time limit of " +
+                      std::to_string(options.timeout_s) + " s; the solver process was killed" +
+                      log_tail);
   }
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
-    throw SolverError(what + ": the solver process was killed by signal " + std::to_string(sig) + " (" +
-                      strsignal(sig) + ")" + log_tail);
+    throw SolverError(what + ": the solver process was killed by signal " + std::to_string(sig) +
+                      " (" + strsignal(sig) + ")" + log_tail);
   }
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   if (code != 0) {
-    std::string meaning = code == kChildSetupFailed ? "could not enter its temporary directory or open its log"
-                          : code == kChildThrew     ? "the work threw an exception"
-                          : options.explain_exit    ? options.explain_exit(code)
-                                                    : "";
+    std::string meaning = code == kChildSetupFailed
+                              ? "could not enter its temporary directory or open its log"
+                          : code == kChildThrew  ? "the work threw an exception"
+                          : options.explain_exit ? options.explain_exit(code)
+                                                 : "";
     throw SolverError(what + ": the solver process exited with code " + std::to_string(code) +
                       (meaning.empty() ? "" : " (" + meaning + ")") + log_tail);
   }
@@ -175,8 +180,9 @@ IsolatedOutcome runIsolated(const std::string& what,
   }
   std::memcpy(&size, received.data(), sizeof(size));
   if (received.size() != sizeof(size) + size) {
-    throw SolverError(what + ": the solver process sent " + std::to_string(received.size() - sizeof(size)) +
-                      " bytes of a " + std::to_string(size) + "-byte result" + log_tail);
+    throw SolverError(what + ": the solver process sent " +
+                      std::to_string(received.size() - sizeof(size)) + " bytes of a " +
+                      std::to_string(size) + "-byte result" + log_tail);
   }
   outcome.payload = received.substr(sizeof(size));
   return outcome;

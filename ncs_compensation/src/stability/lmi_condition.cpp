@@ -16,7 +16,8 @@ namespace {
 Eigen::MatrixXd weights(const LmiData& d, int i) {
   const int N = d.N(), s = d.modes();
   Eigen::MatrixXd W = Eigen::MatrixXd::Zero(N, s * N);
-  for (int j = 0; j < s; ++j) W.block(0, j * N, N, N) = std::sqrt(d.P(i, j)) * Eigen::MatrixXd::Identity(N, N);
+  for (int j = 0; j < s; ++j)
+    W.block(0, j * N, N, N) = std::sqrt(d.P(i, j)) * Eigen::MatrixXd::Identity(N, N);
   return W;
 }
 
@@ -39,11 +40,15 @@ std::vector<SdpEntry> entries(const Coefficients& c) {
 }
 
 double maxEigenvalue(const Eigen::MatrixXd& M) {
-  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M, Eigen::EigenvaluesOnly)
+      .eigenvalues()
+      .maxCoeff();
 }
 
-/// argmin over ε > 0 of λ_max(M_i(P, ε)): convex in ε, so unimodal in log ε; grid, then golden section.
-std::pair<double, double> bestEpsilon(const LmiData& d, int i, const std::vector<Eigen::MatrixXd>& P) {
+/// argmin over ε > 0 of λ_max(M_i(P, ε)): convex in ε, so unimodal in log ε; grid, then golden
+/// section.
+std::pair<double, double> bestEpsilon(const LmiData& d, int i,
+                                      const std::vector<Eigen::MatrixXd>& P) {
   auto f = [&](double log_e) { return maxEigenvalue(lmiMatrix(d, i, P, std::pow(10.0, log_e))); };
   double best = 0.0, best_value = INFINITY;
   for (double x = -9.0; x <= 9.0; x += 0.5) {
@@ -61,7 +66,8 @@ std::pair<double, double> bestEpsilon(const LmiData& d, int i, const std::vector
     }
   }
   const double x = f1 < f2 ? x1 : x2, v = std::min(f1, f2);
-  return v < best_value ? std::make_pair(std::pow(10.0, x), v) : std::make_pair(std::pow(10.0, best), best_value);
+  return v < best_value ? std::make_pair(std::pow(10.0, x), v)
+                        : std::make_pair(std::pow(10.0, best), best_value);
 }
 
 }  // namespace
@@ -82,8 +88,10 @@ LmiData makeLmiData(const ExtendedModel& model, const MarkovChain& chain) {
   return d;
 }
 
-Eigen::MatrixXd lmiMatrix(const LmiData& d, int i, const std::vector<Eigen::MatrixXd>& P, double epsilon) {
-  const int N = d.N(), s = d.modes(), S2 = static_cast<int>(d.output[static_cast<size_t>(i)].rows());
+Eigen::MatrixXd lmiMatrix(const LmiData& d, int i, const std::vector<Eigen::MatrixXd>& P,
+                          double epsilon) {
+  const int N = d.N(), s = d.modes(),
+            S2 = static_cast<int>(d.output[static_cast<size_t>(i)].rows());
   const Eigen::MatrixXd W = weights(d, i);
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(d.blockSize(), d.blockSize());
   const Eigen::MatrixXd& Pi = P[static_cast<size_t>(i)];
@@ -110,7 +118,8 @@ Certificate readCertificate(const YamlReader& root) {
   c.epsilon.resize(static_cast<Eigen::Index>(list.size()));
   for (size_t i = 0; i < list.size(); ++i) {
     const YamlReader item(list[i], root.where("modes") + "[" + std::to_string(i) + "]");
-    if (!list[i].IsMap()) throw ConfigError(item.location(), "(not a mapping)", "must be {age, epsilon, P}");
+    if (!list[i].IsMap())
+      throw ConfigError(item.location(), "(not a mapping)", "must be {age, epsilon, P}");
     item.rejectUnknownKeys({"age", "epsilon", "P"});
     c.states.push_back(static_cast<int>(item.getInt("age")));
     c.epsilon(static_cast<Eigen::Index>(i)) = item.getDouble("epsilon");
@@ -126,8 +135,10 @@ CertificateCheck checkCertificate(const LmiData& d, const Certificate& c, const 
   const int s = d.modes(), N = d.N();
   if (static_cast<int>(c.P.size()) != s || c.epsilon.size() != s || c.states != d.states) {
     std::string have = "[", want = "[";
-    for (size_t i = 0; i < c.states.size(); ++i) have += (i ? ", " : "") + std::to_string(c.states[i]);
-    for (size_t i = 0; i < d.states.size(); ++i) want += (i ? ", " : "") + std::to_string(d.states[i]);
+    for (size_t i = 0; i < c.states.size(); ++i)
+      have += (i ? ", " : "") + std::to_string(c.states[i]);
+    for (size_t i = 0; i < d.states.size(); ++i)
+      want += (i ? ", " : "") + std::to_string(d.states[i]);
     throw ConfigError(where + ".modes", "ages " + have + "]",
                       "must list the chain's modes in its order: ages " + want + "]");
   }
@@ -140,10 +151,14 @@ CertificateCheck checkCertificate(const LmiData& d, const Certificate& c, const 
       throw ConfigError(where + ".modes[" + std::to_string(i) + "].P", shapeString(P),
                         "must be N x N with N = n(m+1) = " + std::to_string(N));
     }
-    if (!P.allFinite()) throw ConfigError(where + ".modes[" + std::to_string(i) + "].P", "(matrix)", "entries must be finite");
+    if (!P.allFinite())
+      throw ConfigError(where + ".modes[" + std::to_string(i) + "].P", "(matrix)",
+                        "entries must be finite");
     out.asymmetry.push_back((P - P.transpose()).cwiseAbs().maxCoeff());
     sym.push_back(0.5 * (P + P.transpose()));
-    const double min_eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym.back(), Eigen::EigenvaluesOnly).eigenvalues()(0);
+    const double min_eig =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sym.back(), Eigen::EigenvaluesOnly)
+            .eigenvalues()(0);
     out.min_eigenvalues_P.push_back(min_eig);
     if (!(min_eig > 0.0) || !(c.epsilon(i) > 0.0)) out.satisfied = false;
   }
@@ -179,7 +194,8 @@ SdpProblem buildMarginSdp(const LmiData& d) {
     // The block holds t I − M_i, so every coefficient of M_i enters negated.
     for (int a = 0; a < s * N; ++a)
       for (int b = a; b < s * N; ++b) add(e, i, N + a, N + b, -WDDW[i](a, b));
-    for (int a = 0; a < static_cast<int>(Y[i].cols()); ++a) add(e, i, N + s * N + a, N + s * N + a, 1.0);
+    for (int a = 0; a < static_cast<int>(Y[i].cols()); ++a)
+      add(e, i, N + s * N + a, N + s * N + a, 1.0);
     add(e, diag_block, i, i, 1.0);
   }
   std::vector<std::pair<int, int>> diagonal_vars;  // (variable index, is P_1(0,0))
@@ -211,7 +227,9 @@ SdpProblem buildMarginSdp(const LmiData& d) {
   for (int i = 0; i < s; ++i) p.blocks.push_back({size, SdpBlockKind::kMatrix});
   for (int j = 0; j < s; ++j) p.blocks.push_back({N, SdpBlockKind::kMatrix});
   p.blocks.push_back({s, SdpBlockKind::kDiagonal});
-  for (const auto& kv : c[eliminated]) p.C.push_back({std::get<0>(kv.first), std::get<1>(kv.first), std::get<2>(kv.first), -kv.second});
+  for (const auto& kv : c[eliminated])
+    p.C.push_back(
+        {std::get<0>(kv.first), std::get<1>(kv.first), std::get<2>(kv.first), -kv.second});
   for (const auto& dv : diagonal_vars) {
     if (static_cast<size_t>(dv.first) == eliminated) continue;
     for (const auto& kv : c[eliminated]) c[static_cast<size_t>(dv.first)][kv.first] -= kv.second;
@@ -248,7 +266,9 @@ Certificate decodeMarginPoint(const LmiData& d, const Eigen::VectorXd& y, double
   return c;
 }
 
-std::string toString(LmiForm form) { return form == LmiForm::kReference ? "reference" : "compact"; }
+std::string toString(LmiForm form) {
+  return form == LmiForm::kReference ? "reference" : "compact";
+}
 
 LmiForm parseLmiForm(const std::string& text, const std::string& where) {
   if (text == "compact") return LmiForm::kCompact;
@@ -256,7 +276,8 @@ LmiForm parseLmiForm(const std::string& text, const std::string& where) {
   throw ConfigError(where, "'" + text + "'", "must be 'compact' or 'reference'");
 }
 
-LmiSolution solveLmiMargin(const LmiData& d, const SdpSettings& settings, const LmiVerdictOptions& verdict) {
+LmiSolution solveLmiMargin(const LmiData& d, const SdpSettings& settings,
+                           const LmiVerdictOptions& verdict) {
   if (verdict.form == LmiForm::kCompact) return solveCompactMargin(d, settings, verdict);
   const int s = d.modes();
   const SdpProblem problem = buildMarginSdp(d);
@@ -278,7 +299,8 @@ LmiSolution solveLmiMargin(const LmiData& d, const SdpSettings& settings, const 
   for (Eigen::Index i = 0; i < s; ++i) positive = positive && c.epsilon(i) > 0.0;
   if (worst < -verdict.tolerance && positive) {
     out.status = "feasible";
-  } else if (sol.code == 0 && out.margin >= -verdict.tolerance && out.lower_bound >= -verdict.tolerance) {
+  } else if (sol.code == 0 && out.margin >= -verdict.tolerance &&
+             out.lower_bound >= -verdict.tolerance) {
     out.status = "infeasible";
   } else {
     out.status = "inconclusive";
@@ -291,7 +313,8 @@ RobustnessResult robustnessMargin(const PlantMatrices& plant, const Eigen::Matri
                                   const SdpSettings& settings, const RobustnessOptions& options) {
   return robustnessMargin(
       [&](double gamma) {
-        return makeLmiData(ExtendedModel(scaleUncertainty(plant, gamma), K, m, formulation, "robustness"), chain);
+        return makeLmiData(
+            ExtendedModel(scaleUncertainty(plant, gamma), K, m, formulation, "robustness"), chain);
       },
       settings, options);
 }

@@ -17,9 +17,11 @@ MonteCarloResult monteCarloMeanSquare(const ExtendedModel& model, const Uncertai
   std::vector<Eigen::MatrixXd> table(static_cast<size_t>(o.steps * s));
   for (int64_t k = 0; k < o.steps; ++k) {
     const Eigen::MatrixXd F = uncertainty.at(k);
-    for (int i = 0; i < s; ++i) table[static_cast<size_t>(k * s + i)] = model.Pi(chain.states()[static_cast<size_t>(i)], F);
+    for (int i = 0; i < s; ++i)
+      table[static_cast<size_t>(k * s + i)] = model.Pi(chain.states()[static_cast<size_t>(i)], F);
   }
-  const std::vector<int64_t> marks = {std::max<int64_t>(1, o.steps / 4), std::max<int64_t>(1, o.steps / 2),
+  const std::vector<int64_t> marks = {std::max<int64_t>(1, o.steps / 4),
+                                      std::max<int64_t>(1, o.steps / 2),
                                       std::max<int64_t>(1, 3 * o.steps / 4), o.steps};
   std::vector<double> sums(marks.size(), 0.0);
   MonteCarloResult out;
@@ -40,7 +42,8 @@ MonteCarloResult monteCarloMeanSquare(const ExtendedModel& model, const Uncertai
     }
     out.final_max_sq = std::max(out.final_max_sq, z.squaredNorm());
   }
-  for (size_t c = 0; c < marks.size(); ++c) out.checkpoints.push_back({marks[c], sums[c] / static_cast<double>(o.paths)});
+  for (size_t c = 0; c < marks.size(); ++c)
+    out.checkpoints.push_back({marks[c], sums[c] / static_cast<double>(o.paths)});
   out.final_mean_sq = out.checkpoints.back().second;
   return out;
 }

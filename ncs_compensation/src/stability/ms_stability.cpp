@@ -11,8 +11,9 @@ namespace {
 
 void validateModes(const std::vector<Eigen::MatrixXd>& modes, const MarkovChain& chain) {
   if (static_cast<int>(modes.size()) != chain.size()) {
-    throw ConfigError("mean-square test modes", std::to_string(modes.size()) + " matrices",
-                      "need one mode matrix per chain state (" + std::to_string(chain.size()) + ")");
+    throw ConfigError(
+        "mean-square test modes", std::to_string(modes.size()) + " matrices",
+        "need one mode matrix per chain state (" + std::to_string(chain.size()) + ")");
   }
   for (size_t i = 0; i < modes.size(); ++i) {
     const std::string where = "mode " + std::to_string(chain.states()[i]);
@@ -21,23 +22,26 @@ void validateModes(const std::vector<Eigen::MatrixXd>& modes, const MarkovChain&
       throw ConfigError(where, shapeString(Pi), "mode matrices must be square and non-empty");
     }
     if (Pi.rows() != modes.front().rows()) {
-      throw ConfigError(where, shapeString(Pi),
-                        "all modes must have the size of the first (" + shapeString(modes.front()) + ")");
+      throw ConfigError(
+          where, shapeString(Pi),
+          "all modes must have the size of the first (" + shapeString(modes.front()) + ")");
     }
     if (!Pi.allFinite()) throw ConfigError(where, matrixString(Pi), "entries must be finite");
   }
 }
 
 /// (T x) for x = the column-major vec of the tuple (Q_1, …, Q_s).
-Eigen::VectorXd applySecondMoment(const std::vector<Eigen::MatrixXd>& modes, const Eigen::MatrixXd& P,
-                                  const Eigen::VectorXd& x) {
+Eigen::VectorXd applySecondMoment(const std::vector<Eigen::MatrixXd>& modes,
+                                  const Eigen::MatrixXd& P, const Eigen::VectorXd& x) {
   const Eigen::Index s = P.rows(), N = modes.front().rows(), N2 = N * N;
   Eigen::VectorXd y = Eigen::VectorXd::Zero(x.size());
   for (Eigen::Index i = 0; i < s; ++i) {
     const Eigen::MatrixXd& Pi = modes[static_cast<size_t>(i)];
-    const Eigen::MatrixXd image = Pi * Eigen::Map<const Eigen::MatrixXd>(x.data() + i * N2, N, N) * Pi.transpose();
+    const Eigen::MatrixXd image =
+        Pi * Eigen::Map<const Eigen::MatrixXd>(x.data() + i * N2, N, N) * Pi.transpose();
     for (Eigen::Index j = 0; j < s; ++j) {
-      if (P(i, j) != 0.0) y.segment(j * N2, N2) += P(i, j) * Eigen::Map<const Eigen::VectorXd>(image.data(), N2);
+      if (P(i, j) != 0.0)
+        y.segment(j * N2, N2) += P(i, j) * Eigen::Map<const Eigen::VectorXd>(image.data(), N2);
     }
   }
   return y;
@@ -45,7 +49,9 @@ Eigen::VectorXd applySecondMoment(const std::vector<Eigen::MatrixXd>& modes, con
 
 }  // namespace
 
-std::string toString(MsMethod method) { return method == MsMethod::kDense ? "dense" : "krylov"; }
+std::string toString(MsMethod method) {
+  return method == MsMethod::kDense ? "dense" : "krylov";
+}
 
 MsMethod parseMsMethod(const std::string& text, const std::string& where) {
   if (text == "krylov") return MsMethod::kKrylov;
@@ -124,8 +130,8 @@ Eigen::MatrixXd secondMomentOperator(const std::vector<Eigen::MatrixXd>& modes,
   return T;
 }
 
-MeanSquareResult meanSquareStability(const std::vector<Eigen::MatrixXd>& modes, const MarkovChain& chain,
-                                     MsMethod method) {
+MeanSquareResult meanSquareStability(const std::vector<Eigen::MatrixXd>& modes,
+                                     const MarkovChain& chain, MsMethod method) {
   MeanSquareResult result;
   result.radius = method == MsMethod::kDense ? spectralRadius(secondMomentOperator(modes, chain))
                                              : secondMomentRadius(modes, chain);

@@ -5,13 +5,13 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <sstream>
 #include <ostream>
+#include <sstream>
 
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
-#include "ncs_compensation/results/results_writer.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/results/results_writer.h"
 
 namespace ncs {
 namespace {
@@ -59,11 +59,13 @@ void checkChainAgainstModel(const MarkovChain& chain, int m, const std::string& 
     }
   }
   std::string violation;
-  if (!chain.respectsAgeStructure(&violation)) throw ConfigError(where + ".transition_matrix", "(matrix)", violation);
+  if (!chain.respectsAgeStructure(&violation))
+    throw ConfigError(where + ".transition_matrix", "(matrix)", violation);
 }
 
 StabilityReport analyseStability(const Scenario& scenario, const MarkovChain& chain,
-                                 const std::string& chain_source, const std::string& certificate_file,
+                                 const std::string& chain_source,
+                                 const std::string& certificate_file,
                                  const StabilityOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   checkChainAgainstModel(chain, scenario.m, chain_source);
@@ -75,7 +77,8 @@ StabilityReport analyseStability(const Scenario& scenario, const MarkovChain& ch
   r.chain_source = chain_source;
   r.chain = chain;
   r.formulation = options.formulation;
-  const ExtendedModel model(scenario.plant, scenario.K, scenario.m, options.formulation, r.scenario_file);
+  const ExtendedModel model(scenario.plant, scenario.K, scenario.m, options.formulation,
+                            r.scenario_file);
   r.n = model.stateSize();
   r.q = scenario.plant.inputSize();
   r.m = model.m();
@@ -87,15 +90,16 @@ StabilityReport analyseStability(const Scenario& scenario, const MarkovChain& ch
   if (options.robustness) {
     RobustnessOptions robustness = options.robustness_options;
     robustness.verdict = options.verdict;
-    r.robustness = robustnessMargin(scenario.plant, scenario.K, scenario.m, options.formulation, chain,
-                                    options.sdp, robustness);
+    r.robustness = robustnessMargin(scenario.plant, scenario.K, scenario.m, options.formulation,
+                                    chain, options.sdp, robustness);
   }
   if (!certificate_file.empty()) {
     r.certificate_file = certificate_file;
     r.certificate = checkCertificate(data, readCertificate(YamlReader::fromFile(certificate_file)),
                                      certificate_file, true);
   }
-  const ExtendedModel loop(scenario.plant, scenario.K, scenario.m, Formulation::kDerived, r.scenario_file);
+  const ExtendedModel loop(scenario.plant, scenario.K, scenario.m, Formulation::kDerived,
+                           r.scenario_file);
   const PlantModel plant = scenario.plantModel();
   MonteCarloOptions mc = options.monte_carlo;
   if (chain_source == "scenario delay section") mc.initial_index = scenario.initial_age_index;
@@ -129,7 +133,10 @@ void writeStabilityYaml(const std::string& path, const StabilityReport& r) {
   out << YAML::Key << "margin" << YAML::Value << formatDouble(r.lmi.margin);
   out << YAML::Key << "margin_lower_bound" << YAML::Value << formatDouble(r.lmi.lower_bound);
   out << YAML::Key << "robustness_gamma" << YAML::Value;
-  if (r.robustness) out << formatDouble(r.robustness->gamma); else out << YAML::Null;
+  if (r.robustness)
+    out << formatDouble(r.robustness->gamma);
+  else
+    out << YAML::Null;
   if (r.robustness) {
     out << YAML::Key << "robustness_gamma_infeasible" << YAML::Value;
     if (std::isfinite(r.robustness->gamma_infeasible) && r.robustness->nominal_feasible)
@@ -150,11 +157,17 @@ void writeStabilityYaml(const std::string& path, const StabilityReport& r) {
 
   out << YAML::Key << "certificate" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "file" << YAML::Value;
-  if (r.certificate) out << r.certificate_file; else out << YAML::Null;
+  if (r.certificate)
+    out << r.certificate_file;
+  else
+    out << YAML::Null;
   out << YAML::Key << "max_eigenvalues" << YAML::Value;
   emitDoubles(out, r.certificate ? r.certificate->max_eigenvalues : std::vector<double>{});
   out << YAML::Key << "satisfied" << YAML::Value;
-  if (r.certificate) out << r.certificate->satisfied; else out << YAML::Null;
+  if (r.certificate)
+    out << r.certificate->satisfied;
+  else
+    out << YAML::Null;
   if (r.certificate) {
     out << YAML::Key << "min_eigenvalues_P" << YAML::Value;
     emitDoubles(out, r.certificate->min_eigenvalues_P);
@@ -190,7 +203,8 @@ void writeStabilityYaml(const std::string& path, const StabilityReport& r) {
   if (!parent.empty()) makeDirectories(parent.string());
   std::ofstream file(path);
   if (!file) throw IoError(path, "cannot be opened for writing");
-  file << "# check_stability output (docs/stability.md describes every key)\n" << out.c_str() << "\n";
+  file << "# check_stability output (docs/stability.md describes every key)\n"
+       << out.c_str() << "\n";
   if (!file) throw IoError(path, "writing failed");
 }
 
@@ -199,22 +213,26 @@ void printStabilityReport(std::ostream& o, const StabilityReport& r) {
   o << "Stability analysis: " << r.scenario_name << "\n"
     << "  scenario        " << r.scenario_file << "\n"
     << "  delay chain     " << r.chain_source << ", ages " << listString(ages) << ", stationary [";
-  for (Eigen::Index i = 0; i < r.nominal.stationary.size(); ++i) o << (i ? ", " : "") << fixed(r.nominal.stationary(i), 4);
+  for (Eigen::Index i = 0; i < r.nominal.stationary.size(); ++i)
+    o << (i ? ", " : "") << fixed(r.nominal.stationary(i), 4);
   o << "]\n"
-    << "  extended model  Z = [X; e(k|k-m) .. e(k|k-1)], n = " << r.n << ", q = " << r.q << ", m = " << r.m
-    << ", N = " << r.N << ", formulation " << toString(r.formulation) << "\n\n";
+    << "  extended model  Z = [X; e(k|k-m) .. e(k|k-1)], n = " << r.n << ", q = " << r.q
+    << ", m = " << r.m << ", N = " << r.N << ", formulation " << toString(r.formulation) << "\n\n";
 
   o << "Nominal mean-square stability (exact, dA = dB = 0)\n"
     << "  rho((P' x I) blockdiag(Pi_i x Pi_i)) = " << fixed(r.nominal.radius) << "  -> "
-    << (r.nominal.stable() ? "mean-square stable" : "NOT mean-square stable") << "\n  per-mode rho(Pi_i):";
+    << (r.nominal.stable() ? "mean-square stable" : "NOT mean-square stable")
+    << "\n  per-mode rho(Pi_i):";
   for (size_t i = 0; i < ages.size(); ++i) {
     o << "  age " << ages[i] << ": " << fixed(r.nominal.mode_radii[i]);
-    if (r.nominal.stationary(static_cast<Eigen::Index>(i)) == 0.0) o << " (stationary probability 0)";
+    if (r.nominal.stationary(static_cast<Eigen::Index>(i)) == 0.0)
+      o << " (stationary probability 0)";
   }
   o << "\n\n";
 
-  o << "Robust LMI (18), " << toString(r.lmi_form) << " form, CSDP " << csdpVersion() << " (" << r.lmi.variables << " variables, "
-    << fixed(r.lmi.seconds, 3) << " s, " << csdpReturnCodeText(r.lmi.solver_code) << ")\n"
+  o << "Robust LMI (18), " << toString(r.lmi_form) << " form, CSDP " << csdpVersion() << " ("
+    << r.lmi.variables << " variables, " << fixed(r.lmi.seconds, 3) << " s, "
+    << csdpReturnCodeText(r.lmi.solver_code) << ")\n"
     << "  margin t* = " << fixed(r.lmi.margin) << " (lower bound " << fixed(r.lmi.lower_bound)
     << ", t* < 0 <=> (18) strictly feasible)  -> " << r.lmi.status << "\n";
   if (r.robustness) {
@@ -225,8 +243,8 @@ void printStabilityReport(std::ostream& o, const StabilityReport& r) {
     } else if (g.capped) {
       o << ">= " << fixed(g.gamma) << " (search limit)";
     } else {
-      o << "gamma = " << fixed(g.gamma) << " (fails at " << fixed(g.gamma_infeasible) << "); uncertainty x gamma^2 = "
-        << fixed(g.gamma * g.gamma);
+      o << "gamma = " << fixed(g.gamma) << " (fails at " << fixed(g.gamma_infeasible)
+        << "); uncertainty x gamma^2 = " << fixed(g.gamma * g.gamma);
     }
     o << "  [" << g.solves << " solves, " << fixed(g.seconds, 3) << " s]\n";
   }
@@ -234,23 +252,28 @@ void printStabilityReport(std::ostream& o, const StabilityReport& r) {
 
   if (r.certificate) {
     const CertificateCheck& c = *r.certificate;
-    o << "Certificate " << r.certificate_file << " (formulation " << toString(r.formulation) << ")\n";
+    o << "Certificate " << r.certificate_file << " (formulation " << toString(r.formulation)
+      << ")\n";
     for (size_t i = 0; i < ages.size(); ++i) {
       o << "  age " << ages[i] << ": lambda_max(M_i) = " << fixed(c.max_eigenvalues[i])
-        << ", lambda_min(P_i) = " << fixed(c.min_eigenvalues_P[i]) << ", asymmetry " << fixed(c.asymmetry[i])
-        << "; best eps_i " << fixed(c.best_epsilon[i]) << " gives " << fixed(c.best_max_eigenvalues[i]) << "\n";
+        << ", lambda_min(P_i) = " << fixed(c.min_eigenvalues_P[i]) << ", asymmetry "
+        << fixed(c.asymmetry[i]) << "; best eps_i " << fixed(c.best_epsilon[i]) << " gives "
+        << fixed(c.best_max_eigenvalues[i]) << "\n";
     }
     o << "  -> " << (c.satisfied ? "satisfies (18)" : "does NOT satisfy (18)") << "\n\n";
   }
 
   const MonteCarloResult& mc = r.monte_carlo;
   o << "Monte Carlo E|Z_k|^2 (evidence only: a simulation cannot prove mean-square stability)\n"
-    << "  " << mc.paths << " seeded paths (seed " << mc.seed << ") x " << mc.steps << " steps, F(k) = "
-    << r.uncertainty_kind << ", derived model, |Z_0| = 1:";
+    << "  " << mc.paths << " seeded paths (seed " << mc.seed << ") x " << mc.steps
+    << " steps, F(k) = " << r.uncertainty_kind << ", derived model, |Z_0| = 1:";
   for (const auto& c : mc.checkpoints) o << "  k=" << c.first << ": " << fixed(c.second, 4);
-  o << "\n  largest |Z_" << mc.steps << "|^2 over the paths: " << fixed(mc.final_max_sq, 4) << "\n\n";
+  o << "\n  largest |Z_" << mc.steps << "|^2 over the paths: " << fixed(mc.final_max_sq, 4)
+    << "\n\n";
   o << "Verdict: nominal " << (r.nominal.stable() ? "mean-square stable" : "mean-square UNSTABLE")
-    << "; robust stability " << (r.lmi.status == "feasible" ? "certified by (18)" : "NOT certified by (18) (" + r.lmi.status + ")")
+    << "; robust stability "
+    << (r.lmi.status == "feasible" ? "certified by (18)"
+                                   : "NOT certified by (18) (" + r.lmi.status + ")")
     << "  [" << fixed(r.seconds, 3) << " s]\n";
 }
 

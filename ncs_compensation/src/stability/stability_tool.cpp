@@ -20,11 +20,13 @@ const char* kUsage =
     "                       [--solver-timeout S] [--gamma-max G] [--gamma-tol T]\n"
     "                       [--lmi-form compact|reference] [--ms-method krylov|dense]\n"
     "  --scenario FILE     plant, K, m and delay chain (see config/paper_scenario.yaml)\n"
-    "  --chain FILE        delay chain from FILE (top-level states, transition_matrix; e.g. fit.yaml)\n"
+    "  --chain FILE        delay chain from FILE (top-level states, transition_matrix; e.g. "
+    "fit.yaml)\n"
     "                      instead of the scenario's delay section\n"
     "  --formulation F     derived (default: Pi(r) proven against the loop simulation) or paper\n"
     "                      (the printed Gamma(r_k) of eq. (14))\n"
-    "  --certificate FILE  check given P_i, eps_i against (18) (see config/paper_certificate.yaml)\n"
+    "  --certificate FILE  check given P_i, eps_i against (18) (see "
+    "config/paper_certificate.yaml)\n"
     "  --output FILE       write the results as YAML (e.g. results/latest/stability.yaml)\n"
     "  --require-stable    exit 1 unless nominally mean-square stable and (18) feasible\n"
     "  --no-robustness     skip the robustness-margin bisection over gamma\n"
@@ -41,7 +43,8 @@ const char* kUsage =
     "  5 internal, 6 solver failure, 7 out of memory\n";
 
 int run(const CliArgs& args, std::ostream& out) {
-  if (!args.positional().empty()) throw UsageError("unexpected argument '" + args.positional().front() + "'");
+  if (!args.positional().empty())
+    throw UsageError("unexpected argument '" + args.positional().front() + "'");
   const std::string scenario_path = args.require("scenario");
   const Scenario scenario = loadScenario(scenario_path);
   StabilityOptions options;
@@ -59,7 +62,8 @@ int run(const CliArgs& args, std::ostream& out) {
   options.robustness_options.gamma_max = args.getDouble("gamma-max", 1024.0);
   if (!(options.robustness_options.gamma_max >= 1.0)) throw UsageError("--gamma-max: must be >= 1");
   options.robustness_options.relative_tol = args.getDouble("gamma-tol", 1e-3);
-  if (!(options.robustness_options.relative_tol > 0.0 && options.robustness_options.relative_tol < 1.0)) {
+  if (!(options.robustness_options.relative_tol > 0.0 &&
+        options.robustness_options.relative_tol < 1.0)) {
     throw UsageError("--gamma-tol: must be in (0, 1)");
   }
   MarkovChain chain = scenario.age_chain;
@@ -101,11 +105,11 @@ void requireStabilitySizes(const Scenario& scenario, const MarkovChain& chain) {
 
 int runCheckStability(int argc, char** argv, std::ostream& out, std::ostream& err) {
   const auto body = [&out](int count, char** values) {
-    const CliArgs args(count, values,
-                       {"scenario", "chain", "formulation", "certificate", "output", "mc-paths",
-                        "mc-steps", "seed", "solver-timeout", "gamma-max", "gamma-tol", "lmi-form",
-                        "ms-method"},
-                       {"require-stable", "no-robustness", "help"});
+    const CliArgs args(
+        count, values,
+        {"scenario", "chain", "formulation", "certificate", "output", "mc-paths", "mc-steps",
+         "seed", "solver-timeout", "gamma-max", "gamma-tol", "lmi-form", "ms-method"},
+        {"require-stable", "no-robustness", "help"});
     if (args.has("help")) {
       out << kUsage;
       return static_cast<int>(kExitOk);

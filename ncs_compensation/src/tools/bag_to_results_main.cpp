@@ -67,8 +67,10 @@ std::string paperScenario() {
 }
 
 // A message on a loop topic whose type is not the expected one: the bag is not of this project.
-[[noreturn]] void wrongType(const std::string& bag, const rosbag::MessageInstance& m, const char* expected) {
-  throw ConfigError(bag + ": topic " + m.getTopic(), m.getDataType(), std::string("must be of type ") + expected);
+[[noreturn]] void wrongType(const std::string& bag, const rosbag::MessageInstance& m,
+                            const char* expected) {
+  throw ConfigError(bag + ": topic " + m.getTopic(), m.getDataType(),
+                    std::string("must be of type ") + expected);
 }
 
 int run(int argc, char** argv) {
@@ -78,12 +80,15 @@ int run(int argc, char** argv) {
     std::cout << kUsage;
     return kExitOk;
   }
-  if (!args.positional().empty()) throw UsageError("unexpected argument '" + args.positional().front() + "'");
+  if (!args.positional().empty())
+    throw UsageError("unexpected argument '" + args.positional().front() + "'");
   const std::string bag_path = args.require("bag"), out = args.require("output");
   const std::string scenario_path =
       args.has("scenario") ? args.get("scenario", "") : paperScenario();
   const double period = args.getDouble("sampling-period", 0.02);
-  if (!(period > 0.0)) throw UsageError("--sampling-period: must be > 0 seconds, got " + args.get("sampling-period", ""));
+  if (!(period > 0.0))
+    throw UsageError("--sampling-period: must be > 0 seconds, got " +
+                     args.get("sampling-period", ""));
   const double settle = args.getDouble("settle", 1.2);
   const bool quiet = args.has("quiet");
   Scenario scenario = loadScenario(scenario_path);
@@ -110,7 +115,8 @@ int run(int argc, char** argv) {
     ++read;
     if (!quiet && read * 10 / total > decile) {
       decile = read * 10 / total;
-      std::cerr << "bag_to_results: " << read << " / " << total << " messages (" << decile * 10 << " %)\n";
+      std::cerr << "bag_to_results: " << read << " / " << total << " messages (" << decile * 10
+                << " %)\n";
     }
     size_t v;
     std::string rest;
@@ -134,22 +140,34 @@ int run(int argc, char** argv) {
       if (!msg) wrongType(bag_path, m, "ncs_compensation/AppliedControl");
       recorder.addApplied(v, *msg);
     } else if (rest.size() > 9 && rest.compare(rest.size() - 9, 9, "/counters") == 0 &&
-               std::count(counterNodes().begin(), counterNodes().end(), rest.substr(0, rest.size() - 9))) {
+               std::count(counterNodes().begin(), counterNodes().end(),
+                          rest.substr(0, rest.size() - 9))) {
       const auto msg = m.instantiate<ncs_compensation::Counters>();
       if (!msg) wrongType(bag_path, m, "ncs_compensation/Counters");
-      if (late) { ++after_settle; continue; }
+      if (late) {
+        ++after_settle;
+        continue;
+      }
       recorder.addCounters(v, rest.substr(0, rest.size() - 9), *msg);
     } else if (rest.size() > 7 && rest.compare(rest.size() - 7, 7, "/events") == 0 &&
-               std::count(proxyNodes().begin(), proxyNodes().end(), rest.substr(0, rest.size() - 7))) {
+               std::count(proxyNodes().begin(), proxyNodes().end(),
+                          rest.substr(0, rest.size() - 7))) {
       const auto msg = m.instantiate<ncs_compensation::ProxyEvent>();
       if (!msg) wrongType(bag_path, m, "ncs_compensation/ProxyEvent");
-      if (late) { ++after_settle; continue; }
+      if (late) {
+        ++after_settle;
+        continue;
+      }
       recorder.addEvent(v, *msg);
     } else if (rest.size() > 9 && rest.compare(rest.size() - 9, 9, "/receipts") == 0 &&
-               std::count(receiptNodes().begin(), receiptNodes().end(), rest.substr(0, rest.size() - 9))) {
+               std::count(receiptNodes().begin(), receiptNodes().end(),
+                          rest.substr(0, rest.size() - 9))) {
       const auto msg = m.instantiate<ncs_compensation::PacketReceipt>();
       if (!msg) wrongType(bag_path, m, "ncs_compensation/PacketReceipt");
-      if (late) { ++after_settle; continue; }
+      if (late) {
+        ++after_settle;
+        continue;
+      }
       recorder.addReceipt(v, *msg);
     } else {
       ++ignored;
@@ -160,12 +178,16 @@ int run(int argc, char** argv) {
       cutoff = m.getTime() + ros::Duration(std::max(settle, 0.0));
     }
   }
-  const size_t missing = recorder.writeResults(out, "ROS loop (bag_to_results from " + bag_path + ")");
-  std::cerr << "bag_to_results: " << read << " messages read, " << ignored << " on other topics (not used), "
-            << after_settle << " counters/events/receipts after the settle time (left out, like the live logger); wrote "
-            << out << "\n";
+  const size_t missing =
+      recorder.writeResults(out, "ROS loop (bag_to_results from " + bag_path + ")");
+  std::cerr
+      << "bag_to_results: " << read << " messages read, " << ignored
+      << " on other topics (not used), " << after_settle
+      << " counters/events/receipts after the settle time (left out, like the live logger); wrote "
+      << out << "\n";
   if (missing > 0) {
-    std::cerr << "bag_to_results: " << missing << " logged instants missing from the bag (run incomplete)\n";
+    std::cerr << "bag_to_results: " << missing
+              << " logged instants missing from the bag (run incomplete)\n";
     return kExitFailure;
   }
   return kExitOk;

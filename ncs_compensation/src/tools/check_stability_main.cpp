@@ -3,4 +3,6 @@
 
 #include "ncs_compensation/stability/stability_tool.h"
 
-int main(int argc, char** argv) { return ncs::runCheckStability(argc, argv, std::cout, std::cerr); }
+int main(int argc, char** argv) {
+  return ncs::runCheckStability(argc, argv, std::cout, std::cerr);
+}

@@ -26,17 +26,21 @@ int run(int argc, char** argv) {
     variants.clear();
     std::string list = args.get("variants", "") + ",";
     for (size_t at = 0, next; (next = list.find(',', at)) != std::string::npos; at = next + 1) {
-      if (next > at) variants.push_back(ncs::parseVariant(list.substr(at, next - at), "--variants"));
+      if (next > at)
+        variants.push_back(ncs::parseVariant(list.substr(at, next - at), "--variants"));
     }
   }
   bool ok = true;
-  std::printf("%-14s %6s %14s %14s %s\n", "variant", "rows", "max_rel_err_x", "max_rel_err_u", "ages");
+  std::printf("%-14s %6s %14s %14s %s\n", "variant", "rows", "max_rel_err_x", "max_rel_err_u",
+              "ages");
   for (ncs::Variant v : variants) {
     const ncs::ReplayReport r = ncs::replayVariant(scenario, dir, v);
-    const bool pass = r.ages_equal && r.max_rel_error_x <= tolerance && r.max_rel_error_u <= tolerance;
+    const bool pass =
+        r.ages_equal && r.max_rel_error_x <= tolerance && r.max_rel_error_u <= tolerance;
     ok = ok && pass;
-    std::printf("%-14s %6zu %14.3e %14.3e %s\n", ncs::toString(v).c_str(), r.rows, r.max_rel_error_x,
-                r.max_rel_error_u, r.ages_equal ? "equal" : r.first_difference.c_str());
+    std::printf("%-14s %6zu %14.3e %14.3e %s\n", ncs::toString(v).c_str(), r.rows,
+                r.max_rel_error_x, r.max_rel_error_u,
+                r.ages_equal ? "equal" : r.first_difference.c_str());
   }
   std::printf("replay %s (tolerance %.1e)\n", ok ? "matches" : "DIFFERS", tolerance);
   return ok ? ncs::kExitOk : ncs::kExitFailure;

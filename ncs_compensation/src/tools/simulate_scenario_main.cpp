@@ -32,8 +32,8 @@ int run(int argc, char** argv) {
                      std::vector<ncs::RunMetrics>* metrics) {
     const std::vector<int64_t> ages = scenario.sampleAges(s);
     for (ncs::Variant v : ncs::allVariants()) {
-      results->push_back(ncs::simulateLoop(v, plant, predictor, scenario.setpoint, ages,
-                                           scenario.loopOptions()));
+      results->push_back(
+          ncs::simulateLoop(v, plant, predictor, scenario.setpoint, ages, scenario.loopOptions()));
       metrics->push_back(ncs::computeMetrics(results->back()));
     }
   };
@@ -53,10 +53,12 @@ int run(int argc, char** argv) {
       std::vector<ncs::LoopResult> r;
       std::vector<ncs::RunMetrics> m;
       runSeed(static_cast<uint64_t>(s), &r, &m);
-      for (size_t i = 0; i < r.size(); ++i) runs.push_back({static_cast<uint64_t>(s), r[i].variant, m[i]});
+      for (size_t i = 0; i < r.size(); ++i)
+        runs.push_back({static_cast<uint64_t>(s), r[i].variant, m[i]});
     }
     ncs::writeSeedSummary(out, runs, info);
-    std::cout << "wrote " << out << "/seeds_summary.{csv,md} over " << runs.size() / 3 << " seeds\n";
+    std::cout << "wrote " << out << "/seeds_summary.{csv,md} over " << runs.size() / 3
+              << " seeds\n";
   }
   return ncs::kExitOk;
 }

@@ -74,7 +74,8 @@ TEST(ChiSquare, ObservedStructuralZeroRefutesTheHypothesis) {
 TEST(ChiSquare, TransitionTestAddsRowsAndSkipsUnvisitedOnes) {
   Eigen::MatrixXd P(3, 3), counts(3, 3);
   P << 0.4, 0.6, 0.0, 0.2, 0.3, 0.5, 0.2, 0.3, 0.5;
-  // Row 0: (40, 60) exactly expected; row 1: (30, 20, 50) vs (20, 30, 50) → 5 + 10/3; row 2 unvisited.
+  // Row 0: (40, 60) exactly expected; row 1: (30, 20, 50) vs (20, 30, 50) → 5 + 10/3; row 2
+  // unvisited.
   counts << 40, 60, 0, 30, 20, 50, 0, 0, 0;
   const ChiSquareResult r = chiSquareTransitions(counts, P);
   EXPECT_NEAR(r.statistic, 5.0 + 100.0 / 30.0, 1e-12);

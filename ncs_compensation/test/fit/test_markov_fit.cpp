@@ -7,12 +7,12 @@
 #include <cstdio>
 #include <vector>
 
-#include "ncs_compensation/fit/age_log_reader.h"
-#include "ncs_compensation/fit/fit_report.h"
-#include "ncs_compensation/model/markov_chain.h"
-#include "ncs_compensation/fit/markov_fit.h"
 #include "ncs_compensation/common/rng.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/fit/age_log_reader.h"
+#include "ncs_compensation/fit/fit_report.h"
+#include "ncs_compensation/fit/markov_fit.h"
+#include "ncs_compensation/model/markov_chain.h"
 
 namespace ncs {
 namespace {
@@ -85,8 +85,10 @@ TEST(MarkovFit, EqualsTheClosedFormOnCompleteData) {
         const MarkovFitResult fit = fitMarkovChain(stats, options);
         ASSERT_EQ(fit.solver.termination, "CONVERGENCE");
         const Eigen::MatrixXd oracle = closedForm(stats);
-        EXPECT_LE((fit.P - oracle).cwiseAbs().maxCoeff(), 1e-9) << "seed " << seed << " N " << length;
-        // The Wald interval of the closed form, p +- z sqrt(p (1 - p) / n_i), from Ceres' curvature.
+        EXPECT_LE((fit.P - oracle).cwiseAbs().maxCoeff(), 1e-9)
+            << "seed " << seed << " N " << length;
+        // The Wald interval of the closed form, p +- z sqrt(p (1 - p) / n_i), from Ceres'
+        // curvature.
         const double z = normalQuantileTwoSided(0.95);
         const Eigen::VectorXd n = stats.oneStepCounts().rowwise().sum();
         for (Eigen::Index i = 0; i < oracle.rows(); ++i) {
@@ -102,7 +104,8 @@ TEST(MarkovFit, EqualsTheClosedFormOnCompleteData) {
         double log_l = 0.0;
         const Eigen::MatrixXd C = stats.oneStepCounts();
         for (Eigen::Index i = 0; i < C.rows(); ++i) {
-          for (Eigen::Index j = 0; j < C.cols(); ++j) log_l += C(i, j) > 0 ? C(i, j) * std::log(oracle(i, j)) : 0.0;
+          for (Eigen::Index j = 0; j < C.cols(); ++j)
+            log_l += C(i, j) > 0 ? C(i, j) * std::log(oracle(i, j)) : 0.0;
         }
         EXPECT_NEAR(fit.log_likelihood, log_l, 1e-9 * std::abs(log_l));
       }
@@ -120,7 +123,8 @@ TEST(MarkovFit, IntervalsCoverTheTrueEntriesAtTheNominalRate) {
   const Eigen::MatrixXd truth = paperChain().transitionMatrix();
   Eigen::MatrixXd covered = Eigen::MatrixXd::Zero(3, 3), sum = covered, sum_sq = covered;
   for (int r = 0; r < kReplicates; ++r) {
-    const TransitionStatistics stats = summarize(tallyOf(samplePaper(2000, 1000 + r)), ageOptions());
+    const TransitionStatistics stats =
+        summarize(tallyOf(samplePaper(2000, 1000 + r)), ageOptions());
     const MarkovFitResult fit = fitMarkovChain(stats, ageOptions());
     covered += ((fit.ci_lower.array() <= truth.array()) && (truth.array() <= fit.ci_upper.array()))
                    .cast<double>()
@@ -144,7 +148,8 @@ TEST(MarkovFit, IntervalsCoverTheTrueEntriesAtTheNominalRate) {
       EXPECT_NEAR(mean, truth(i, j), 4 * spread / std::sqrt(kReplicates)) << "entry " << i << j;
     }
   }
-  std::printf("coverage of 95 %% intervals over %d replicates, pooled: %.4f\n", kReplicates, pooled);
+  std::printf("coverage of 95 %% intervals over %d replicates, pooled: %.4f\n", kReplicates,
+              pooled);
   // Entries of one row are correlated, so the pooled rate has an sd between 0.0024 and 0.0069.
   EXPECT_NEAR(pooled, 0.95, 0.015);
 }
@@ -157,7 +162,8 @@ TEST(MarkovFit, GapLikelihoodStaysUnbiasedWhileSkippingGapsDoesNot) {
   // 0.3 * 0.7 * 0.5 = 0.1 instead of 0, dozens of standard errors away.
   const int kReplicates = 500;
   const Eigen::MatrixXd truth = paperChain().transitionMatrix();
-  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(3, 3), sum_sq = sum, naive_sum = sum, naive_sq = sum, covered = sum;
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(3, 3), sum_sq = sum, naive_sum = sum, naive_sq = sum,
+                  covered = sum;
   int64_t gaps = 0, transitions = 0;
   for (int r = 0; r < kReplicates; ++r) {
     const TransitionStatistics stats =
@@ -180,11 +186,14 @@ TEST(MarkovFit, GapLikelihoodStaysUnbiasedWhileSkippingGapsDoesNot) {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       const double mean = sum(i, j) / kReplicates;
-      const double se = std::sqrt(std::max(0.0, sum_sq(i, j) / kReplicates - mean * mean) / kReplicates);
+      const double se =
+          std::sqrt(std::max(0.0, sum_sq(i, j) / kReplicates - mean * mean) / kReplicates);
       const double naive = naive_sum(i, j) / kReplicates;
-      const double naive_se = std::sqrt(std::max(0.0, naive_sq(i, j) / kReplicates - naive * naive) / kReplicates);
-      std::printf("P%d%d    %.3f   %.4f (%+6.1f)          %.4f (%+6.1f)\n", i + 1, j + 1, truth(i, j), mean,
-                  se > 0 ? (mean - truth(i, j)) / se : 0.0, naive, (naive - truth(i, j)) / naive_se);
+      const double naive_se =
+          std::sqrt(std::max(0.0, naive_sq(i, j) / kReplicates - naive * naive) / kReplicates);
+      std::printf("P%d%d    %.3f   %.4f (%+6.1f)          %.4f (%+6.1f)\n", i + 1, j + 1,
+                  truth(i, j), mean, se > 0 ? (mean - truth(i, j)) / se : 0.0, naive,
+                  (naive - truth(i, j)) / naive_se);
       if (truth(i, j) == 0.0) {
         EXPECT_EQ(mean, 0.0);  // structural under --structure age
         continue;
@@ -198,7 +207,8 @@ TEST(MarkovFit, GapLikelihoodStaysUnbiasedWhileSkippingGapsDoesNot) {
   EXPECT_GT(naive13, 0.05) << "skipping gaps should invent 1 -> 3 transitions";
   EXPECT_GT(worst_naive, 10.0) << "skipping gaps should be measurably biased";
   EXPECT_NEAR(pooled, 0.95, 0.03);
-  std::printf("gap-fit pooled coverage %.4f; naive P13 %.4f; worst naive bias %.1f se\n", pooled, naive13, worst_naive);
+  std::printf("gap-fit pooled coverage %.4f; naive P13 %.4f; worst naive bias %.1f se\n", pooled,
+              naive13, worst_naive);
 }
 
 TEST(MarkovFit, AgeStructureKeepsItsZerosAndRefusesImpossibleJumps) {
@@ -243,7 +253,8 @@ TEST(MarkovFit, PriorGivesTheDirichletPosteriorMode) {
         const double a = static_cast<double>(allowed.row(i).count());
         for (Eigen::Index j = 0; j < 3; ++j) {
           // Dirichlet(alpha + 1) prior: posterior mode (C + alpha) / (n + a alpha).
-          const double mode = allowed(i, j) ? (C(i, j) + alpha) / (C.row(i).sum() + a * alpha) : 0.0;
+          const double mode =
+              allowed(i, j) ? (C(i, j) + alpha) / (C.row(i).sum() + a * alpha) : 0.0;
           EXPECT_NEAR(fit.P(i, j), mode, 1e-9) << alpha << " " << i << j;
         }
       }
@@ -274,7 +285,8 @@ TEST(MarkovFit, AgesAboveTheTopStateAreCensoredNotDropped) {
 
   // States that leave out an observed age below the top one are refused, naming it.
   options.states = {2, 3};
-  EXPECT_EQ(problemOf([&] { summarize(tallyOf(path), options); }), AgeInputProblem::kStatesExcludeAges);
+  EXPECT_EQ(problemOf([&] { summarize(tallyOf(path), options); }),
+            AgeInputProblem::kStatesExcludeAges);
   options.states = {1, 3};
   try {
     summarize(tallyOf(path), options);
@@ -305,7 +317,8 @@ TEST(MarkovFit, FitYamlIsReadBackByTheChainReaderBitForBit) {
   const std::string text = fitYaml(FitSource{"x.csv", "csv", "age", true}, stats, {}, fit);
   const YamlReader yaml = YamlReader::fromString(text, "fit.yaml");
   const std::vector<int64_t> states = yaml.getIntList("states");
-  const MarkovChain chain(std::vector<int>(states.begin(), states.end()), yaml.getMatrix("transition_matrix"), "fit.yaml");
+  const MarkovChain chain(std::vector<int>(states.begin(), states.end()),
+                          yaml.getMatrix("transition_matrix"), "fit.yaml");
   EXPECT_EQ(chain.transitionMatrix(), fit.P);
   EXPECT_EQ(yaml.getInt("n_gaps"), stats.n_gaps);
   EXPECT_EQ(yaml.getInt("n_transitions"), stats.n_transitions);
@@ -314,7 +327,8 @@ TEST(MarkovFit, FitYamlIsReadBackByTheChainReaderBitForBit) {
   const Eigen::MatrixXd C = stats.oneStepCounts();
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
-      EXPECT_EQ(yaml.node()["counts"][i][j].Scalar(), std::to_string(static_cast<long long>(C(i, j))));
+      EXPECT_EQ(yaml.node()["counts"][i][j].Scalar(),
+                std::to_string(static_cast<long long>(C(i, j))));
     }
   }
   EXPECT_TRUE(yaml.node()["gap_counts"].IsSequence());
@@ -338,7 +352,8 @@ TEST(MarkovFit, LongGapsAreScoredExactly) {
   // information, so the fit stays at the one-step closed form of the rest.
   auto path = samplePaper(3000, 21);
   AgeTally tally(RecordLocation{"long", true});
-  for (int64_t k = 0; k < 3000; ++k) tally.add(k < 1500 ? k : k + 1000, path[static_cast<size_t>(k)], k);
+  for (int64_t k = 0; k < 3000; ++k)
+    tally.add(k < 1500 ? k : k + 1000, path[static_cast<size_t>(k)], k);
   const TransitionStatistics stats = summarize(tally, {});
   EXPECT_EQ(stats.n_gaps, 1);
   EXPECT_EQ(stats.n_missing, 1000);

@@ -16,7 +16,9 @@ ControlPacket packet(int64_t s, int H, double base) {
   return p;
 }
 
-size_t idx(DropReason r) { return static_cast<size_t>(r); }
+size_t idx(DropReason r) {
+  return static_cast<size_t>(r);
+}
 
 TEST(ActuatorBuffer, AppliesTheEntryForTheCurrentInstant) {
   ActuatorBuffer buffer(1, 3, ActuatorMode::kCompensated);

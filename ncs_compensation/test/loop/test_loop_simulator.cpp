@@ -13,7 +13,9 @@
 namespace ncs {
 namespace {
 
-Scenario paper() { return loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml"); }
+Scenario paper() {
+  return loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
+}
 
 /// A random age sequence with r_{k+1} <= r_k + 1 and every r <= max_age.
 std::vector<int64_t> randomAges(size_t n, int64_t max_age, uint64_t seed) {
@@ -35,12 +37,12 @@ TEST(LoopSimulator, CompensatedEqualsDelayFreeExactlyForTheNominalPlant) {
     s.warmup_steps = H + 1;
     const PlantModel plant = s.plantModel();
     const Predictor predictor = s.predictor();
-    const LoopResult free = simulateLoop(Variant::kDelayFree, plant, predictor, s.setpoint, {},
-                                         s.loopOptions());
+    const LoopResult free =
+        simulateLoop(Variant::kDelayFree, plant, predictor, s.setpoint, {}, s.loopOptions());
     for (uint64_t seed = 1; seed <= 5; ++seed) {
       const auto ages = randomAges(static_cast<size_t>(s.warmup_steps + s.steps), H, seed);
-      const LoopResult comp = simulateLoop(Variant::kCompensated, plant, predictor, s.setpoint,
-                                           ages, s.loopOptions());
+      const LoopResult comp =
+          simulateLoop(Variant::kCompensated, plant, predictor, s.setpoint, ages, s.loopOptions());
       ASSERT_EQ(comp.rows.size(), free.rows.size());
       for (size_t i = 0; i < comp.rows.size(); ++i) {
         // The prediction repeats the plant's own arithmetic (A x + B u with F = 0), so the
@@ -73,10 +75,10 @@ TEST(LoopSimulator, UncertainPlantMakesThePredictionInexactAndUncompensatedWorse
   const auto ages = s.sampleAges(s.seed);
   const PlantModel plant = s.plantModel();
   const Predictor predictor = s.predictor();
-  const LoopResult comp = simulateLoop(Variant::kCompensated, plant, predictor, s.setpoint, ages,
-                                       s.loopOptions());
-  const LoopResult unc = simulateLoop(Variant::kUncompensated, plant, predictor, s.setpoint, ages,
-                                      s.loopOptions());
+  const LoopResult comp =
+      simulateLoop(Variant::kCompensated, plant, predictor, s.setpoint, ages, s.loopOptions());
+  const LoopResult unc =
+      simulateLoop(Variant::kUncompensated, plant, predictor, s.setpoint, ages, s.loopOptions());
   ASSERT_EQ(comp.rows.size(), 200u);
   EXPECT_EQ(comp.rows.front().k, 0);
   EXPECT_LT(comp.rows.front().source_k, 0);  // warm-up packets are in the buffer at k = 0
@@ -126,8 +128,8 @@ TEST(LoopSimulator, RejectsImpossibleAgeSequencesAndShortWarmup) {
     EXPECT_NE(e.rule().find("at most one"), std::string::npos);
   }
   ages[10] = -1;
-  EXPECT_THROW(simulateLoop(Variant::kCompensated, s.plantModel(), s.predictor(), s.setpoint,
-                            ages, s.loopOptions()),
+  EXPECT_THROW(simulateLoop(Variant::kCompensated, s.plantModel(), s.predictor(), s.setpoint, ages,
+                            s.loopOptions()),
                ConfigError);
   LoopOptions o = s.loopOptions();
   o.warmup_steps = s.horizon;

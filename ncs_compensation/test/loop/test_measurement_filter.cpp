@@ -44,10 +44,12 @@ TEST(MeasurementFilter, ImplausibleStampsAreRefusedBeforeTheSessionLogic) {
   EXPECT_EQ(f.offer(9, 1, x, StampVerdict::kPast), MeasurementVerdict::kPastStamp);
   EXPECT_EQ(f.offer(1, 1, x, StampVerdict::kPast), MeasurementVerdict::kPastStamp);
   EXPECT_EQ(f.currentSession(), 1u);
-  EXPECT_EQ(f.offer(1, 1, x), MeasurementVerdict::kAccepted);  // k = 1 was not taken by the refused ones
+  EXPECT_EQ(f.offer(1, 1, x),
+            MeasurementVerdict::kAccepted);  // k = 1 was not taken by the refused ones
   Eigen::VectorXd bad = x;
   bad(0) = INFINITY;
-  EXPECT_EQ(f.offer(9, 2, bad, StampVerdict::kZero), MeasurementVerdict::kMalformed);  // malformed first
+  EXPECT_EQ(f.offer(9, 2, bad, StampVerdict::kZero),
+            MeasurementVerdict::kMalformed);  // malformed first
   EXPECT_EQ(f.count(MeasurementVerdict::kZeroStamp), 1u);
   EXPECT_EQ(f.count(MeasurementVerdict::kFutureStamp), 1u);
   EXPECT_EQ(f.count(MeasurementVerdict::kPastStamp), 2u);

@@ -74,12 +74,15 @@ TEST(Scenario, RejectsBadValuesNamingKeyValueAndRule) {
   const BadCase cases[] = {
       {"sampling_period_s: 0.5", "sampling_period_s: 0", "bad.yaml: sampling_period_s", "> 0"},
       {"sampling_period_s: 0.5", "sampling_period_s: -1", "bad.yaml: sampling_period_s", "> 0"},
-      {"sampling_period_s: 0.5", "sampling_period_s: .nan", "bad.yaml: sampling_period_s", "finite"},
+      {"sampling_period_s: 0.5", "sampling_period_s: .nan", "bad.yaml: sampling_period_s",
+       "finite"},
       {"B: [[0.0013], [0.05]]", "B: [[0.0013], [0.05], [1.0]]", "bad.yaml: plant.B", "rows"},
       {"C: [[0.5, 0.2]]", "C: [[0.5, 0.2, 0.1]]", "bad.yaml: plant.C", "columns"},
       {"K: [[10.3, 3.38]]", "K: [[10.3]]", "bad.yaml: controller.K", "inputs x states"},
-      {"- [0.2, 0.3, 0.5]", "- [0.2, 0.3, 0.6]", "bad.yaml: delay.transition_matrix[1]", "sum to 1"},
-      {"- [0.4, 0.6, 0.0]", "- [0.4, 0.3, 0.3]", "bad.yaml: delay.transition_matrix", "at most one"},
+      {"- [0.2, 0.3, 0.5]", "- [0.2, 0.3, 0.6]", "bad.yaml: delay.transition_matrix[1]",
+       "sum to 1"},
+      {"- [0.4, 0.6, 0.0]", "- [0.4, 0.3, 0.3]", "bad.yaml: delay.transition_matrix",
+       "at most one"},
       {"states: [1, 2, 3]", "states: [1, 2, 4]", "bad.yaml: delay.states", "0..m"},
       {"horizon: 3", "horizon: 2", "bad.yaml: controller.horizon", ">= m"},
       {"m: 3", "m: -1", "bad.yaml: controller.m", ">= 0"},
@@ -87,10 +90,13 @@ TEST(Scenario, RejectsBadValuesNamingKeyValueAndRule) {
       {"steps: 200", "steps: 0", "bad.yaml: steps", "> 0"},
       {"steps: 200", "steps: 2.5", "bad.yaml: steps", "integer"},
       {"kind: sin", "kind: cosine", "bad.yaml: uncertainty.kind", "one of"},
-      {"{k: 100, value: [0.0]}", "{k: 100, value: [0.0, 1.0]}", "bad.yaml: setpoint.steps[1].value", "one entry per output"},
-      {"{k: 100, value: [0.0]}", "{k: 0, value: [0.0]}", "bad.yaml: setpoint.steps[1].k", "increasing"},
+      {"{k: 100, value: [0.0]}", "{k: 100, value: [0.0, 1.0]}", "bad.yaml: setpoint.steps[1].value",
+       "one entry per output"},
+      {"{k: 100, value: [0.0]}", "{k: 0, value: [0.0]}", "bad.yaml: setpoint.steps[1].k",
+       "increasing"},
       {"seed: 1", "sead: 1", "bad.yaml: sead", "not a known key"},
-      {"A: [[1.0013, 0.05], [0.05, 1.0013]]", "A: [[1.0013, 0.05], [0.05]]", "bad.yaml: plant.A[1]", "every row"},
+      {"A: [[1.0013, 0.05], [0.05, 1.0013]]", "A: [[1.0013, 0.05], [0.05]]", "bad.yaml: plant.A[1]",
+       "every row"},
   };
   for (const auto& c : cases) {
     const ConfigError e = errorOf(edited(c.from, c.to));
@@ -112,11 +118,12 @@ TEST(Scenario, MissingFileIsAnIoErrorNotAConfigError) {
 }
 
 TEST(Scenario, ExplicitFeedforwardAndInitialState) {
-  Scenario s = parseScenario(YamlReader::fromString(
-      edited("feedforward: auto", "feedforward: [[1.0]]") + "\n", "x.yaml"));
+  Scenario s = parseScenario(
+      YamlReader::fromString(edited("feedforward: auto", "feedforward: [[1.0]]") + "\n", "x.yaml"));
   EXPECT_FALSE(s.feedforward_auto);
   EXPECT_DOUBLE_EQ(s.N(0, 0), 1.0);
-  s = parseScenario(YamlReader::fromString(edited("# initial_state: 1", "initial_state: 2"), "x.yaml"));
+  s = parseScenario(
+      YamlReader::fromString(edited("# initial_state: 1", "initial_state: 2"), "x.yaml"));
   EXPECT_EQ(s.initial_age_index, 1);
   EXPECT_EQ(s.sampleAges(9).front(), 2);
 }
@@ -244,8 +251,7 @@ TEST(Scenario, GainFromAFileRelativeToTheScenario) {
   } catch (const IoError& e) {
     EXPECT_NE(std::string(e.what()).find("nope.yaml"), std::string::npos) << e.what();
   }
-  const std::string typo =
-      errorOf(edited("K: [[10.3, 3.38]]", "K: {flie: gain.yaml}")).what();
+  const std::string typo = errorOf(edited("K: [[10.3, 3.38]]", "K: {flie: gain.yaml}")).what();
   EXPECT_NE(typo.find("flie"), std::string::npos) << typo;
   std::filesystem::remove_all(dir);
 }

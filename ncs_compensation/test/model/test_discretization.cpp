@@ -113,7 +113,8 @@ TEST(Discretization, RefusesBadInput) {
   EXPECT_THROW(zeroOrderHold(kA, kB, -1.0, "t"), ConfigError);
   EXPECT_THROW(validateContinuousPair(mat(2, 3, {0, 0, 0, 0, 0, 0}), kB, "t"), ConfigError);
   EXPECT_THROW(validateContinuousPair(kA, mat(2, 1, {0, 1}), "t"), ConfigError);
-  EXPECT_THROW(zeroOrderHold(kA * 1e300, kB, 1e10, "t"), ConfigError);  // inf norm, refused up front
+  EXPECT_THROW(zeroOrderHold(kA * 1e300, kB, 1e10, "t"),
+               ConfigError);  // inf norm, refused up front
   try {
     zeroOrderHold(Eigen::MatrixXd::Identity(3, 3) * 1e3, kB, 10.0,
                   "plant.continuous");  // e^{10000}

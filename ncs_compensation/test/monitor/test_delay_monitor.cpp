@@ -2,12 +2,12 @@
 
 #include <cmath>
 
+#include "ncs_compensation/common/chi_square.h"
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/rng.h"
 #include "ncs_compensation/fit/fit_report.h"
 #include "ncs_compensation/fit/markov_fit.h"
 #include "ncs_compensation/monitor/delay_monitor.h"
-#include "ncs_compensation/common/chi_square.h"
 
 namespace ncs {
 namespace {

@@ -7,11 +7,11 @@
 #include <limits>
 #include <map>
 
-#include "ncs_compensation/loop/actuator_buffer.h"
 #include "ncs_compensation/common/config_error.h"
-#include "ncs_compensation/network/network_emulator.h"
-#include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/loop/actuator_buffer.h"
+#include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/network/network_emulator.h"
 
 namespace ncs {
 namespace {
@@ -19,7 +19,9 @@ namespace {
 constexpr double kT0 = 1000.0;  // t_0 of the sampling grid, seconds
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Scenario paper() { return loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml"); }
+Scenario paper() {
+  return loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
+}
 
 EmulatorOptions ageOptions(const Scenario& s, uint64_t seed, double theta) {
   EmulatorOptions o;
@@ -41,9 +43,10 @@ struct Arrival {
 
 /// One control packet per s = first_k..last_k, arriving δ_s after t_s: mostly 0.05..0.4 T, with
 /// probability @p late_fraction between 0.05 T after the planned release of an age-1 packet and
-/// 0.05 T before its tick (late, but still in time). The first packet comes in time for tick first_k.
-std::vector<Arrival> arrivals(int64_t first_k, int64_t last_k, double T, double theta, double late_fraction,
-                              uint64_t seed) {
+/// 0.05 T before its tick (late, but still in time). The first packet comes in time for tick
+/// first_k.
+std::vector<Arrival> arrivals(int64_t first_k, int64_t last_k, double T, double theta,
+                              double late_fraction, uint64_t seed) {
   Rng rng(seed + 1000);
   std::vector<Arrival> out;
   for (int64_t s = first_k; s <= last_k; ++s) {
@@ -53,7 +56,8 @@ std::vector<Arrival> arrivals(int64_t first_k, int64_t last_k, double T, double 
     if (s == first_k) delay = 0.5 * theta * T;
     out.push_back({t_s + delay, s});
   }
-  std::stable_sort(out.begin(), out.end(), [](const Arrival& a, const Arrival& b) { return a.t_in_s < b.t_in_s; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Arrival& a, const Arrival& b) { return a.t_in_s < b.t_in_s; });
   return out;
 }
 
@@ -120,7 +124,8 @@ TEST(AgeModel, DrawsExactlyTheOfflineSimulatorsAgeSequence) {
   for (int initial : {-1, 0, 2}) {
     s.initial_age_index = initial;
     for (uint64_t seed : {1, 2, 3, 17, 123456789}) {
-      const AgeRun run = runLoop(ageOptions(s, seed, 0.5), arrivals(-W, N - 1, 0.5, 0.5, 0.0, seed), N - 1);
+      const AgeRun run =
+          runLoop(ageOptions(s, seed, 0.5), arrivals(-W, N - 1, 0.5, 0.5, 0.0, seed), N - 1);
       const std::vector<int64_t> offline = s.sampleAges(seed);
       ASSERT_GE(run.drawn.size(), offline.size());
       EXPECT_TRUE(std::equal(offline.begin(), offline.end(), run.drawn.begin())) << "seed " << seed;
@@ -142,11 +147,13 @@ TEST(AgeModel, TheActuatorAppliesTheDrawnAgesExactly) {
   uint64_t late = 0, superseded = 0, ticks = 0;
   for (double theta : {0.2, 0.5, 0.8}) {
     for (uint64_t seed : {1, 2, 3, 4, 5}) {
-      const AgeRun run = runLoop(ageOptions(s, seed, theta),
-                                 arrivals(first_k, last_k, s.sampling_period_s, theta, 0.15, seed), last_k);
+      const AgeRun run =
+          runLoop(ageOptions(s, seed, theta),
+                  arrivals(first_k, last_k, s.sampling_period_s, theta, 0.15, seed), last_k);
       const std::vector<int64_t> offline = s.sampleAges(seed);
       for (int64_t k = first_k; k <= last_k; ++k) {
-        ASSERT_EQ(run.realized.at(k), expectedAge(run, first_k, k)) << "theta " << theta << " seed " << seed << " k " << k;
+        ASSERT_EQ(run.realized.at(k), expectedAge(run, first_k, k))
+            << "theta " << theta << " seed " << seed << " k " << k;
         // After the start-up clip (3 = the largest age), exactly the offline simulator's r_k.
         if (k >= first_k + 3) {
           ASSERT_EQ(run.realized.at(k), offline.at(static_cast<size_t>(k - first_k)));
@@ -162,9 +169,11 @@ TEST(AgeModel, TheActuatorAppliesTheDrawnAgesExactly) {
   // The runs exercised both special paths (late arrivals released at once, superseded packets).
   EXPECT_GT(late, 100u);
   EXPECT_GT(superseded, 100u);
-  std::printf("age model: %llu actuator ticks equal to the drawn ages, %llu late and %llu superseded packets\n",
-              static_cast<unsigned long long>(ticks), static_cast<unsigned long long>(late),
-              static_cast<unsigned long long>(superseded));
+  std::printf(
+      "age model: %llu actuator ticks equal to the drawn ages, %llu late and %llu superseded "
+      "packets\n",
+      static_cast<unsigned long long>(ticks), static_cast<unsigned long long>(late),
+      static_cast<unsigned long long>(superseded));
 }
 
 TEST(AgeModel, SupersededPacketsLeaveWithThePacketThatReplacesThem) {
@@ -188,7 +197,8 @@ TEST(AgeModel, SupersededPacketsLeaveWithThePacketThatReplacesThem) {
     ++checked;
   }
   EXPECT_GT(checked, 20u);
-  EXPECT_EQ(run.counters.late, 1u);  // only the first packet: age 0 at first_k is planned at t_s itself
+  EXPECT_EQ(run.counters.late,
+            1u);  // only the first packet: age 0 at first_k is planned at t_s itself
 }
 
 TEST(AgeModel, APacketLaterThanItsTickShowsUpAsAWrongAgeAndIsCounted) {
@@ -197,15 +207,18 @@ TEST(AgeModel, APacketLaterThanItsTickShowsUpAsAWrongAgeAndIsCounted) {
   std::vector<Arrival> in = arrivals(-4, 199, T, 0.5, 0.0, 1);
   const AgeRun clean = runLoop(ageOptions(s, 1, 0.5), in, 199);
   // A packet applied one period after its sample instant (planned 0.5 T before tick k_s = s + 1).
-  const auto it = std::find_if(clean.decided.begin(), clean.decided.end(), [](const EmulatorEvent& e) {
-    return e.source_k >= 20 && e.decision == decision::kForward && *e.target_k == e.source_k + 1;
-  });
+  const auto it =
+      std::find_if(clean.decided.begin(), clean.decided.end(), [](const EmulatorEvent& e) {
+        return e.source_k >= 20 && e.decision == decision::kForward &&
+               *e.target_k == e.source_k + 1;
+      });
   ASSERT_NE(it, clean.decided.end());
   const int64_t s_late = it->source_k;
   for (auto& a : in) {
     if (a.s == s_late) a.t_in_s = kT0 + s_late * T + 1.8 * T;  // after tick s+1 (1.5 T), before s+2
   }
-  std::stable_sort(in.begin(), in.end(), [](const Arrival& a, const Arrival& b) { return a.t_in_s < b.t_in_s; });
+  std::stable_sort(in.begin(), in.end(),
+                   [](const Arrival& a, const Arrival& b) { return a.t_in_s < b.t_in_s; });
   const AgeRun broken = runLoop(ageOptions(s, 1, 0.5), in, 199);
   EXPECT_EQ(broken.counters.late, clean.counters.late + 1);
   for (int64_t k = -4; k <= 199; ++k) {
@@ -261,7 +274,8 @@ TEST(AgeModel, AScheduledSwitchChangesTheChainFromItsSampleOn) {
   }
   const std::string alone =
       "stream: control\nsampling_period_s: 0.5\n"
-      "delay: {model: age, states: [1, 2], first_k: 0, transition_matrix: [[0.5, 0.5], [0.5, 0.5]], "
+      "delay: {model: age, states: [1, 2], first_k: 0, transition_matrix: [[0.5, 0.5], [0.5, "
+      "0.5]], "
       "switch_at_k: 10}\n";
   EXPECT_THROW(parseEmulatorOptions(YamlReader::fromString(alone, "proxy.yaml")), ConfigError);
 }
@@ -293,7 +307,8 @@ TEST(AgeModel, RejectsNonFiniteStampsAndAbsurdIndexJumps) {
   p.source_k = NetworkEmulator::kMaxSourceJump + 10;
   EXPECT_EQ(emulator.onArrival(p).at(0).decision, decision::kRejected);
   p.source_k = -4;
-  // Age 0 at first_k is planned at t_s + (θ − 0.5)T = t_s; arriving after that, it is released at once.
+  // Age 0 at first_k is planned at t_s + (θ − 0.5)T = t_s; arriving after that, it is released at
+  // once.
   EXPECT_EQ(emulator.onArrival(p).at(0).decision, decision::kLate);
   EXPECT_EQ(emulator.counters().rejected, 2u);
   EXPECT_EQ(emulator.counters().late, 1u);

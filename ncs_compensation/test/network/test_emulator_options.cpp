@@ -2,9 +2,9 @@
 #include <gtest/gtest.h>
 
 #include "ncs_compensation/common/config_error.h"
-#include "ncs_compensation/network/network_emulator.h"
-#include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/network/network_emulator.h"
 
 namespace ncs {
 namespace {
@@ -20,7 +20,8 @@ EmulatorOptions parse(const std::string& yaml) {
 }
 
 TEST(EmulatorOptions, TheManualIsThePaperAgeModelOnTheControlChannel) {
-  const EmulatorOptions o = parseEmulatorOptions(YamlReader::fromFile(NCS_CONFIG_DIR "/delay_proxy.yaml"));
+  const EmulatorOptions o =
+      parseEmulatorOptions(YamlReader::fromFile(NCS_CONFIG_DIR "/delay_proxy.yaml"));
   const Scenario paper = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
   EXPECT_EQ(o.stream, Stream::kControl);
   EXPECT_EQ(o.delay.model, DelayModelKind::kAge);
@@ -42,10 +43,11 @@ TEST(EmulatorOptions, DefaultsAndEveryModelsKeys) {
   EXPECT_EQ(o.delay.model, DelayModelKind::kNone);
   EXPECT_EQ(o.loss.model, LossModelKind::kNone);
 
-  o = parse(kBase + "seed: 42\nactuator_phase: 0.25\ndelay: {model: constant, delay_s: 0.2}\n"
-                    "loss: {model: bernoulli, probability: 0.1}\n"
-                    "duplication: {probability: 0.05, extra_delay_s: 0.01}\n"
-                    "reordering: {probability: 0.02, extra_delay_s: 0.3}\n");
+  o = parse(kBase +
+            "seed: 42\nactuator_phase: 0.25\ndelay: {model: constant, delay_s: 0.2}\n"
+            "loss: {model: bernoulli, probability: 0.1}\n"
+            "duplication: {probability: 0.05, extra_delay_s: 0.01}\n"
+            "reordering: {probability: 0.02, extra_delay_s: 0.3}\n");
   EXPECT_EQ(o.seed, 42u);
   EXPECT_EQ(o.actuator_phase, 0.25);
   EXPECT_EQ(o.delay.delay_s, 0.2);
@@ -57,8 +59,10 @@ TEST(EmulatorOptions, DefaultsAndEveryModelsKeys) {
   EXPECT_EQ(o.delay.delays_s, (std::vector<double>{0.1, 0.2}));
   EXPECT_EQ(o.delay.probabilities(1), 0.75);
 
-  o = parse(kBase + "delay: {model: markov, states_periods: [0.5, 2], transition_matrix: [[0.9, 0.1], [0.5, 0.5]], "
-                    "initial_state: 2}");
+  o = parse(kBase +
+            "delay: {model: markov, states_periods: [0.5, 2], transition_matrix: [[0.9, 0.1], "
+            "[0.5, 0.5]], "
+            "initial_state: 2}");
   EXPECT_EQ(o.delay.states_periods, (std::vector<double>{0.5, 2.0}));
   EXPECT_EQ(o.delay.initial_index, 1);
   EXPECT_EQ(o.delay.jitter_s, 0.0);
@@ -67,8 +71,10 @@ TEST(EmulatorOptions, DefaultsAndEveryModelsKeys) {
   EXPECT_EQ(o.delay.first_k, -4);
   EXPECT_EQ(o.delay.initial_index, -1);
 
-  o = parse(kBase + "delay: {model: trace, file: a.bag}\nloss: {model: gilbert_elliott, p_good_to_bad: 0.1, "
-                    "p_bad_to_good: 0.3}");
+  o = parse(
+      kBase +
+      "delay: {model: trace, file: a.bag}\nloss: {model: gilbert_elliott, p_good_to_bad: 0.1, "
+      "p_bad_to_good: 0.3}");
   EXPECT_EQ(o.delay.file, "a.bag");
   EXPECT_EQ(o.delay.topic, "proxy_events");
   EXPECT_EQ(o.delay.at_end, TraceAtEnd::kError);
@@ -90,78 +96,100 @@ TEST(EmulatorOptions, EveryBadValueNamesKeyValueAndRule) {
   const std::string P3 = "transition_matrix: [[0.4, 0.6, 0.0], [0.2, 0.3, 0.5], [0.2, 0.3, 0.5]]";
   const std::vector<BadOption> cases = {
       {"sampling_period_s: 0.5\n", "stream", "(missing)", "is required"},
-      {"stream: sensor\nsampling_period_s: 0.5\n", "stream", "'sensor'", "one of: measurement, control"},
+      {"stream: sensor\nsampling_period_s: 0.5\n", "stream", "'sensor'",
+       "one of: measurement, control"},
       {kBase + "seed: -1\n", "seed", "-1", ">= 0"},
       {kBase + "seed: 1.5\n", "seed", "'1.5'", "must be an integer"},
       {"stream: control\n", "sampling_period_s", "(missing)", "is required"},
       {"stream: control\nsampling_period_s: 0\n", "sampling_period_s", "0", "must be > 0"},
       {kBase + "actuator_phase: 1\n", "actuator_phase", "1", "must be in [0, 1)"},
       {kBase + "delays: {model: none}\n", "delays", "(key)", "not a known key"},
-      {kBase + "delay: {model: gamma}\n", "delay.model", "'gamma'", "none, constant, iid, markov, age, trace"},
+      {kBase + "delay: {model: gamma}\n", "delay.model", "'gamma'",
+       "none, constant, iid, markov, age, trace"},
       {kBase + "delay: {delay_s: 0.1}\n", "delay.model", "(missing)", "is required"},
       {kBase + "delay: {model: constant}\n", "delay.delay_s", "(missing)", "is required"},
-      {kBase + "delay: {model: constant, delay_s: -0.1}\n", "delay.delay_s", "-0.1", "finite and >= 0"},
-      {kBase + "delay: {model: constant, delay_s: .nan}\n", "delay.delay_s", ".nan", "must be finite"},
-      {kBase + "delay: {model: constant, delay_s: 0.1, jitter_s: 0.01}\n", "delay.jitter_s", "(key)",
-       "belongs to another model; delay model 'constant' takes: model, delay_s"},
-      {kBase + "delay: {model: constant, delay_sec: 0.1}\n", "delay.delay_sec", "(key)", "not a known key"},
+      {kBase + "delay: {model: constant, delay_s: -0.1}\n", "delay.delay_s", "-0.1",
+       "finite and >= 0"},
+      {kBase + "delay: {model: constant, delay_s: .nan}\n", "delay.delay_s", ".nan",
+       "must be finite"},
+      {kBase + "delay: {model: constant, delay_s: 0.1, jitter_s: 0.01}\n", "delay.jitter_s",
+       "(key)", "belongs to another model; delay model 'constant' takes: model, delay_s"},
+      {kBase + "delay: {model: constant, delay_sec: 0.1}\n", "delay.delay_sec", "(key)",
+       "not a known key"},
       {kBase + "delay: {model: iid, delays_s: [0.1, 0.2, 0.3], probabilities: [0.5, 0.5]}\n",
        "delay.probabilities", "2 entries", "one probability per entry of delay.delays_s (3)"},
-      {kBase + "delay: {model: iid, delays_s: [0.1, 0.2], probabilities: [0.5, 0.4]}\n", "delay.probabilities",
-       "[0.5, 0.4]", "sums to 0.9"},
+      {kBase + "delay: {model: iid, delays_s: [0.1, 0.2], probabilities: [0.5, 0.4]}\n",
+       "delay.probabilities", "[0.5, 0.4]", "sums to 0.9"},
       {kBase + "delay: {model: iid, delays_s: [0.1, 0.2], probabilities: [-0.1, 1.1]}\n",
        "delay.probabilities[0]", "-0.1", "[0, 1]"},
-      {kBase + "delay: {model: iid, delays_s: [0.1, -0.2], probabilities: [0.5, 0.5]}\n", "delay.delays_s[1]",
-       "-0.2", ">= 0"},
-      {kBase + "delay: {model: markov, states_periods: [1, 2, 3], transition_matrix: [[0.5, 0.5], [0.5, 0.5]]}\n",
+      {kBase + "delay: {model: iid, delays_s: [0.1, -0.2], probabilities: [0.5, 0.5]}\n",
+       "delay.delays_s[1]", "-0.2", ">= 0"},
+      {kBase + "delay: {model: markov, states_periods: [1, 2, 3], transition_matrix: [[0.5, 0.5], "
+               "[0.5, 0.5]]}\n",
        "delay.transition_matrix", "2x2", "must be 3x3"},
-      {kBase + "delay: {model: markov, states_periods: [1, 2], transition_matrix: [[0.5, 0.5], [0.5, 0.4]]}\n",
+      {kBase + "delay: {model: markov, states_periods: [1, 2], transition_matrix: [[0.5, 0.5], "
+               "[0.5, 0.4]]}\n",
        "delay.transition_matrix[1]", "0.4", "sum to 1"},
-      {kBase + "delay: {model: markov, states_periods: [-1, 2], transition_matrix: [[0.5, 0.5], [0.5, 0.5]]}\n",
+      {kBase + "delay: {model: markov, states_periods: [-1, 2], transition_matrix: [[0.5, 0.5], "
+               "[0.5, 0.5]]}\n",
        "delay.states_periods[0]", "-1", ">= 0 (sampling periods)"},
-      {kBase + "delay: {model: markov, states_periods: [1, 2], transition_matrix: [[1, 0], [0, 1]], "
-               "jitter_s: -0.01}\n",
+      {kBase +
+           "delay: {model: markov, states_periods: [1, 2], transition_matrix: [[1, 0], [0, 1]], "
+           "jitter_s: -0.01}\n",
        "delay.jitter_s", "-0.01", ">= 0 (seconds)"},
-      {kBase + "delay: {model: markov, states_periods: [1, 2], transition_matrix: [[1, 0], [0, 1]], "
-               "initial_state: 0.7}\n",
+      {kBase +
+           "delay: {model: markov, states_periods: [1, 2], transition_matrix: [[1, 0], [0, 1]], "
+           "initial_state: 0.7}\n",
        "delay.initial_state", "0.7", "one of delay.states_periods"},
-      {kBase + "delay: {model: markov, states_periods: [1, 2], transition_matrix: [[1, 0], [0, 1]], "
-               "first_k: 0}\n",
+      {kBase +
+           "delay: {model: markov, states_periods: [1, 2], transition_matrix: [[1, 0], [0, 1]], "
+           "first_k: 0}\n",
        "delay.first_k", "(key)", "belongs to another model; delay model 'markov' takes"},
       {kBase + kAge, "delay.model", "'age'", "control stream only"},
       {kControl + "delay: {model: age, states: [1, 2, 3], first_k: -4, "
                   "transition_matrix: [[0.4, 0.3, 0.3], [0.2, 0.3, 0.5], [0.2, 0.3, 0.5]]}\n",
-       "delay.transition_matrix", "[[0.4, 0.3, 0.3]", "P(1 -> 3) = 0.3 > 0, but an age can grow by at most one "
-                                                    "per step (r_{k+1} <= r_k + 1)"},
-      {kControl + "delay: {model: age, states: [1, 2, 3], " + P3 + "}\n", "delay.first_k", "(missing)",
-       "is required"},
-      {kControl + "delay: {model: age, states: [-1, 2, 3], first_k: 0, " + P3 + "}\n", "delay.states", "-1",
-       "integers >= 0"},
-      {kControl + "delay: {model: age, states: [1, 2, 3], first_k: 0, initial_state: 4, " + P3 + "}\n",
+       "delay.transition_matrix", "[[0.4, 0.3, 0.3]",
+       "P(1 -> 3) = 0.3 > 0, but an age can grow by at most one "
+       "per step (r_{k+1} <= r_k + 1)"},
+      {kControl + "delay: {model: age, states: [1, 2, 3], " + P3 + "}\n", "delay.first_k",
+       "(missing)", "is required"},
+      {kControl + "delay: {model: age, states: [-1, 2, 3], first_k: 0, " + P3 + "}\n",
+       "delay.states", "-1", "integers >= 0"},
+      {kControl + "delay: {model: age, states: [1, 2, 3], first_k: 0, initial_state: 4, " + P3 +
+           "}\n",
        "delay.initial_state", "4", "one of delay.states"},
-      {kControl + kAge + "loss: {model: bernoulli, probability: 0.1}\n", "loss.model", "'bernoulli'",
-       "must be none with delay model 'age'"},
-      {kControl + kAge + "reordering: {probability: 0.1, extra_delay_s: 0.2}\n", "reordering.probability", "0.1",
-       "must be 0 with delay model 'age'"},
-      {kBase + "delay: {model: trace, file: t.csv, at_end: stop}\n", "delay.at_end", "'stop'", "error, wrap"},
+      {kControl + kAge + "loss: {model: bernoulli, probability: 0.1}\n", "loss.model",
+       "'bernoulli'", "must be none with delay model 'age'"},
+      {kControl + kAge + "reordering: {probability: 0.1, extra_delay_s: 0.2}\n",
+       "reordering.probability", "0.1", "must be 0 with delay model 'age'"},
+      {kBase + "delay: {model: trace, file: t.csv, at_end: stop}\n", "delay.at_end", "'stop'",
+       "error, wrap"},
       {kBase + "delay: {model: trace}\n", "delay.file", "(missing)", "is required"},
-      {kBase + "delay: {model: trace, file: t.csv, topic: ''}\n", "delay.topic", "''", "ProxyEvent topic"},
-      {kBase + "loss: {model: sometimes}\n", "loss.model", "'sometimes'", "none, bernoulli, gilbert_elliott"},
+      {kBase + "delay: {model: trace, file: t.csv, topic: ''}\n", "delay.topic", "''",
+       "ProxyEvent topic"},
+      {kBase + "loss: {model: sometimes}\n", "loss.model", "'sometimes'",
+       "none, bernoulli, gilbert_elliott"},
       {kBase + "loss: {probability: 0.1}\n", "loss.model", "(missing)", "is required"},
       {kBase + "loss: {model: bernoulli, probability: 1.5}\n", "loss.probability", "1.5", "[0, 1]"},
       {kBase + "loss: {model: bernoulli}\n", "loss.probability", "(missing)", "is required"},
       {kBase + "loss: {model: gilbert_elliott, p_good_to_bad: 0.1, p_bad_to_good: -0.1}\n",
        "loss.p_bad_to_good", "-0.1", "[0, 1]"},
-      {kBase + "loss: {model: gilbert_elliott, p_good_to_bad: 0.1, p_bad_to_good: 0.2, loss_in_bad: 2}\n",
+      {kBase + "loss: {model: gilbert_elliott, p_good_to_bad: 0.1, p_bad_to_good: 0.2, "
+               "loss_in_bad: 2}\n",
        "loss.loss_in_bad", "2", "[0, 1]"},
       {kBase + "loss: {model: gilbert_elliott, probability: 0.1}\n", "loss.probability", "(key)",
        "belongs to another model; loss model 'gilbert_elliott'"},
       {kBase + "duplication: {probability: 2}\n", "duplication.probability", "2", "[0, 1]"},
-      {kBase + "duplication: {probability: 0.1, extra_delay_s: -1}\n", "duplication.extra_delay_s", "-1", ">= 0"},
-      {kBase + "duplication: {probability: 0.1, delay_s: 1}\n", "duplication.delay_s", "(key)", "not a known key"},
-      {kBase + "duplication: {extra_delay_s: 0.1}\n", "duplication.probability", "(missing)", "is required"},
-      {kBase + "reordering: {probability: 0.2}\n", "reordering.extra_delay_s", "0", "> 0 when reordering.probability > 0"},
-      {kBase + "reordering: {probability: -0.2, extra_delay_s: 0.1}\n", "reordering.probability", "-0.2", "[0, 1]"},
+      {kBase + "duplication: {probability: 0.1, extra_delay_s: -1}\n", "duplication.extra_delay_s",
+       "-1", ">= 0"},
+      {kBase + "duplication: {probability: 0.1, delay_s: 1}\n", "duplication.delay_s", "(key)",
+       "not a known key"},
+      {kBase + "duplication: {extra_delay_s: 0.1}\n", "duplication.probability", "(missing)",
+       "is required"},
+      {kBase + "reordering: {probability: 0.2}\n", "reordering.extra_delay_s", "0",
+       "> 0 when reordering.probability > 0"},
+      {kBase + "reordering: {probability: -0.2, extra_delay_s: 0.1}\n", "reordering.probability",
+       "-0.2", "[0, 1]"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     try {

@@ -10,11 +10,11 @@
 #include <map>
 #include <set>
 
-#include "ncs_compensation/loop/actuator_buffer.h"
 #include "ncs_compensation/common/chi_square.h"
 #include "ncs_compensation/common/config_error.h"
-#include "ncs_compensation/network/network_emulator.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/loop/actuator_buffer.h"
+#include "ncs_compensation/network/network_emulator.h"
 
 namespace ncs {
 namespace {
@@ -22,8 +22,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 EmulatorOptions parse(const std::string& yaml) {
-  return parseEmulatorOptions(YamlReader::fromString("stream: measurement\nsampling_period_s: 0.05\n" + yaml,
-                                                     "proxy.yaml"));
+  return parseEmulatorOptions(YamlReader::fromString(
+      "stream: measurement\nsampling_period_s: 0.05\n" + yaml, "proxy.yaml"));
 }
 
 /// Every event of a run: those returned at arrival and those returned by popDue.
@@ -61,12 +61,14 @@ std::vector<EmulatorEvent> originals(const std::vector<EmulatorEvent>& events) {
 }
 
 size_t countDecision(const std::vector<EmulatorEvent>& events, const std::string& d) {
-  return static_cast<size_t>(std::count_if(events.begin(), events.end(),
-                                           [&](const EmulatorEvent& e) { return e.decision == d; }));
+  return static_cast<size_t>(std::count_if(
+      events.begin(), events.end(), [&](const EmulatorEvent& e) { return e.decision == d; }));
 }
 
 /// Binomial tolerance: 4.5 standard deviations of a rate estimated from n draws.
-double rateTolerance(double p, double n) { return 4.5 * std::sqrt(p * (1.0 - p) / n); }
+double rateTolerance(double p, double n) {
+  return 4.5 * std::sqrt(p * (1.0 - p) / n);
+}
 
 TEST(NetworkEmulator, ConstantDelayIsExactAndReleasedByTime) {
   NetworkEmulator emulator(parse("delay: {model: constant, delay_s: 0.123}"));
@@ -105,8 +107,9 @@ TEST(NetworkEmulator, NoDelayModelReleasesAtArrival) {
 }
 
 TEST(NetworkEmulator, IidTableFrequenciesPassChiSquare) {
-  NetworkEmulator emulator(parse("seed: 11\ndelay: {model: iid, delays_s: [0.01, 0.05, 0.2], "
-                                 "probabilities: [0.5, 0.3, 0.2]}"));
+  NetworkEmulator emulator(
+      parse("seed: 11\ndelay: {model: iid, delays_s: [0.01, 0.05, 0.2], "
+            "probabilities: [0.5, 0.3, 0.2]}"));
   const EmulatorRun run = feed(emulator, 20000, 0.01);
   const std::vector<double> table = {0.01, 0.05, 0.2};
   Eigen::VectorXd counts = Eigen::VectorXd::Zero(3);
@@ -140,7 +143,8 @@ TEST(NetworkEmulator, MarkovTransitionsPassChiSquareAndJitterStaysInBounds) {
   double max_jitter = 0.0;
   for (const auto& e : run.decided) {
     states.push_back(e.state);
-    const double jitter = e.intended_delay_s - options.delay.states_periods[static_cast<size_t>(e.state)] * 0.05;
+    const double jitter =
+        e.intended_delay_s - options.delay.states_periods[static_cast<size_t>(e.state)] * 0.05;
     EXPECT_GE(jitter, -1e-12);
     EXPECT_LT(jitter, 0.01);
     max_jitter = std::max(max_jitter, jitter);
@@ -168,12 +172,14 @@ TEST(NetworkEmulator, MarkovStartsInTheInitialStateOrTheStationaryDistribution) 
     NetworkEmulator e(options);
     counts(feed(e, 1, 0.01).decided[0].state) += 1;
   }
-  EXPECT_GT(chiSquareGoodnessOfFit(counts, options.delay.chain.stationary()).p_value, 1e-3) << counts.transpose();
+  EXPECT_GT(chiSquareGoodnessOfFit(counts, options.delay.chain.stationary()).p_value, 1e-3)
+      << counts.transpose();
 }
 
 TEST(NetworkEmulator, BernoulliLossRate) {
-  NetworkEmulator emulator(parse("seed: 3\ndelay: {model: constant, delay_s: 0.02}\n"
-                                 "loss: {model: bernoulli, probability: 0.2}"));
+  NetworkEmulator emulator(
+      parse("seed: 3\ndelay: {model: constant, delay_s: 0.02}\n"
+            "loss: {model: bernoulli, probability: 0.2}"));
   const EmulatorRun run = feed(emulator, 20000, 0.01);
   const size_t lost = countDecision(run.decided, decision::kLostBernoulli);
   EXPECT_EQ(emulator.counters().lost_bernoulli, lost);
@@ -188,8 +194,9 @@ TEST(NetworkEmulator, BernoulliLossRate) {
 }
 
 TEST(NetworkEmulator, GilbertElliottBurstsLastOneOverPBadToGood) {
-  NetworkEmulator emulator(parse("seed: 9\ndelay: {model: constant, delay_s: 0.02}\n"
-                                 "loss: {model: gilbert_elliott, p_good_to_bad: 0.05, p_bad_to_good: 0.25}"));
+  NetworkEmulator emulator(
+      parse("seed: 9\ndelay: {model: constant, delay_s: 0.02}\n"
+            "loss: {model: gilbert_elliott, p_good_to_bad: 0.05, p_bad_to_good: 0.25}"));
   const int n = 200000;
   const EmulatorRun run = feed(emulator, n, 0.001);
   std::vector<int> bursts;
@@ -217,8 +224,9 @@ TEST(NetworkEmulator, GilbertElliottBurstsLastOneOverPBadToGood) {
 }
 
 TEST(NetworkEmulator, GilbertElliottLosesInTheGoodStateToo) {
-  NetworkEmulator emulator(parse("seed: 2\nloss: {model: gilbert_elliott, p_good_to_bad: 0.0, "
-                                 "p_bad_to_good: 1.0, loss_in_good: 0.1}"));
+  NetworkEmulator emulator(
+      parse("seed: 2\nloss: {model: gilbert_elliott, p_good_to_bad: 0.0, "
+            "p_bad_to_good: 1.0, loss_in_good: 0.1}"));
   const EmulatorRun run = feed(emulator, 20000, 0.001);
   for (const auto& e : run.decided) EXPECT_EQ(e.loss_state, 0);
   EXPECT_NEAR(emulator.counters().lost_burst / 20000.0, 0.1, rateTolerance(0.1, 20000));
@@ -238,8 +246,9 @@ ActuatorCounters actuatorCounters(const std::vector<EmulatorEvent>& released) {
 }
 
 TEST(NetworkEmulator, DuplicatesAreExtraCopiesTheActuatorDrops) {
-  NetworkEmulator emulator(parse("seed: 4\ndelay: {model: constant, delay_s: 0.1}\n"
-                                 "duplication: {probability: 0.3, extra_delay_s: 0.02}"));
+  NetworkEmulator emulator(
+      parse("seed: 4\ndelay: {model: constant, delay_s: 0.1}\n"
+            "duplication: {probability: 0.3, extra_delay_s: 0.02}"));
   const EmulatorRun run = feed(emulator, 10000, 0.05);
   const auto& c = emulator.counters();
   EXPECT_EQ(countDecision(run.decided, decision::kDuplicate), c.duplicated);
@@ -266,8 +275,9 @@ TEST(NetworkEmulator, DuplicatesAreExtraCopiesTheActuatorDrops) {
 }
 
 TEST(NetworkEmulator, ReorderedPacketsAreOvertaken) {
-  NetworkEmulator emulator(parse("seed: 6\ndelay: {model: constant, delay_s: 0.1}\n"
-                                 "reordering: {probability: 0.1, extra_delay_s: 0.12}"));
+  NetworkEmulator emulator(
+      parse("seed: 6\ndelay: {model: constant, delay_s: 0.1}\n"
+            "reordering: {probability: 0.1, extra_delay_s: 0.12}"));
   const EmulatorRun run = feed(emulator, 10000, 0.05);
   const auto& c = emulator.counters();
   EXPECT_EQ(countDecision(run.decided, decision::kReordered), c.reordered);
@@ -286,21 +296,24 @@ TEST(NetworkEmulator, ReorderedPacketsAreOvertaken) {
   for (const auto& e : run.released) {
     const bool is_overtaken = e.source_k < newest;
     auto overtakes = [&](int64_t s) { return s < 10000 && !reordered.count(s); };
-    const bool expected = reordered.count(e.source_k) && (overtakes(e.source_k + 1) || overtakes(e.source_k + 2));
+    const bool expected =
+        reordered.count(e.source_k) && (overtakes(e.source_k + 1) || overtakes(e.source_k + 2));
     EXPECT_EQ(is_overtaken, expected) << "s = " << e.source_k;
     overtaken += is_overtaken;
     newest = std::max(newest, e.source_k);
   }
   EXPECT_GT(overtaken, 0.95 * c.reordered);
-  EXPECT_EQ(actuatorCounters(run.released).dropped[static_cast<size_t>(DropReason::kOlder)], overtaken);
+  EXPECT_EQ(actuatorCounters(run.released).dropped[static_cast<size_t>(DropReason::kOlder)],
+            overtaken);
 }
 
 TEST(NetworkEmulator, ReleasesEveryCopyOnceInTimeOrderAndConservesPackets) {
-  NetworkEmulator emulator(parse("seed: 8\ndelay: {model: iid, delays_s: [0.0, 0.03, 0.4], "
-                                 "probabilities: [0.3, 0.5, 0.2]}\n"
-                                 "loss: {model: bernoulli, probability: 0.1}\n"
-                                 "duplication: {probability: 0.2, extra_delay_s: 0.0}\n"
-                                 "reordering: {probability: 0.15, extra_delay_s: 0.2}"));
+  NetworkEmulator emulator(
+      parse("seed: 8\ndelay: {model: iid, delays_s: [0.0, 0.03, 0.4], "
+            "probabilities: [0.3, 0.5, 0.2]}\n"
+            "loss: {model: bernoulli, probability: 0.1}\n"
+            "duplication: {probability: 0.2, extra_delay_s: 0.0}\n"
+            "reordering: {probability: 0.15, extra_delay_s: 0.2}"));
   Rng clock(99);
   std::map<uint64_t, double> scheduled;  // handle → t_out
   std::map<uint64_t, double> in_flight;  // scheduled, not yet released
@@ -341,7 +354,8 @@ TEST(NetworkEmulator, ReleasesEveryCopyOnceInTimeOrderAndConservesPackets) {
         in_flight.erase(e.handle);
         released.insert(e.handle);
       }
-      for (const auto& [handle, t_out] : in_flight) ASSERT_GT(t_out, now) << "copy " << handle << " held back";
+      for (const auto& [handle, t_out] : in_flight)
+        ASSERT_GT(t_out, now) << "copy " << handle << " held back";
       checkConservation();
     }
     t = t_next;
@@ -380,7 +394,8 @@ TEST(NetworkEmulator, MechanismsDrawFromSeparateStreams) {
 }
 
 TEST(NetworkEmulator, SeedMakesRunsReproducible) {
-  const std::string yaml = std::string(kMarkovYaml) + "loss: {model: bernoulli, probability: 0.1}\n";
+  const std::string yaml =
+      std::string(kMarkovYaml) + "loss: {model: bernoulli, probability: 0.1}\n";
   NetworkEmulator a(parse(yaml)), b(parse(yaml));
   EmulatorOptions other_seed = parse(yaml);
   other_seed.seed = 6;

@@ -38,8 +38,8 @@ TEST(Metrics, StepFiguresOnAKnownResponse) {
   EXPECT_NEAR(up.iae, 1.0 + 0.5 + 0.3 + 0.1 + 0.05 + 0.01, 1e-12);
   EXPECT_NEAR(up.steady_state_error, 0.0, 1e-12);
   const StepMetrics& down = m.steps[1];
-  EXPECT_NEAR(down.overshoot_pct, 10.0, 1e-12);     // undershoot below 0 on the way down
-  EXPECT_DOUBLE_EQ(down.settling_steps, 4.0);       // from k = 14 (0.03 at k = 13 is outside)
+  EXPECT_NEAR(down.overshoot_pct, 10.0, 1e-12);        // undershoot below 0 on the way down
+  EXPECT_DOUBLE_EQ(down.settling_steps, 4.0);          // from k = 14 (0.03 at k = 13 is outside)
   EXPECT_NEAR(down.steady_state_error, -0.01, 1e-12);  // last sample (10 % of 10)
   EXPECT_NEAR(m.overshoot_pct, 30.0, 1e-12);
   EXPECT_DOUBLE_EQ(m.settling_steps, 5.0);

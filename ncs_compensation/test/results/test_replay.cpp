@@ -5,10 +5,10 @@
 #include <string>
 
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/results/metrics.h"
 #include "ncs_compensation/results/replay.h"
 #include "ncs_compensation/results/results_writer.h"
-#include "ncs_compensation/loop/scenario.h"
 
 namespace ncs {
 namespace {
@@ -21,9 +21,10 @@ std::string scratchDir() {
 }
 
 // The offline run written as a ROS run would be (trajectory.csv + ages.csv).
-std::vector<AgeRecord> writeRun(const Scenario& s, const std::string& dir, const std::vector<int64_t>& ages) {
-  const LoopResult run = simulateLoop(Variant::kCompensated, s.plantModel(), s.predictor(), s.setpoint, ages,
-                                      s.loopOptions());
+std::vector<AgeRecord> writeRun(const Scenario& s, const std::string& dir,
+                                const std::vector<int64_t>& ages) {
+  const LoopResult run = simulateLoop(Variant::kCompensated, s.plantModel(), s.predictor(),
+                                      s.setpoint, ages, s.loopOptions());
   writeTrajectory(dir, run, computeMetrics(run));
   std::vector<AgeRecord> records;
   for (int64_t k = -s.warmup_steps; k < s.steps; ++k) {

@@ -4,8 +4,8 @@
 #include <sstream>
 
 #include "ncs_compensation/common/matrix_format.h"
-#include "ncs_compensation/results/results_writer.h"
 #include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/results/results_writer.h"
 
 namespace ncs {
 namespace {
@@ -23,7 +23,8 @@ TEST(ResultsWriter, WritesTheContractAndReadsItBackExactly) {
   std::vector<LoopResult> results;
   std::vector<RunMetrics> metrics;
   for (Variant v : allVariants()) {
-    results.push_back(simulateLoop(v, s.plantModel(), s.predictor(), s.setpoint, ages, s.loopOptions()));
+    results.push_back(
+        simulateLoop(v, s.plantModel(), s.predictor(), s.setpoint, ages, s.loopOptions()));
     metrics.push_back(computeMetrics(results.back()));
   }
   const std::string dir = ::testing::TempDir() + "/ncs_results_test";

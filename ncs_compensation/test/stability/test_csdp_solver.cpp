@@ -60,7 +60,8 @@ TEST(CsdpSolver, AStrayParamFileInTheWorkingDirectoryHasNoEffect) {
 
 TEST(CsdpSolver, ACsdpExitBecomesAClearErrorAndTheValidatorCatchesItFirst) {
   SdpProblem p = smallProblem();
-  p.A.push_back({});  // a variable that appears nowhere: CSDP exit(206)s on such an "empty constraint"
+  p.A.push_back(
+      {});  // a variable that appears nowhere: CSDP exit(206)s on such an "empty constraint"
   p.objective = Eigen::Vector3d(1.0, 1.0, 0.0);
   SdpSettings unchecked;
   unchecked.check_input = false;
@@ -80,7 +81,8 @@ TEST(CsdpSolver, ABadReturnCodeIsAnError) {
   SdpSettings settings;
   settings.max_iterations = 1;  // cannot converge in one step
   const std::string message = expectSolverError([&] { solveSdp(smallProblem(), settings); });
-  EXPECT_NE(message.find("CSDP returned code 4 (maximum iterations reached)"), std::string::npos) << message;
+  EXPECT_NE(message.find("CSDP returned code 4 (maximum iterations reached)"), std::string::npos)
+      << message;
 }
 
 TEST(IsolatedCall, ChildFailuresBecomeClearErrorsAndTheDirectoryIsRemoved) {
@@ -95,43 +97,68 @@ TEST(IsolatedCall, ChildFailuresBecomeClearErrorsAndTheDirectoryIsRemoved) {
   options.explain_exit = [](int code) { return code == 42 ? "the answer" : ""; };
 
   std::string seen_dir;
-  const IsolatedOutcome ok = runIsolated("ok", [&](const std::string& dir) {
-    std::printf("hello from the child\n");
-    return dir;
-  }, options);
+  const IsolatedOutcome ok = runIsolated(
+      "ok",
+      [&](const std::string& dir) {
+        std::printf("hello from the child\n");
+        return dir;
+      },
+      options);
   EXPECT_EQ(ok.payload.rfind(tmp + "/ncs_solver_", 0), 0u) << ok.payload;
   EXPECT_NE(ok.log.find("hello from the child"), std::string::npos);
 
-  std::string m = expectSolverError([&] { runIsolated("exiting", [](const std::string&) -> std::string {
-    std::printf("about to exit\n");
-    std::exit(42);
-  }, options); });
-  EXPECT_NE(m.find("exiting: the solver process exited with code 42 (the answer)"), std::string::npos) << m;
+  std::string m = expectSolverError([&] {
+    runIsolated(
+        "exiting",
+        [](const std::string&) -> std::string {
+          std::printf("about to exit\n");
+          std::exit(42);
+        },
+        options);
+  });
+  EXPECT_NE(m.find("exiting: the solver process exited with code 42 (the answer)"),
+            std::string::npos)
+      << m;
   EXPECT_NE(m.find("about to exit"), std::string::npos) << m;
 
-  m = expectSolverError([&] { runIsolated("crashing", [](const std::string&) -> std::string {
-    // The default action, so the child dies of the signal also under AddressSanitizer, whose
-    // SIGSEGV handler would otherwise report the deliberate crash and exit with code 1.
-    ::signal(SIGSEGV, SIG_DFL);
-    ::raise(SIGSEGV);
-    return "";
-  }, options); });
+  m = expectSolverError([&] {
+    runIsolated(
+        "crashing",
+        [](const std::string&) -> std::string {
+          // The default action, so the child dies of the signal also under AddressSanitizer, whose
+          // SIGSEGV handler would otherwise report the deliberate crash and exit with code 1.
+          ::signal(SIGSEGV, SIG_DFL);
+          ::raise(SIGSEGV);
+          return "";
+        },
+        options);
+  });
   EXPECT_NE(m.find("killed by signal 11"), std::string::npos) << m;
 
-  m = expectSolverError([&] { runIsolated("hanging", [](const std::string&) -> std::string {
-    ::sleep(30);
-    return "";
-  }, options); });
+  m = expectSolverError([&] {
+    runIsolated(
+        "hanging",
+        [](const std::string&) -> std::string {
+          ::sleep(30);
+          return "";
+        },
+        options);
+  });
   EXPECT_NE(m.find("no result within the time limit"), std::string::npos) << m;
 
-  m = expectSolverError([&] { runIsolated("throwing", [](const std::string&) -> std::string {
-    throw std::runtime_error("boom");
-  }, options); });
+  m = expectSolverError([&] {
+    runIsolated(
+        "throwing", [](const std::string&) -> std::string { throw std::runtime_error("boom"); },
+        options);
+  });
   EXPECT_NE(m.find("code 122 (the work threw an exception)"), std::string::npos) << m;
   EXPECT_NE(m.find("boom"), std::string::npos) << m;
 
   EXPECT_TRUE(std::filesystem::is_empty(tmp)) << "temporary directories left behind in " << tmp;
-  if (old) setenv("TMPDIR", saved.c_str(), 1); else unsetenv("TMPDIR");
+  if (old)
+    setenv("TMPDIR", saved.c_str(), 1);
+  else
+    unsetenv("TMPDIR");
 }
 
 TEST(CsdpVersion, IsTheInstalledPackagesUpstreamVersion) {

@@ -5,10 +5,10 @@
 #include <algorithm>
 
 #include "ncs_compensation/common/config_error.h"
-#include "ncs_compensation/stability/extended_model.h"
-#include "ncs_compensation/loop/loop_simulator.h"
 #include "ncs_compensation/common/rng.h"
+#include "ncs_compensation/loop/loop_simulator.h"
 #include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/stability/extended_model.h"
 
 namespace ncs {
 namespace {
@@ -40,7 +40,7 @@ struct Loop {
   LoopOptions options;
   std::vector<int64_t> ages;  // k = −W..N−1
   LoopResult result;
-  int64_t pulse_end = 0;      // h(t) = 0 for t >= pulse_end
+  int64_t pulse_end = 0;  // h(t) = 0 for t >= pulse_end
 
   int64_t age(int64_t k) const { return ages[static_cast<size_t>(k + options.warmup_steps)]; }
   const Eigen::VectorXd& x(int64_t k) const { return result.rows[static_cast<size_t>(k)].x; }
@@ -48,7 +48,8 @@ struct Loop {
   /// Z(k) from the simulation: X(k) and the controller's own X̂(k|k−i) (Predictor::predict).
   Eigen::VectorXd z(int64_t k, int m) const {
     std::vector<Eigen::VectorXd> predictions;
-    for (int i = 1; i <= m; ++i) predictions.push_back(predictor.predict(k - i, x(k - i), setpoint).x.col(i));
+    for (int i = 1; i <= m; ++i)
+      predictions.push_back(predictor.predict(k - i, x(k - i), setpoint).x.col(i));
     return extendedState(x(k), predictions);
   }
 };
@@ -75,7 +76,8 @@ PlantMatrices randomPlant(int n, int q, Rng& rng) {
   p.A = randomMatrix(n, n, rng, 0.8);
   p.B = randomMatrix(n, q, rng);
   p.C = randomMatrix(1 + static_cast<int>(rng.uniform() * 2.0), n, rng);
-  const int s1 = 1 + static_cast<int>(rng.uniform() * 2.0), s2 = 1 + static_cast<int>(rng.uniform() * 2.0);
+  const int s1 = 1 + static_cast<int>(rng.uniform() * 2.0),
+            s2 = 1 + static_cast<int>(rng.uniform() * 2.0);
   p.D = randomMatrix(n, s1, rng, 0.5);
   p.E1 = randomMatrix(s2, n, rng, 0.5);
   p.E2 = randomMatrix(s2, q, rng, 0.5);
@@ -83,9 +85,9 @@ PlantMatrices randomPlant(int n, int q, Rng& rng) {
 }
 
 struct Residuals {
-  double one_step = 0.0;     ///< max_k ‖Z(k+1) − Π(r_k) Z(k)‖ / ‖Z(k+1)‖ (Z from the simulation)
-  double propagated = 0.0;   ///< max_k ‖Z_sim(k) − Π…Π Z_sim(k0)‖ / max_k ‖Z_sim(k)‖
-  Eigen::VectorXd worst;     ///< the one-step residual with the largest norm
+  double one_step = 0.0;  ///< max_k ‖Z(k+1) − Π(r_k) Z(k)‖ / ‖Z(k+1)‖ (Z from the simulation)
+  double propagated = 0.0;  ///< max_k ‖Z_sim(k) − Π…Π Z_sim(k0)‖ / max_k ‖Z_sim(k)‖
+  Eigen::VectorXd worst;    ///< the one-step residual with the largest norm
 };
 
 Residuals compare(const Loop& loop, const ExtendedModel& model, int64_t k0, int64_t k1) {
@@ -97,7 +99,8 @@ Residuals compare(const Loop& loop, const ExtendedModel& model, int64_t k0, int6
   for (int64_t k = k0; k <= k1; ++k) sim.push_back(loop.z(k, m));
   for (const auto& z : sim) scale = std::max(scale, z.norm());
   for (int64_t k = k0; k < k1; ++k) {
-    const Eigen::MatrixXd Pi = model.Pi(static_cast<int>(loop.age(k)), loop.plant.uncertainty().at(k));
+    const Eigen::MatrixXd Pi =
+        model.Pi(static_cast<int>(loop.age(k)), loop.plant.uncertainty().at(k));
     const Eigen::VectorXd& zk = sim[static_cast<size_t>(k - k0)];
     const Eigen::VectorXd& znext = sim[static_cast<size_t>(k + 1 - k0)];
     const Eigen::VectorXd residual = znext - Pi * zk;
@@ -128,9 +131,9 @@ TEST(ExtendedModel, DerivedModelReproducesTheSimulatedLoopForRandomPlants) {
           const int64_t steps = 40;
           // Ages 1..m as the paper's P^r; every other case also lets age 0 (a fresh packet) in.
           const int lo = (cases % 2 == 0) ? 1 : 0;
-          const Loop loop = makeLoop(pm, uo, K, m,
-                                     admissibleAges(static_cast<size_t>(steps + m + 1), lo, m, rng),
-                                     steps, rng);
+          const Loop loop =
+              makeLoop(pm, uo, K, m, admissibleAges(static_cast<size_t>(steps + m + 1), lo, m, rng),
+                       steps, rng);
           const ExtendedModel model(pm, K, m, Formulation::kDerived, "test");
           // From k0 on every packet in Z (sources k−m .. k) was computed with h = 0.
           const Residuals r = compare(loop, model, loop.pulse_end + m, steps - 1);

@@ -5,20 +5,23 @@
 #include <cmath>
 
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/common/rng.h"
+#include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/stability/lmi_condition.h"
 #include "ncs_compensation/stability/ms_stability.h"
-#include "ncs_compensation/common/rng.h"
-#include "ncs_compensation/loop/scenario.h"
-#include "ncs_compensation/common/yaml_reader.h"
 
 namespace ncs {
 namespace {
 
-Scenario paper() { return loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml"); }
+Scenario paper() {
+  return loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
+}
 
 LmiData paperData(double gamma, Formulation f = Formulation::kDerived) {
   const Scenario s = paper();
-  return makeLmiData(ExtendedModel(scaleUncertainty(s.plant, gamma), s.K, s.m, f, "paper"), s.age_chain);
+  return makeLmiData(ExtendedModel(scaleUncertainty(s.plant, gamma), s.K, s.m, f, "paper"),
+                     s.age_chain);
 }
 
 Eigen::MatrixXd randomMatrix(int rows, int cols, Rng& rng) {
@@ -68,10 +71,12 @@ TEST(LmiCondition, SdpBlocksAreTIMinusMiAtAnyPoint) {
   for (const auto& P : c.P) trace += P.trace();
   EXPECT_NEAR(trace, 1.0, 1e-12);  // the eliminated entry carries the normalization
   for (int i = 0; i < d.modes(); ++i) {
-    const Eigen::MatrixXd expected =
-        t * Eigen::MatrixXd::Identity(d.blockSize(), d.blockSize()) - lmiMatrix(d, i, c.P, c.epsilon(i));
+    const Eigen::MatrixXd expected = t * Eigen::MatrixXd::Identity(d.blockSize(), d.blockSize()) -
+                                     lmiMatrix(d, i, c.P, c.epsilon(i));
     EXPECT_LT((evaluateBlock(p, i, y) - expected).cwiseAbs().maxCoeff(), 1e-12) << "mode " << i;
-    EXPECT_LT((evaluateBlock(p, d.modes() + i, y) - c.P[static_cast<size_t>(i)]).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT(
+        (evaluateBlock(p, d.modes() + i, y) - c.P[static_cast<size_t>(i)]).cwiseAbs().maxCoeff(),
+        1e-12);
   }
   EXPECT_LT((evaluateBlock(p, 2 * d.modes(), y).diagonal() - c.epsilon).norm(), 1e-15);
 }
@@ -143,7 +148,8 @@ TEST(LmiCondition, CompactFormGivesTheVerdictOfTheReferenceForm) {
       P.row(i) /= P.row(i).sum();
     }
     const MarkovChain chain({1, 2, 3}, P, "test");
-    std::vector<Eigen::MatrixXd> modes = {randomMatrix(3, 3, rng), randomMatrix(3, 3, rng), randomMatrix(3, 3, rng)};
+    std::vector<Eigen::MatrixXd> modes = {randomMatrix(3, 3, rng), randomMatrix(3, 3, rng),
+                                          randomMatrix(3, 3, rng)};
     const double c = std::sqrt((trial % 2 ? 1.2 : 0.85) / meanSquareStability(modes, chain).radius);
     LmiData d;
     d.states = {1, 2, 3};
@@ -161,11 +167,11 @@ TEST(LmiCondition, CompactFormRobustnessMarginEqualsTheReference) {
   const Scenario s = paper();
   RobustnessOptions options;
   options.gamma_max = 4.0;
-  const RobustnessResult compact =
-      robustnessMargin(s.plant, s.K, s.m, Formulation::kDerived, s.age_chain, SdpSettings{}, options);
+  const RobustnessResult compact = robustnessMargin(s.plant, s.K, s.m, Formulation::kDerived,
+                                                    s.age_chain, SdpSettings{}, options);
   options.verdict.form = LmiForm::kReference;
-  const RobustnessResult full =
-      robustnessMargin(s.plant, s.K, s.m, Formulation::kDerived, s.age_chain, SdpSettings{}, options);
+  const RobustnessResult full = robustnessMargin(s.plant, s.K, s.m, Formulation::kDerived,
+                                                 s.age_chain, SdpSettings{}, options);
   EXPECT_NEAR(compact.gamma, full.gamma, 1e-3);
   EXPECT_NEAR(compact.gamma, 0.714, 1e-3);
 }
@@ -204,8 +210,11 @@ TEST(LmiCondition, AFeasibleCertificateGivesARobustLyapunovDecrease) {
       for (int j = 0; j < d.modes(); ++j) Sbar += d.P(i, j) * S[static_cast<size_t>(j)];
       const Eigen::MatrixXd Pi = model.Pi(d.states[static_cast<size_t>(i)], F);
       const Eigen::MatrixXd decrease = Pi.transpose() * Sbar * Pi - S[static_cast<size_t>(i)];
-      EXPECT_LT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (decrease + decrease.transpose()))
-                    .eigenvalues().maxCoeff(), 0.0);
+      EXPECT_LT(
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (decrease + decrease.transpose()))
+              .eigenvalues()
+              .maxCoeff(),
+          0.0);
     }
   }
   // Homogeneity: any positive multiple is a certificate too.
@@ -216,7 +225,8 @@ TEST(LmiCondition, AFeasibleCertificateGivesARobustLyapunovDecrease) {
 }
 
 TEST(LmiCondition, ThePapersPrintedCertificateDoesNotSatisfyEighteen) {
-  const Certificate c = readCertificate(YamlReader::fromFile(NCS_CONFIG_DIR "/paper_certificate.yaml"));
+  const Certificate c =
+      readCertificate(YamlReader::fromFile(NCS_CONFIG_DIR "/paper_certificate.yaml"));
   ASSERT_EQ(c.states, (std::vector<int>{1, 2, 3}));
   EXPECT_DOUBLE_EQ(c.P[0](2, 3), -51.1510);
   EXPECT_DOUBLE_EQ(c.P[2](7, 7), 186.2531);
@@ -226,12 +236,15 @@ TEST(LmiCondition, ThePapersPrintedCertificateDoesNotSatisfyEighteen) {
     const CertificateCheck check = checkCertificate(d, c, "paper_certificate.yaml", true);
     EXPECT_FALSE(check.satisfied);
     for (int i = 0; i < 3; ++i) {
-      EXPECT_EQ(check.asymmetry[static_cast<size_t>(i)], 0.0);        // symmetric as printed
+      EXPECT_EQ(check.asymmetry[static_cast<size_t>(i)], 0.0);           // symmetric as printed
       EXPECT_GT(check.min_eigenvalues_P[static_cast<size_t>(i)], 0.03);  // and positive definite
-      EXPECT_GT(check.max_eigenvalues[static_cast<size_t>(i)], 0.25) << toString(f) << " mode " << i;
+      EXPECT_GT(check.max_eigenvalues[static_cast<size_t>(i)], 0.25)
+          << toString(f) << " mode " << i;
       // Not even the best ε_i rescues the printed P_i.
-      EXPECT_GT(check.best_max_eigenvalues[static_cast<size_t>(i)], 1e-3) << toString(f) << " mode " << i;
-      EXPECT_LE(check.best_max_eigenvalues[static_cast<size_t>(i)], check.max_eigenvalues[static_cast<size_t>(i)]);
+      EXPECT_GT(check.best_max_eigenvalues[static_cast<size_t>(i)], 1e-3)
+          << toString(f) << " mode " << i;
+      EXPECT_LE(check.best_max_eigenvalues[static_cast<size_t>(i)],
+                check.max_eigenvalues[static_cast<size_t>(i)]);
     }
     // They do certify the nominal jump system: Π̄_iᵀ (Σ_j P_ij P_j⁻¹) Π̄_i − P_i⁻¹ < 0.
     for (int i = 0; i < 3; ++i) {
@@ -239,7 +252,10 @@ TEST(LmiCondition, ThePapersPrintedCertificateDoesNotSatisfyEighteen) {
       for (int j = 0; j < 3; ++j) Sbar += d.P(i, j) * c.P[static_cast<size_t>(j)].inverse();
       const Eigen::MatrixXd& Pi = d.nominal[static_cast<size_t>(i)];
       const Eigen::MatrixXd L = Pi.transpose() * Sbar * Pi - c.P[static_cast<size_t>(i)].inverse();
-      EXPECT_LT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (L + L.transpose())).eigenvalues().maxCoeff(), 0.0);
+      EXPECT_LT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (L + L.transpose()))
+                    .eigenvalues()
+                    .maxCoeff(),
+                0.0);
     }
   }
 }
@@ -260,7 +276,8 @@ TEST(LmiCondition, BadCertificatesAreRefusedNamingFileKeyAndRule) {
     EXPECT_NE(e.rule().find("N = n(m+1) = 8"), std::string::npos);
   }
   try {
-    readCertificate(YamlReader::fromString("modes:\n  - {age: 1, epsilon: 0.1, P: [[1, 2, 3], [4, 5, 6]]}\n", "c.yaml"));
+    readCertificate(YamlReader::fromString(
+        "modes:\n  - {age: 1, epsilon: 0.1, P: [[1, 2, 3], [4, 5, 6]]}\n", "c.yaml"));
     FAIL() << "non-square P accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("c.yaml"), std::string::npos) << e.what();

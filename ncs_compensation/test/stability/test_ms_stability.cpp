@@ -4,8 +4,8 @@
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/common/rng.h"
-#include "ncs_compensation/stability/ms_stability.h"
 #include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/stability/ms_stability.h"
 
 namespace ncs {
 namespace {
@@ -30,14 +30,16 @@ TEST(MeanSquare, StableModesCanMakeAnUnstableJumpSystem) {
 }
 
 TEST(MeanSquare, UnstableModesCanMakeAStableJumpSystem) {
-  Eigen::MatrixXd A1 = Eigen::Vector2d(2.0, 0.1).asDiagonal(), A2 = Eigen::Vector2d(0.1, 2.0).asDiagonal();
+  Eigen::MatrixXd A1 = Eigen::Vector2d(2.0, 0.1).asDiagonal(),
+                  A2 = Eigen::Vector2d(0.1, 2.0).asDiagonal();
   const MarkovChain chain = chain2(0.1, 0.1);
   const MeanSquareResult r = meanSquareStability({A1, A2}, chain);
   EXPECT_NEAR(r.mode_radii[0], 2.0, 1e-12);
   EXPECT_NEAR(r.mode_radii[1], 2.0, 1e-12);
   // Diagonal modes decouple: coordinate c obeys the scalar jump system with a_i = A_i(c, c),
   // whose second moment operator is Pᵀ diag(a_i²) (2×2, the same for both coordinates here).
-  Eigen::MatrixXd scalar = chain.transitionMatrix().transpose() * Eigen::Vector2d(4.0, 0.01).asDiagonal();
+  Eigen::MatrixXd scalar =
+      chain.transitionMatrix().transpose() * Eigen::Vector2d(4.0, 0.01).asDiagonal();
   EXPECT_NEAR(r.radius, spectralRadius(scalar), 1e-9);
   EXPECT_LT(r.radius, 1.0);
   EXPECT_TRUE(r.stable());
@@ -48,7 +50,8 @@ TEST(MeanSquare, AModeNoTransitionEntersDoesNotCount) {
   Eigen::MatrixXd P(3, 3);
   P << 0.5, 0.5, 0.0, 0.5, 0.5, 0.0, 0.5, 0.5, 0.0;
   const MarkovChain with(std::vector<int>{1, 2, 3}, P, "test");
-  Eigen::MatrixXd a = Eigen::MatrixXd::Constant(1, 1, 0.9), b = Eigen::MatrixXd::Constant(1, 1, 0.3),
+  Eigen::MatrixXd a = Eigen::MatrixXd::Constant(1, 1, 0.9),
+                  b = Eigen::MatrixXd::Constant(1, 1, 0.3),
                   wild = Eigen::MatrixXd::Constant(1, 1, 50.0);
   const MeanSquareResult r = meanSquareStability({a, b, wild}, with);
   Eigen::MatrixXd P2(2, 2);
@@ -83,7 +86,8 @@ TEST(MeanSquare, OperatorPropagatesTheExactSecondMoments) {
   Eigen::VectorXd q(S * N * N);
   const Eigen::VectorXd pi0 = Eigen::Vector3d(0.2, 0.3, 0.5);
   const Eigen::MatrixXd zz = z0 * z0.transpose();
-  for (Eigen::Index i = 0; i < S; ++i) q.segment(i * N * N, N * N) = pi0(i) * Eigen::Map<const Eigen::VectorXd>(zz.data(), N * N);
+  for (Eigen::Index i = 0; i < S; ++i)
+    q.segment(i * N * N, N * N) = pi0(i) * Eigen::Map<const Eigen::VectorXd>(zz.data(), N * N);
   const Eigen::VectorXd predicted = T * (T * (T * q));
   Eigen::VectorXd exact = Eigen::VectorXd::Zero(S * N * N);
   const Eigen::MatrixXd& P = s.age_chain.transitionMatrix();
@@ -121,7 +125,8 @@ TEST(MeanSquare, RadiusIsNotAlwaysTheClosedLoopRadiusSquared) {
   const ExtendedModel model(s.plant, K, s.m, Formulation::kDerived, "fast gain");
   const double closed = spectralRadius(s.plant.A - s.plant.B * K);
   for (MsMethod method : {MsMethod::kKrylov, MsMethod::kDense}) {
-    const MeanSquareResult r = meanSquareStability(nominalModes(model, s.age_chain), s.age_chain, method);
+    const MeanSquareResult r =
+        meanSquareStability(nominalModes(model, s.age_chain), s.age_chain, method);
     EXPECT_NEAR(closed * closed, 0.5360510, 1e-6);
     EXPECT_NEAR(r.radius, 0.8464233, 1e-6) << toString(method);
     EXPECT_GT(r.radius, closed * closed + 0.3);
@@ -140,7 +145,8 @@ TEST(MeanSquare, KrylovRadiusEqualsTheDenseOneOnRandomSystems) {
     const int s = 1 + trial % 4, N = 1 + trial % 5;
     Eigen::MatrixXd P(s, s);
     for (int i = 0; i < s; ++i) {
-      for (int j = 0; j < s; ++j) P(i, j) = rng.uniform(0.0, 1.0) < 0.3 ? 0.0 : rng.uniform(0.0, 1.0);
+      for (int j = 0; j < s; ++j)
+        P(i, j) = rng.uniform(0.0, 1.0) < 0.3 ? 0.0 : rng.uniform(0.0, 1.0);
       if (P.row(i).sum() == 0.0) P(i, i) = 1.0;
       P.row(i) /= P.row(i).sum();
     }
@@ -175,8 +181,9 @@ TEST(MeanSquare, BadInputIsRefused) {
     EXPECT_NE(e.rule().find("square"), std::string::npos);
   }
   EXPECT_THROW(meanSquareStability({Eigen::MatrixXd::Ones(2, 2)}, chain), ConfigError);
-  EXPECT_THROW(meanSquareStability({Eigen::MatrixXd::Ones(2, 2), Eigen::MatrixXd::Ones(3, 3)}, chain),
-               ConfigError);
+  EXPECT_THROW(
+      meanSquareStability({Eigen::MatrixXd::Ones(2, 2), Eigen::MatrixXd::Ones(3, 3)}, chain),
+      ConfigError);
   Eigen::MatrixXd bad(2, 2);
   bad << 0.5, 0.6, 0.5, 0.5;
   EXPECT_THROW(MarkovChain({1, 2}, bad, "fit.yaml"), ConfigError);

@@ -5,8 +5,8 @@
 #include <fstream>
 
 #include "ncs_compensation/common/config_error.h"
-#include "ncs_compensation/stability/stability_analysis.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/stability/stability_analysis.h"
 
 namespace ncs {
 namespace {
@@ -28,23 +28,26 @@ ConfigError expectConfigError(const std::function<void()>& f) {
 }
 
 TEST(StabilityAnalysis, ChainFileReadsStatesAndMatrixAndIgnoresOtherKeys) {
-  const std::string path = writeTemp("fit_ok.yaml",
-                                     "states: [1, 2, 3]\ntransition_matrix: [[0.5, 0.5, 0], [0.2, 0.3, 0.5], [0.1, 0.4, 0.5]]\n"
-                                     "log_likelihood: -12.5\nconfidence: {lower: [[0]]}\n");
+  const std::string path = writeTemp(
+      "fit_ok.yaml",
+      "states: [1, 2, 3]\ntransition_matrix: [[0.5, 0.5, 0], [0.2, 0.3, 0.5], [0.1, 0.4, 0.5]]\n"
+      "log_likelihood: -12.5\nconfidence: {lower: [[0]]}\n");
   const MarkovChain chain = loadChainFile(path);
   EXPECT_EQ(chain.states(), (std::vector<int>{1, 2, 3}));
   EXPECT_DOUBLE_EQ(chain.transitionMatrix()(2, 1), 0.4);
 }
 
 TEST(StabilityAnalysis, ChainFileErrorsNameFileKeyValueAndRule) {
-  const std::string bad = writeTemp("fit_bad.yaml", "states: [1, 2]\ntransition_matrix: [[0.5, 0.6], [0.5, 0.5]]\n");
+  const std::string bad =
+      writeTemp("fit_bad.yaml", "states: [1, 2]\ntransition_matrix: [[0.5, 0.6], [0.5, 0.5]]\n");
   ConfigError e = expectConfigError([&] { loadChainFile(bad); });
   EXPECT_EQ(e.where(), bad + ": transition_matrix[0]");
   EXPECT_NE(e.rule().find("must sum to 1"), std::string::npos) << e.what();
   const std::string missing = writeTemp("fit_missing.yaml", "transition_matrix: [[1]]\n");
   e = expectConfigError([&] { loadChainFile(missing); });
   EXPECT_NE(std::string(e.what()).find("states"), std::string::npos) << e.what();
-  const std::string shape = writeTemp("fit_shape.yaml", "states: [1, 2]\ntransition_matrix: [[1, 0]]\n");
+  const std::string shape =
+      writeTemp("fit_shape.yaml", "states: [1, 2]\ntransition_matrix: [[1, 0]]\n");
   e = expectConfigError([&] { loadChainFile(shape); });
   EXPECT_NE(e.rule().find("2x2"), std::string::npos) << e.what();
 }
@@ -72,7 +75,8 @@ TEST(StabilityAnalysis, MonteCarloIsSeededAndExactForAOneModeChain) {
   const MonteCarloResult b = monteCarloMeanSquare(model, plant.uncertainty(), s.age_chain, o);
   EXPECT_EQ(a.final_mean_sq, b.final_mean_sq);
   o.seed = 2;
-  EXPECT_NE(monteCarloMeanSquare(model, plant.uncertainty(), s.age_chain, o).final_mean_sq, a.final_mean_sq);
+  EXPECT_NE(monteCarloMeanSquare(model, plant.uncertainty(), s.age_chain, o).final_mean_sq,
+            a.final_mean_sq);
   ASSERT_EQ(a.checkpoints.size(), 4u);
   EXPECT_EQ(a.checkpoints[0].first, 10);
   EXPECT_EQ(a.checkpoints[3].first, 40);

@@ -21,9 +21,9 @@
 
 #include "ncs_compensation/AppliedControl.h"
 #include "ncs_compensation/Measurement.h"
-#include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/ros/runtime/loop_node_base.h"
+#include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_plant/plant_simulator.h"
 
 namespace ncs {
@@ -32,9 +32,9 @@ class YamlReader;
 
 /// Private parameters of the plant node (config/plant.yaml).
 struct PlantNodeOptions {
-  double start_delay_s = 1.0;           ///< wait after the local connections are up, s (>= 0)
-  double connection_timeout_s = 30.0;   ///< give up waiting for subscribers after this long, s (> 0)
-  int expected_subscribers = 2;         ///< subscribers of `measurement` to wait for (>= 0)
+  double start_delay_s = 1.0;          ///< wait after the local connections are up, s (>= 0)
+  double connection_timeout_s = 30.0;  ///< give up waiting for subscribers after this long, s (> 0)
+  int expected_subscribers = 2;        ///< subscribers of `measurement` to wait for (>= 0)
 };
 PlantNodeOptions parsePlantOptions(const YamlReader& r);
 
@@ -54,20 +54,22 @@ class PlantNode : public LoopNodeBase {
   PlantNodeOptions options_;
   uint64_t session_;
 
-  std::mutex mutex_;  // guards the applied values and the counters
+  std::mutex mutex_;                            // guards the applied values and the counters
   std::map<int64_t, Eigen::VectorXd> applied_;  // the actuator's value per instant
   uint64_t samples_published_ = 0;
   uint64_t applied_received_ = 0;
-  uint64_t applied_stale_ = 0;     // other plant session or an instant already stepped
+  uint64_t applied_stale_ = 0;  // other plant session or an instant already stepped
   uint64_t applied_duplicate_ = 0;
   uint64_t applied_malformed_ = 0;  // u not q finite values: refused, so it cannot take the slot
-  uint64_t applied_future_ = 0;     // an instant more than a period ahead of the grid: not the actuator's
+  uint64_t applied_future_ =
+      0;  // an instant more than a period ahead of the grid: not the actuator's
   std::unique_ptr<PlantSimulator> sim_;
   int64_t last_stepped_k_;
-  ros::Time t0_;             // t_0 of the grid, zero until the run starts
+  ros::Time t0_;  // t_0 of the grid, zero until the run starts
 
   ros::Subscriber applied_sub_;
-  std::unique_ptr<ChannelSender<ncs_compensation::Measurement>> measurement_out_;  // ROS, + DDS if set
+  std::unique_ptr<ChannelSender<ncs_compensation::Measurement>>
+      measurement_out_;  // ROS, + DDS if set
 };
 
 }  // namespace ncs

@@ -41,8 +41,8 @@ struct Sample {
 
 /// What happened in one plant step.
 struct PlantStep {
-  int64_t k = 0;            ///< the instant whose input was applied
-  Eigen::VectorXd u;        ///< input actually used
+  int64_t k = 0;      ///< the instant whose input was applied
+  Eigen::VectorXd u;  ///< input actually used
   bool deadline_miss = false;
 };
 

@@ -24,11 +24,12 @@ double chiSquareSurvival(double statistic, double dof);
 
 /// Outcome of a Pearson test.
 struct ChiSquareResult {
-  double statistic = 0.0;     ///< Σ (O − E)² / E over the cells with positive probability
-  int dof = 0;                ///< degrees of freedom (positive cells − 1, summed over rows)
-  double p_value = 1.0;       ///< Pr{χ²_dof ≥ statistic}; 0 when an impossible cell was observed
-  double min_expected = 0.0;  ///< smallest expected count E of a tested cell (approximation needs ≳ 5)
-  uint64_t impossible = 0;    ///< observations in cells of probability 0 (structural zeros)
+  double statistic = 0.0;  ///< Σ (O − E)² / E over the cells with positive probability
+  int dof = 0;             ///< degrees of freedom (positive cells − 1, summed over rows)
+  double p_value = 1.0;    ///< Pr{χ²_dof ≥ statistic}; 0 when an impossible cell was observed
+  double min_expected =
+      0.0;  ///< smallest expected count E of a tested cell (approximation needs ≳ 5)
+  uint64_t impossible = 0;  ///< observations in cells of probability 0 (structural zeros)
 };
 
 /**
@@ -41,8 +42,8 @@ ChiSquareResult chiSquareGoodnessOfFit(const Eigen::VectorXd& observed,
                                        const Eigen::VectorXd& probabilities);
 
 /**
- * @brief Test of realized transition counts against a transition matrix (eq. (6) for the age chain):
- *        one goodness-of-fit per visited row, statistics and degrees of freedom added.
+ * @brief Test of realized transition counts against a transition matrix (eq. (6) for the age
+ * chain): one goodness-of-fit per visited row, statistics and degrees of freedom added.
  * @param counts counts(i, j) = number of observed transitions i → j
  * @param P      hypothesized row-stochastic matrix, same shape
  * @throws std::invalid_argument on shape mismatch or negative counts

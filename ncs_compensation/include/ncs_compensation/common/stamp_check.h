@@ -1,13 +1,14 @@
 /**
  * @file stamp_check.h
- * @brief Plausibility of a message's sample stamp t_k at its receiver (docs/testing.md "Reliability").
+ * @brief Plausibility of a message's sample stamp t_k at its receiver (docs/testing.md
+ * "Reliability").
  *
- * The stamps are carried and logged, never used to pick a control value (docs/design.md §1), but the
- * actuator anchors its sampling grid on t_k (t_0 = t_k − kT) and the age model of the delay proxy
- * releases packet s at t_s + (k_s − s)T + ...: a zero, far-past or far-future stamp would move the
- * grid or hold a packet for ever. Every receiver of Measurement and ControlPacket therefore
- * refuses (and counts by reason) a stamp that is zero, more than StampLimits::max_lead_s ahead of
- * its own clock, or more than StampLimits::max_age_s behind it.
+ * The stamps are carried and logged, never used to pick a control value (docs/design.md §1), but
+ * the actuator anchors its sampling grid on t_k (t_0 = t_k − kT) and the age model of the delay
+ * proxy releases packet s at t_s + (k_s − s)T + ...: a zero, far-past or far-future stamp would
+ * move the grid or hold a packet for ever. Every receiver of Measurement and ControlPacket
+ * therefore refuses (and counts by reason) a stamp that is zero, more than StampLimits::max_lead_s
+ * ahead of its own clock, or more than StampLimits::max_age_s behind it.
  */
 #pragma once
 

@@ -24,13 +24,14 @@ struct FitSource {
 };
 
 /// The whole fit.yaml document.
-std::string fitYaml(const FitSource& source, const TransitionStatistics& stats, const MarkovFitOptions& options,
-                    const MarkovFitResult& result);
+std::string fitYaml(const FitSource& source, const TransitionStatistics& stats,
+                    const MarkovFitOptions& options, const MarkovFitResult& result);
 /// Writes fitYaml() to @p path; throws std::runtime_error naming the path when it cannot.
-void writeFitYaml(const std::string& path, const FitSource& source, const TransitionStatistics& stats,
-                  const MarkovFitOptions& options, const MarkovFitResult& result);
+void writeFitYaml(const std::string& path, const FitSource& source,
+                  const TransitionStatistics& stats, const MarkovFitOptions& options,
+                  const MarkovFitResult& result);
 /// The human-readable table printed on stdout.
-std::string fitTable(const FitSource& source, const TransitionStatistics& stats, const MarkovFitOptions& options,
-                     const MarkovFitResult& result);
+std::string fitTable(const FitSource& source, const TransitionStatistics& stats,
+                     const MarkovFitOptions& options, const MarkovFitResult& result);
 
 }  // namespace ncs

@@ -27,8 +27,8 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
-#include <tuple>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace ncs {
@@ -44,11 +44,11 @@ ChainStructure parseChainStructure(const std::string& text, const std::string& w
 const char* chainStructureName(ChainStructure structure);
 
 struct MarkovFitOptions {
-  std::vector<int64_t> states;                   ///< ages modelled; empty = observed min..max
+  std::vector<int64_t> states;  ///< ages modelled; empty = observed min..max
   ChainStructure structure = ChainStructure::kFree;
-  double prior_alpha = 0.0;                      ///< pseudo-count per allowed entry, >= 0
-  double confidence = 0.95;                      ///< two-sided level of the intervals, in (0, 1)
-  int max_iterations = 2000;                     ///< Ceres iterations before NO_CONVERGENCE
+  double prior_alpha = 0.0;   ///< pseudo-count per allowed entry, >= 0
+  double confidence = 0.95;   ///< two-sided level of the intervals, in (0, 1)
+  int max_iterations = 2000;  ///< Ceres iterations before NO_CONVERGENCE
 };
 
 /// Where a record came from, for messages: "file.csv:17" or "file.bag: /topic message #17".
@@ -68,7 +68,8 @@ struct KRange {
   int64_t min_k = std::numeric_limits<int64_t>::min();
   int64_t max_k = std::numeric_limits<int64_t>::max();
   bool all() const {
-    return min_k == std::numeric_limits<int64_t>::min() && max_k == std::numeric_limits<int64_t>::max();
+    return min_k == std::numeric_limits<int64_t>::min() &&
+           max_k == std::numeric_limits<int64_t>::max();
   }
 };
 
@@ -98,7 +99,8 @@ class AgeTally {
     const int64_t gap = k - previous_k_;
     if (has_previous_ && age >= 0 && age < kDenseAges && previous_age_ < kDenseAges && gap > 0 &&
         gap <= kDenseGaps) {
-      Entry& entry = dense_[static_cast<size_t>(((gap - 1) * kDenseAges + previous_age_) * kDenseAges + age)];
+      Entry& entry =
+          dense_[static_cast<size_t>(((gap - 1) * kDenseAges + previous_age_) * kDenseAges + age)];
       if (entry.count++ == 0) entry.first_record = record;
       Entry& seen = dense_ages_[static_cast<size_t>(age)];
       if (seen.count++ == 0) seen.first_record = record;
@@ -146,20 +148,20 @@ class AgeTally {
 
 /// Sufficient statistics on state indices, after mapping ages to states (see summarize()).
 struct TransitionStatistics {
-  std::vector<int64_t> states;                 ///< increasing state values
-  std::map<int64_t, Eigen::MatrixXd> counts;   ///< gap g -> n x n counts C_g (only non-empty g)
-  int64_t n_samples = 0;                       ///< observations used
-  int64_t n_censored = 0;                      ///< observations above the top state
-  std::map<int64_t, int64_t> censored_ages;    ///< age -> count, for the report
-  int64_t n_transitions = 0;                   ///< scored pairs, all gap lengths
-  int64_t n_gaps = 0;                          ///< scored pairs with g > 1
-  int64_t n_missing = 0;                       ///< samples inside the gaps, sum (g - 1)
+  std::vector<int64_t> states;                ///< increasing state values
+  std::map<int64_t, Eigen::MatrixXd> counts;  ///< gap g -> n x n counts C_g (only non-empty g)
+  int64_t n_samples = 0;                      ///< observations used
+  int64_t n_censored = 0;                     ///< observations above the top state
+  std::map<int64_t, int64_t> censored_ages;   ///< age -> count, for the report
+  int64_t n_transitions = 0;                  ///< scored pairs, all gap lengths
+  int64_t n_gaps = 0;                         ///< scored pairs with g > 1
+  int64_t n_missing = 0;                      ///< samples inside the gaps, sum (g - 1)
   int64_t n_no_packet = 0;
   int64_t n_outside_k_range = 0;  ///< samples skipped by --k-range
   KRange k_range;
   int64_t n_segments = 0;
-  Eigen::MatrixXd oneStepCounts() const;       ///< C_1 (zeros if there is none)
-  Eigen::VectorXd outgoing() const;            ///< transitions leaving each state, all g
+  Eigen::MatrixXd oneStepCounts() const;  ///< C_1 (zeros if there is none)
+  Eigen::VectorXd outgoing() const;       ///< transitions leaving each state, all g
 };
 
 /**
@@ -177,18 +179,19 @@ Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> allowedEntries(
 struct SolverReport {
   std::string termination;  ///< Ceres TerminationType name, CONVERGENCE on success
   int iterations = 0;       ///< Ceres iterations, the initial evaluation not counted
-  /// The minimized objective sum_g sum_ij C'_g log(q_g / (P^g)), q_g the observed row frequencies and
-  /// C'_1 including the prior's pseudo-counts: -log L - alpha sum log P plus the constant that makes
-  /// it 0 for a fit that reproduces every observed frequency (so 0 on complete data without prior).
+  /// The minimized objective sum_g sum_ij C'_g log(q_g / (P^g)), q_g the observed row frequencies
+  /// and C'_1 including the prior's pseudo-counts: -log L - alpha sum log P plus the constant that
+  /// makes it 0 for a fit that reproduces every observed frequency (so 0 on complete data without
+  /// prior).
   double final_cost = 0.0;
 };
 
 struct MarkovFitResult {
   std::vector<int64_t> states;
-  Eigen::MatrixXd P;            ///< rows stochastic to 1e-12, structural zeros exactly 0
+  Eigen::MatrixXd P;  ///< rows stochastic to 1e-12, structural zeros exactly 0
   Eigen::MatrixXd ci_lower, ci_upper, standard_error;
   Eigen::VectorXd stationary;
-  double log_likelihood = 0.0;  ///< log L(P) at the estimate (data only, no prior)
+  double log_likelihood = 0.0;           ///< log L(P) at the estimate (data only, no prior)
   std::vector<int64_t> unobserved_rows;  ///< state values no transition starts from
   SolverReport solver;
 };

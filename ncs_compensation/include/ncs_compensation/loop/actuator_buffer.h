@@ -20,11 +20,11 @@ namespace ncs {
 
 /// One control packet as the actuator receives it: U(s..s+H|s) plus identification.
 struct ControlPacket {
-  int64_t source_k = 0;            ///< s: sample index of the measurement it was computed from
-  uint64_t plant_session = 0;      ///< session of the plant run that produced measurement s
-  uint64_t controller_session = 0; ///< session of the controller process that sent it
-  uint64_t sequence = 0;           ///< sender's own sequence number (roscpp overwrites header.seq)
-  Eigen::MatrixXd u;               ///< q×(H+1); column j is U(s+j|s)
+  int64_t source_k = 0;             ///< s: sample index of the measurement it was computed from
+  uint64_t plant_session = 0;       ///< session of the plant run that produced measurement s
+  uint64_t controller_session = 0;  ///< session of the controller process that sent it
+  uint64_t sequence = 0;            ///< sender's own sequence number (roscpp overwrites header.seq)
+  Eigen::MatrixXd u;                ///< q×(H+1); column j is U(s+j|s)
   StampVerdict stamp = StampVerdict::kPlausible;  ///< the receiver's check of t_s (stamp_check.h)
 };
 
@@ -56,11 +56,11 @@ struct AcceptResult {
 
 /// What was applied at one sample instant (published by the actuator node).
 struct AppliedControl {
-  int64_t k = 0;                  ///< sample index
-  Eigen::VectorXd u;              ///< value applied during [t_k, t_{k+1})
-  int64_t age = -1;               ///< r_k = k − s of the buffered packet; −1 when none yet
-  int64_t source_k = 0;           ///< s of the buffered packet (meaningless when age = −1)
-  bool held = false;              ///< the last applied value was held (r_k > H or no packet)
+  int64_t k = 0;         ///< sample index
+  Eigen::VectorXd u;     ///< value applied during [t_k, t_{k+1})
+  int64_t age = -1;      ///< r_k = k − s of the buffered packet; −1 when none yet
+  int64_t source_k = 0;  ///< s of the buffered packet (meaningless when age = −1)
+  bool held = false;     ///< the last applied value was held (r_k > H or no packet)
 };
 
 /// Counters of everything the buffer saw.

@@ -61,8 +61,8 @@ struct LoopResult {
 
 /// Run length and start-up.
 struct LoopOptions {
-  int64_t steps = 200;        ///< N: logged rows k = 0..N−1
-  int64_t warmup_steps = 4;   ///< W ≥ H + 1 steps before k = 0 at rest with h = 0
+  int64_t steps = 200;       ///< N: logged rows k = 0..N−1
+  int64_t warmup_steps = 4;  ///< W ≥ H + 1 steps before k = 0 at rest with h = 0
 };
 
 /**

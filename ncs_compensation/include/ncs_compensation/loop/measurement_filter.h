@@ -18,15 +18,15 @@
 namespace ncs {
 
 enum class MeasurementVerdict {
-  kAccepted = 0,    ///< newest of the current session: predict from it
-  kNewSession,      ///< first of a new plant session (also accepted)
-  kOlder,           ///< older than the newest seen of this session
-  kDuplicate,       ///< same k as the newest seen
-  kMalformed,       ///< wrong size or non-finite state
-  kStaleSession,    ///< from a plant session that has been replaced
-  kZeroStamp,       ///< sample stamp zero (stamp_check.h)
-  kFutureStamp,     ///< sample stamp too far ahead of the receiver's clock
-  kPastStamp,       ///< sample stamp too far behind the receiver's clock
+  kAccepted = 0,  ///< newest of the current session: predict from it
+  kNewSession,    ///< first of a new plant session (also accepted)
+  kOlder,         ///< older than the newest seen of this session
+  kDuplicate,     ///< same k as the newest seen
+  kMalformed,     ///< wrong size or non-finite state
+  kStaleSession,  ///< from a plant session that has been replaced
+  kZeroStamp,     ///< sample stamp zero (stamp_check.h)
+  kFutureStamp,   ///< sample stamp too far ahead of the receiver's clock
+  kPastStamp,     ///< sample stamp too far behind the receiver's clock
   kCount
 };
 const char* toString(MeasurementVerdict verdict);

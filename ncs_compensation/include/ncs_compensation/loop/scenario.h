@@ -23,13 +23,13 @@ namespace ncs {
 class YamlReader;
 
 struct Scenario {
-  std::string name;                 ///< free text, written into summary.md
-  std::string source;               ///< file it was read from
-  double sampling_period_s = 0.5;   ///< T > 0
-  double actuator_phase = 0.5;      ///< θ in (0, 1): the actuator applies U(k) at t_k + θT
-  int64_t steps = 200;              ///< N > 0 logged samples k = 0..N−1
-  int64_t warmup_steps = 4;         ///< W ≥ H + 1
-  uint64_t seed = 1;                ///< seed of the age sequence
+  std::string name;                ///< free text, written into summary.md
+  std::string source;              ///< file it was read from
+  double sampling_period_s = 0.5;  ///< T > 0
+  double actuator_phase = 0.5;     ///< θ in (0, 1): the actuator applies U(k) at t_k + θT
+  int64_t steps = 200;             ///< N > 0 logged samples k = 0..N−1
+  int64_t warmup_steps = 4;        ///< W ≥ H + 1
+  uint64_t seed = 1;               ///< seed of the age sequence
   /// The discrete model of eq. (1) the controller, the simulators and the stability test use.
   /// For `plant.continuous` it is derived for T and θ (docs/lab_model.md): ZOH for θ = 0, else
   /// the augmented pair on X = [x; U(k−1)] with C = [C 0], D = [D; 0], E1 = [E1 0], E2 = E2.
@@ -38,14 +38,14 @@ struct Scenario {
   /// the physical state x); A is empty for a discrete scenario.
   PlantMatrices continuous;
   UncertaintyOptions uncertainty;
-  Eigen::MatrixXd K;                ///< q×n state feedback on the model state (resolved)
-  Eigen::MatrixXd K_given;          ///< K as written: q×n, or q×(n+q) on the augmented state
-  bool feedforward_auto = true;     ///< N = unit DC gain (computeFeedforward)
-  Eigen::MatrixXd N;                ///< q×p feed-forward gain (resolved when auto)
-  int m = 3;                        ///< largest age under normal network conditions
-  int horizon = 3;                  ///< H ≥ m: packet length − 1
-  MarkovChain age_chain;            ///< P^r over ages, eq. (6)
-  int initial_age_index = -1;       ///< index into age_chain.states(); −1 = stationary draw
+  Eigen::MatrixXd K;             ///< q×n state feedback on the model state (resolved)
+  Eigen::MatrixXd K_given;       ///< K as written: q×n, or q×(n+q) on the augmented state
+  bool feedforward_auto = true;  ///< N = unit DC gain (computeFeedforward)
+  Eigen::MatrixXd N;             ///< q×p feed-forward gain (resolved when auto)
+  int m = 3;                     ///< largest age under normal network conditions
+  int horizon = 3;               ///< H ≥ m: packet length − 1
+  MarkovChain age_chain;         ///< P^r over ages, eq. (6)
+  int initial_age_index = -1;    ///< index into age_chain.states(); −1 = stationary draw
   SetpointSchedule setpoint;
 
   bool isContinuous() const { return continuous.A.size() > 0; }

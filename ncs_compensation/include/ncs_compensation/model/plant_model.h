@@ -30,7 +30,7 @@ struct PlantMatrices {
   int stateSize() const { return static_cast<int>(A.rows()); }
   int inputSize() const { return static_cast<int>(B.cols()); }
   int outputSize() const { return static_cast<int>(C.rows()); }
-  int uncertaintyRows() const { return static_cast<int>(D.cols()); }  ///< s1
+  int uncertaintyRows() const { return static_cast<int>(D.cols()); }   ///< s1
   int uncertaintyCols() const { return static_cast<int>(E1.rows()); }  ///< s2
 
   /**

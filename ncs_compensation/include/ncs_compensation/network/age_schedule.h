@@ -4,14 +4,15 @@
  *        chain r_k (paper eq. (6), P^r) exactly.
  *
  * The ages are drawn lazily but identically to the offline simulator's Scenario::sampleAges(seed):
- * Rng(seed), first age from initial_index or the stationary distribution (MarkovChain::sampleIndex),
- * then MarkovChain::sampleNextIndex per step; the age at index i belongs to k = first_k + i.
+ * Rng(seed), first age from initial_index or the stationary distribution
+ * (MarkovChain::sampleIndex), then MarkovChain::sampleNextIndex per step; the age at index i
+ * belongs to k = first_k + i.
  *
  * Only packets that exist can be applied: with s0 the source of the first control packet, the
  * realized age is r_eff(k) = min(r_k, k − s0), which still satisfies r_{k+1} ≤ r_k + 1, and the
  * source applied at k is a(k) = k − r_eff(k) (non-decreasing). Packet s is planned for the first
- * tick k_s ≥ max(first_k, s0) with a(k_s) ≥ s and released at t_s + (k_s − s)·T + (θ − 0.5)·T, half a
- * period before the actuator tick t_{k_s} + θT. If a(k_s) = s it is the packet applied there; if
+ * tick k_s ≥ max(first_k, s0) with a(k_s) ≥ s and released at t_s + (k_s − s)·T + (θ − 0.5)·T, half
+ * a period before the actuator tick t_{k_s} + θT. If a(k_s) = s it is the packet applied there; if
  * a(k_s) > s the chain jumps over s and s is released with the packet that supersedes it (same
  * instant, since t_{a} = t_s + (a − s)T on the sampling grid), so the actuator keeps the newer one.
  */
@@ -21,17 +22,17 @@
 #include <optional>
 #include <vector>
 
-#include "ncs_compensation/model/markov_chain.h"
 #include "ncs_compensation/common/rng.h"
+#include "ncs_compensation/model/markov_chain.h"
 
 namespace ncs {
 
 /// Where and when one control packet is released.
 struct AgePlan {
-  int64_t target_k = 0;      ///< k_s: first actuator tick that applies s (or that supersedes it)
-  int64_t applied_age = 0;   ///< r_eff(k_s): the age the actuator applies at k_s
-  bool superseded = false;   ///< s is never applied: a(k_s) > s
-  double release_s = 0.0;    ///< t_s + (k_s − s)·T + (θ − 0.5)·T, seconds on the clock of t_s
+  int64_t target_k = 0;     ///< k_s: first actuator tick that applies s (or that supersedes it)
+  int64_t applied_age = 0;  ///< r_eff(k_s): the age the actuator applies at k_s
+  bool superseded = false;  ///< s is never applied: a(k_s) > s
+  double release_s = 0.0;   ///< t_s + (k_s − s)·T + (θ − 0.5)·T, seconds on the clock of t_s
 };
 
 class AgeSchedule {

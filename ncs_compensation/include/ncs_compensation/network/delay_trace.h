@@ -15,8 +15,9 @@ namespace ncs {
 
 /// One packet of a delay trace.
 struct TraceRecord {
-  double delay_s = 0.0;  ///< delay from proxy arrival to release, seconds, finite and ≥ 0 (ignored when lost)
-  bool lost = false;     ///< the packet was lost
+  double delay_s =
+      0.0;  ///< delay from proxy arrival to release, seconds, finite and ≥ 0 (ignored when lost)
+  bool lost = false;  ///< the packet was lost
 };
 
 /**

@@ -52,25 +52,25 @@ enum class TraceAtEnd {
 struct DelayOptions {
   DelayModelKind model = DelayModelKind::kNone;
   // constant
-  double delay_s = 0.0;                 ///< seconds, ≥ 0
+  double delay_s = 0.0;  ///< seconds, ≥ 0
   // iid
-  std::vector<double> delays_s;         ///< table of delays, seconds, each ≥ 0
-  Eigen::VectorXd probabilities;        ///< one per delay, in [0, 1], sum 1
+  std::vector<double> delays_s;   ///< table of delays, seconds, each ≥ 0
+  Eigen::VectorXd probabilities;  ///< one per delay, in [0, 1], sum 1
   // markov: chain over state indices 0..n−1; the delay of state i is states_periods[i]·T + jitter
-  std::vector<double> states_periods;   ///< delay of each state in sampling periods, ≥ 0
-  double jitter_s = 0.0;                ///< uniform [0, jitter_s) added to every delay, seconds, ≥ 0
+  std::vector<double> states_periods;  ///< delay of each state in sampling periods, ≥ 0
+  double jitter_s = 0.0;  ///< uniform [0, jitter_s) added to every delay, seconds, ≥ 0
   // markov and age
-  MarkovChain chain;                    ///< markov: states 0..n−1; age: the ages (paper's P^r, eq. 6)
-  int initial_index = -1;               ///< index into chain.states() of the first state; −1 = stationary
+  MarkovChain chain;       ///< markov: states 0..n−1; age: the ages (paper's P^r, eq. 6)
+  int initial_index = -1;  ///< index into chain.states() of the first state; −1 = stationary
   // age
-  int64_t first_k = 0;                  ///< sample index of the first drawn age (the run's −W)
+  int64_t first_k = 0;  ///< sample index of the first drawn age (the run's −W)
   /// Scheduled switch: ages r_k for k ≥ switch_at_k are drawn from switch_chain (same states);
   /// switch_chain.size() == 0: no switch.
   int64_t switch_at_k = std::numeric_limits<int64_t>::max();
   MarkovChain switch_chain;
   // trace
-  std::string file;                     ///< CSV (delay_s[, lost]) or bag of ProxyEvent (.bag)
-  std::string topic = "proxy_events";   ///< topic of the ProxyEvent messages in a bag
+  std::string file;                    ///< CSV (delay_s[, lost]) or bag of ProxyEvent (.bag)
+  std::string topic = "proxy_events";  ///< topic of the ProxyEvent messages in a bag
   TraceAtEnd at_end = TraceAtEnd::kError;
 };
 
@@ -79,9 +79,10 @@ struct LossOptions {
   LossModelKind model = LossModelKind::kNone;
   double probability = 0.0;    ///< bernoulli: loss probability per packet, [0, 1]
   double p_good_to_bad = 0.0;  ///< gilbert_elliott: Pr{bad at next packet | good}, [0, 1]
-  double p_bad_to_good = 1.0;  ///< gilbert_elliott: Pr{good at next packet | bad}, [0, 1]; mean burst 1/p
-  double loss_in_good = 0.0;   ///< gilbert_elliott: loss probability in the good state, [0, 1]
-  double loss_in_bad = 1.0;    ///< gilbert_elliott: loss probability in the bad state, [0, 1]
+  double p_bad_to_good =
+      1.0;  ///< gilbert_elliott: Pr{good at next packet | bad}, [0, 1]; mean burst 1/p
+  double loss_in_good = 0.0;  ///< gilbert_elliott: loss probability in the good state, [0, 1]
+  double loss_in_bad = 1.0;   ///< gilbert_elliott: loss probability in the bad state, [0, 1]
 };
 
 /// `duplication:` — a second copy released extra_delay_s after the original.
@@ -99,9 +100,10 @@ struct ReorderingOptions {
 /// Everything one proxy needs. Defaults are the in-class values; see config/delay_proxy.yaml.
 struct EmulatorOptions {
   Stream stream = Stream::kMeasurement;
-  uint64_t seed = 1;                ///< seeds every random mechanism (separate stream per mechanism)
-  double sampling_period_s = 0.5;   ///< T > 0, seconds (markov states and the age model are in periods)
-  double actuator_phase = 0.5;      ///< θ in (0, 1): the actuator ticks at t_k + θT (age model)
+  uint64_t seed = 1;  ///< seeds every random mechanism (separate stream per mechanism)
+  double sampling_period_s =
+      0.5;                      ///< T > 0, seconds (markov states and the age model are in periods)
+  double actuator_phase = 0.5;  ///< θ in (0, 1): the actuator ticks at t_k + θT (age model)
   DelayOptions delay;
   LossOptions loss;
   DuplicationOptions duplication;

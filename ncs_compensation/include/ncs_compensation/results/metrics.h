@@ -16,9 +16,9 @@ namespace ncs {
 
 /// Metrics of one set-point step: the samples from its start up to the next step (or the end).
 struct StepMetrics {
-  int64_t start_k = 0;          ///< first sample with the new set-point
-  int64_t end_k = 0;            ///< one past the last sample of the segment
-  double change = 0.0;          ///< |Δh| of the largest-changing output
+  int64_t start_k = 0;  ///< first sample with the new set-point
+  int64_t end_k = 0;    ///< one past the last sample of the segment
+  double change = 0.0;  ///< |Δh| of the largest-changing output
   double iae = 0.0;
   double ise = 0.0;
   double overshoot_pct = 0.0;   ///< max beyond the new value, in % of |Δh|; 0 if none

@@ -2,7 +2,7 @@
  * @file results_writer.h
  * @brief The results contract shared by the offline simulator, the ROS run and the reports.
  *
- *   summary.csv                 variant,iae,ise,overshoot_pct,settling_steps,max_age,held_steps,deadline_misses
+ *   summary.csv variant,iae,ise,overshoot_pct,settling_steps,max_age,held_steps,deadline_misses
  *   <variant>/trajectory.csv    k,setpoint,x1..xn,y1..yp,u1..uq,age,source_k,held
  *   <variant>/steps.csv         per set-point step metrics
  *   summary.md                  the same numbers as a table, with scenario name and seed

@@ -35,9 +35,9 @@ struct SdpEntry {
 
 struct SdpProblem {
   std::vector<SdpBlockShape> blocks;
-  Eigen::VectorXd objective;               ///< c, one entry per variable
-  std::vector<std::vector<SdpEntry>> A;    ///< A_j, one entry list per variable (no duplicates)
-  std::vector<SdpEntry> C;                 ///< the constant term
+  Eigen::VectorXd objective;             ///< c, one entry per variable
+  std::vector<std::vector<SdpEntry>> A;  ///< A_j, one entry list per variable (no duplicates)
+  std::vector<SdpEntry> C;               ///< the constant term
 
   int variables() const { return static_cast<int>(A.size()); }
   /// Throws ConfigError naming the variable/entry that breaks the rules CSDP relies on.
@@ -45,20 +45,20 @@ struct SdpProblem {
 };
 
 struct SdpSettings {
-  double timeout_s = 300.0;   ///< the child is killed after this (SolverError)
-  int max_iterations = 100;   ///< CSDP maxiter
-  double tolerance = 1e-8;    ///< CSDP axtol, atytol and objtol
+  double timeout_s = 300.0;  ///< the child is killed after this (SolverError)
+  int max_iterations = 100;  ///< CSDP maxiter
+  double tolerance = 1e-8;   ///< CSDP axtol, atytol and objtol
   /// false hands the data to CSDP unchecked: only for testing that its exit() is contained.
   bool check_input = true;
 };
 
 struct SdpSolution {
-  int code = -1;                 ///< CSDP return code: 0 success, 3 partial success
-  double primal_objective = 0.0; ///< tr(C X): lower bound on the minimum
-  double dual_objective = 0.0;   ///< cᵀy at the returned y
+  int code = -1;                  ///< CSDP return code: 0 success, 3 partial success
+  double primal_objective = 0.0;  ///< tr(C X): lower bound on the minimum
+  double dual_objective = 0.0;    ///< cᵀy at the returned y
   Eigen::VectorXd y;
-  double seconds = 0.0;          ///< wall time of the isolated solve
-  std::string log;               ///< CSDP's printout (printlevel 1)
+  double seconds = 0.0;  ///< wall time of the isolated solve
+  std::string log;       ///< CSDP's printout (printlevel 1)
 };
 
 /// CSDP's meaning of an easy_sdp() return code.

@@ -53,16 +53,18 @@ class ExtendedModel {
                 Formulation formulation, const std::string& where);
 
   int m() const { return m_; }
-  int stateSize() const { return n_; }                     ///< n
-  int extendedSize() const { return n_ * (m_ + 1); }       ///< N = n(m+1), the size of Z
+  int stateSize() const { return n_; }                ///< n
+  int extendedSize() const { return n_ * (m_ + 1); }  ///< N = n(m+1), the size of Z
   Formulation formulation() const { return formulation_; }
   const PlantMatrices& plant() const { return plant_; }
   const Eigen::MatrixXd& K() const { return K_; }
 
   const Eigen::MatrixXd& Lambda() const { return lambda_; }  ///< Λ, N×N
-  const Eigen::MatrixXd& L() const { return L_; }            ///< L = diag(K, …, K), (m+1)q×N, eq. (15)
-  const Eigen::MatrixXd& Dhat() const { return Dhat_; }      ///< D̂ = diag(D, …, D), N×(m+1)s1
-  const Eigen::MatrixXd& E1hat() const { return E1hat_; }    ///< Ê1, (m+1)s2×N, every block row [E1 0 … 0]
+  const Eigen::MatrixXd& L() const { return L_; }  ///< L = diag(K, …, K), (m+1)q×N, eq. (15)
+  const Eigen::MatrixXd& Dhat() const { return Dhat_; }  ///< D̂ = diag(D, …, D), N×(m+1)s1
+  const Eigen::MatrixXd& E1hat() const {
+    return E1hat_;
+  }  ///< Ê1, (m+1)s2×N, every block row [E1 0 … 0]
   /// Γ(r), N×(m+1)q; r ∈ 0..m (throws ConfigError otherwise).
   Eigen::MatrixXd Gamma(int r) const;
   /// Ê2(r), (m+1)s2×(m+1)q, every block row [−E2 δ(r−m)E2 … δ(r−1)E2].
@@ -94,7 +96,8 @@ class ExtendedModel {
  * @param x           X(k)
  * @param predictions X̂(k|k−i) for i = 1..m, in that order (predictions[i−1] = X̂(k|k−i))
  */
-Eigen::VectorXd extendedState(const Eigen::VectorXd& x, const std::vector<Eigen::VectorXd>& predictions);
+Eigen::VectorXd extendedState(const Eigen::VectorXd& x,
+                              const std::vector<Eigen::VectorXd>& predictions);
 
 /// The plant with D, E1 and E2 each multiplied by @p gamma (ΔA, ΔB scale by γ²).
 PlantMatrices scaleUncertainty(const PlantMatrices& plant, double gamma);

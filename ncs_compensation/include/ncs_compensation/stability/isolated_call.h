@@ -34,9 +34,9 @@ constexpr int kChildSetupFailed = 121;  ///< chdir or log redirection failed
 constexpr int kChildThrew = 122;        ///< the work threw; the message is in the log
 
 struct IsolatedOutcome {
-  std::string payload;  ///< what the work returned
-  std::string log;      ///< everything the child printed
-  double seconds = 0.0; ///< wall time including fork and clean-up
+  std::string payload;   ///< what the work returned
+  std::string log;       ///< everything the child printed
+  double seconds = 0.0;  ///< wall time including fork and clean-up
 };
 
 /**

@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
+#include "ncs_compensation/model/markov_chain.h"
 #include "ncs_compensation/stability/csdp_solver.h"
 #include "ncs_compensation/stability/extended_model.h"
-#include "ncs_compensation/model/markov_chain.h"
 
 namespace ncs {
 
@@ -44,7 +44,7 @@ struct LmiData {
 
   int modes() const { return static_cast<int>(states.size()); }
   int N() const { return nominal.empty() ? 0 : static_cast<int>(nominal.front().rows()); }
-  int blockSize() const;                 ///< size of M_i: N + sN + S2
+  int blockSize() const;  ///< size of M_i: N + sN + S2
 };
 
 /// (18)'s data of @p model for the modes of @p chain (every state must be an age in 0..m).
@@ -56,9 +56,9 @@ Eigen::MatrixXd lmiMatrix(const LmiData& data, int i, const std::vector<Eigen::M
 
 /// P_i and ε_i for every mode, e.g. the paper's printed P1, P2, P3, ε1..ε3.
 struct Certificate {
-  std::vector<int> states;          ///< ages the P_i belong to
-  std::vector<Eigen::MatrixXd> P;   ///< P_i, N×N
-  Eigen::VectorXd epsilon;          ///< ε_i
+  std::vector<int> states;         ///< ages the P_i belong to
+  std::vector<Eigen::MatrixXd> P;  ///< P_i, N×N
+  Eigen::VectorXd epsilon;         ///< ε_i
 };
 
 /**
@@ -89,14 +89,14 @@ CertificateCheck checkCertificate(const LmiData& data, const Certificate& certif
 
 /// The margin t* and what the solver returned.
 struct LmiSolution {
-  std::string status;         ///< "feasible", "infeasible" or "inconclusive"
-  double margin = 0.0;        ///< t* (the solver's t at its returned point)
-  double lower_bound = 0.0;   ///< CSDP's primal objective: t* ≥ this (up to its accuracy)
-  Certificate certificate;    ///< the returned P_i (Σ tr P_i = 1) and ε_i
-  CertificateCheck check;     ///< (18) re-evaluated at that point with Eigen
-  int solver_code = -1;       ///< CSDP return code (0 or 3)
-  int variables = 0;          ///< SDP variables
-  double seconds = 0.0;       ///< wall time of the isolated solve
+  std::string status;        ///< "feasible", "infeasible" or "inconclusive"
+  double margin = 0.0;       ///< t* (the solver's t at its returned point)
+  double lower_bound = 0.0;  ///< CSDP's primal objective: t* ≥ this (up to its accuracy)
+  Certificate certificate;   ///< the returned P_i (Σ tr P_i = 1) and ε_i
+  CertificateCheck check;    ///< (18) re-evaluated at that point with Eigen
+  int solver_code = -1;      ///< CSDP return code (0 or 3)
+  int variables = 0;         ///< SDP variables
+  double seconds = 0.0;      ///< wall time of the isolated solve
 };
 
 /// Which SDP decides (18): both give the same verdict and γ; only t* differs (lmi_compact.h).
@@ -132,10 +132,10 @@ LmiSolution solveLmiMargin(const LmiData& data, const SdpSettings& settings,
 
 /// The robustness margin: the largest γ for which (18) holds with D, E1, E2 scaled by γ.
 struct RobustnessResult {
-  double gamma = 0.0;          ///< largest γ found feasible (0 when the nominal case is not)
-  double gamma_infeasible = 0; ///< smallest γ found not feasible (the bracket's upper end)
+  double gamma = 0.0;           ///< largest γ found feasible (0 when the nominal case is not)
+  double gamma_infeasible = 0;  ///< smallest γ found not feasible (the bracket's upper end)
   bool nominal_feasible = false;
-  bool capped = false;         ///< feasible up to the search limit: gamma is a lower bound
+  bool capped = false;  ///< feasible up to the search limit: gamma is a lower bound
   int solves = 0;
   double seconds = 0.0;
 };

@@ -14,17 +14,17 @@
 #include <utility>
 #include <vector>
 
-#include "ncs_compensation/stability/extended_model.h"
 #include "ncs_compensation/model/markov_chain.h"
 #include "ncs_compensation/model/plant_model.h"
+#include "ncs_compensation/stability/extended_model.h"
 
 namespace ncs {
 
 struct MonteCarloOptions {
-  int64_t paths = 1000;     ///< number of seeded age paths, ≥ 1
-  int64_t steps = 200;      ///< steps per path, ≥ 1
-  uint64_t seed = 1;        ///< path p uses rngFor(seed, p)
-  int initial_index = -1;   ///< first mode (index into the chain's states); −1 = stationary draw
+  int64_t paths = 1000;    ///< number of seeded age paths, ≥ 1
+  int64_t steps = 200;     ///< steps per path, ≥ 1
+  uint64_t seed = 1;       ///< path p uses rngFor(seed, p)
+  int initial_index = -1;  ///< first mode (index into the chain's states); −1 = stationary draw
 };
 
 struct MonteCarloResult {

@@ -19,15 +19,15 @@
 #include <string>
 #include <vector>
 
-#include "ncs_compensation/stability/extended_model.h"
 #include "ncs_compensation/model/markov_chain.h"
+#include "ncs_compensation/stability/extended_model.h"
 
 namespace ncs {
 
 struct MeanSquareResult {
-  double radius = 0.0;               ///< ρ(T); mean-square stable iff < 1
-  std::vector<double> mode_radii;    ///< ρ(Π_i) per mode, in the chain's state order
-  Eigen::VectorXd stationary;        ///< stationary probability of each mode (0 = never in steady state)
+  double radius = 0.0;             ///< ρ(T); mean-square stable iff < 1
+  std::vector<double> mode_radii;  ///< ρ(Π_i) per mode, in the chain's state order
+  Eigen::VectorXd stationary;  ///< stationary probability of each mode (0 = never in steady state)
   bool stable() const { return radius < 1.0; }
 };
 
@@ -50,15 +50,15 @@ Eigen::MatrixXd secondMomentOperator(const std::vector<Eigen::MatrixXd>& modes,
  * @throws ConfigError naming "mode <state>" when a Π_i is not square, sizes differ, entries are
  *         not finite or the count does not match the chain.
  */
-MeanSquareResult meanSquareStability(const std::vector<Eigen::MatrixXd>& modes, const MarkovChain& chain,
-                                     MsMethod method = MsMethod::kKrylov);
+MeanSquareResult meanSquareStability(const std::vector<Eigen::MatrixXd>& modes,
+                                     const MarkovChain& chain, MsMethod method = MsMethod::kKrylov);
 
 /**
  * @brief ρ(T) without forming T: restarted Arnoldi (Krylov dimension ≤ 40) on the second-moment
- *        map, started from T applied to Q_j = I. T maps the cone of PSD tuples into itself, so ρ(T) is an
- *        eigenvalue with a PSD eigenvector whose left partner is PSD too; the start tr-pairs
- *        with it positively, so the Krylov space always holds ρ's direction. Stops when the
- *        Ritz residual of the largest-modulus Ritz value is ≤ 1e-13 · ρ.
+ *        map, started from T applied to Q_j = I. T maps the cone of PSD tuples into itself, so ρ(T)
+ * is an eigenvalue with a PSD eigenvector whose left partner is PSD too; the start tr-pairs with it
+ * positively, so the Krylov space always holds ρ's direction. Stops when the Ritz residual of the
+ * largest-modulus Ritz value is ≤ 1e-13 · ρ.
  */
 double secondMomentRadius(const std::vector<Eigen::MatrixXd>& modes, const MarkovChain& chain);
 

@@ -10,10 +10,10 @@
 #include <optional>
 #include <string>
 
+#include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/stability/lmi_condition.h"
 #include "ncs_compensation/stability/monte_carlo.h"
 #include "ncs_compensation/stability/ms_stability.h"
-#include "ncs_compensation/loop/scenario.h"
 
 namespace ncs {
 
@@ -33,7 +33,7 @@ void checkChainAgainstModel(const MarkovChain& chain, int m, const std::string& 
 
 struct StabilityOptions {
   Formulation formulation = Formulation::kDerived;
-  bool robustness = true;            ///< run the γ bisection
+  bool robustness = true;  ///< run the γ bisection
   MsMethod ms_method = MsMethod::kKrylov;
   RobustnessOptions robustness_options;
   SdpSettings sdp;
@@ -44,19 +44,19 @@ struct StabilityOptions {
 struct StabilityReport {
   std::string scenario_name;
   std::string scenario_file;
-  std::string chain_source;          ///< "scenario delay section" or the --chain file
+  std::string chain_source;  ///< "scenario delay section" or the --chain file
   MarkovChain chain;
   int n = 0, q = 0, m = 0, N = 0;
   Formulation formulation = Formulation::kDerived;
-  MeanSquareResult nominal;          ///< exact test of the selected formulation's nominal modes
+  MeanSquareResult nominal;  ///< exact test of the selected formulation's nominal modes
   LmiSolution lmi;
   LmiForm lmi_form = LmiForm::kCompact;  ///< the SDP that decided lmi
   std::optional<RobustnessResult> robustness;
-  std::string certificate_file;      ///< empty when no certificate was checked
+  std::string certificate_file;  ///< empty when no certificate was checked
   std::optional<CertificateCheck> certificate;
-  MonteCarloResult monte_carlo;      ///< always with the derived model (the loop itself)
+  MonteCarloResult monte_carlo;  ///< always with the derived model (the loop itself)
   std::string uncertainty_kind;
-  double seconds = 0.0;              ///< wall time of the whole analysis
+  double seconds = 0.0;  ///< wall time of the whole analysis
 
   /// Nominal mean-square stable and (18) verified feasible.
   bool stable() const { return nominal.stable() && lmi.status == "feasible"; }
@@ -68,7 +68,8 @@ struct StabilityReport {
  * @throws ConfigError for inconsistent input, SolverError when CSDP fails
  */
 StabilityReport analyseStability(const Scenario& scenario, const MarkovChain& chain,
-                                 const std::string& chain_source, const std::string& certificate_file,
+                                 const std::string& chain_source,
+                                 const std::string& certificate_file,
                                  const StabilityOptions& options);
 
 /// Writes stability.yaml (keys: docs/stability.md); creates the parent directory.

@@ -115,8 +115,10 @@ Salvage salvage(const std::string& path) {
     const uint64_t start = scanner.position();
     if (scanner.next(&header, &data)) {
       if (header["op"] == std::string(1, '\x05')) {
-        if (header["compression"] == "none") inner(data);
-        else s.compressed.insert(header["compression"]);
+        if (header["compression"] == "none")
+          inner(data);
+        else
+          s.compressed.insert(header["compression"]);
       }
       continue;
     }
@@ -136,14 +138,17 @@ Salvage salvage(const std::string& path) {
   return s;
 }
 
-[[noreturn]] void throwTruncated(const std::string& path, uint64_t size, uint64_t index_pos, const std::string& why) {
+[[noreturn]] void throwTruncated(const std::string& path, uint64_t size, uint64_t index_pos,
+                                 const std::string& why) {
   const Salvage s = salvage(path);
   std::string value = std::to_string(size) + " bytes";
   if (index_pos > size) value += ", index expected at byte " + std::to_string(index_pos);
-  std::string rule = "the bag is truncated or damaged (" + why + "): " + std::to_string(s.messages) +
+  std::string rule = "the bag is truncated or damaged (" + why +
+                     "): " + std::to_string(s.messages) +
                      " complete message(s) could be read before the damage";
   std::string topics;
-  for (const auto& [t, c] : s.per_topic) topics += (topics.empty() ? "" : ", ") + t + ": " + std::to_string(c);
+  for (const auto& [t, c] : s.per_topic)
+    topics += (topics.empty() ? "" : ", ") + t + ": " + std::to_string(c);
   if (!topics.empty()) rule += " (" + topics + ")";
   for (const auto& c : s.compressed) rule += "; chunks compressed with " + c + " were not counted";
   rule += "; run `rosbag reindex " + path + "` to recover them, then fit the reindexed bag";
@@ -154,18 +159,21 @@ std::string topicList(const std::vector<const rosbag::ConnectionInfo*>& connecti
   std::set<std::string> seen;
   std::string list;
   for (const auto* c : connections) {
-    if (seen.insert(c->topic).second) list += (list.empty() ? "" : ", ") + c->topic + " (" + c->datatype + ")";
+    if (seen.insert(c->topic).second)
+      list += (list.empty() ? "" : ", ") + c->topic + " (" + c->datatype + ")";
   }
   return list.empty() ? "(none)" : list;
 }
 
 bool endsWith(const std::string& text, const std::string& suffix) {
-  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 std::string chooseTopic(const std::string& path, const std::string& requested,
                         const std::vector<const rosbag::ConnectionInfo*>& connections) {
-  const std::string expected_md5 = ros::message_traits::MD5Sum<ncs_compensation::AppliedControl>::value();
+  const std::string expected_md5 =
+      ros::message_traits::MD5Sum<ncs_compensation::AppliedControl>::value();
   std::string topic = requested;
   if (topic.empty()) {
     std::set<std::string> typed, preferred;
@@ -194,13 +202,15 @@ std::string chooseTopic(const std::string& path, const std::string& requested,
     if (c->topic != topic) continue;
     found = true;
     if (c->datatype != kType) {
-      throw AgeInputError(AgeInputProblem::kWrongType, path + ": topic " + topic, "type " + c->datatype,
-                          std::string("must be ") + kType);
+      throw AgeInputError(AgeInputProblem::kWrongType, path + ": topic " + topic,
+                          "type " + c->datatype, std::string("must be ") + kType);
     }
     if (c->md5sum != expected_md5) {
-      throw AgeInputError(AgeInputProblem::kWrongType, path + ": topic " + topic, "md5 " + c->md5sum,
+      throw AgeInputError(AgeInputProblem::kWrongType, path + ": topic " + topic,
+                          "md5 " + c->md5sum,
                           std::string("was recorded with another definition of ") + kType +
-                              "; this build expects md5 " + expected_md5 + " (re-record, or fit with the matching version)");
+                              "; this build expects md5 " + expected_md5 +
+                              " (re-record, or fit with the matching version)");
     }
   }
   if (!found) {
@@ -217,8 +227,9 @@ BagAges readAgeBag(const std::string& path, const std::string& topic, const KRan
   requireReadableFile(path);
   RecordScanner scanner(path);
   if (!scanner.magicOk()) {
-    throw AgeInputError(AgeInputProblem::kNotABag, path, "(file)",
-                        "is not a ROS bag: it does not start with '#ROSBAG V2.0' (CSV files must end in .csv)");
+    throw AgeInputError(
+        AgeInputProblem::kNotABag, path, "(file)",
+        "is not a ROS bag: it does not start with '#ROSBAG V2.0' (CSV files must end in .csv)");
   }
   Fields header;
   std::string data;
@@ -227,11 +238,14 @@ BagAges readAgeBag(const std::string& path, const std::string& topic, const KRan
   }
   const uint64_t index_pos = RecordScanner::number(header, "index_pos", 8);
   if (index_pos == 0) {
-    throw AgeInputError(AgeInputProblem::kUnindexedBag, path, "index_pos 0",
-                        "the bag has no index (still being recorded, or the recorder was stopped hard); run "
-                        "`rosbag reindex " + path + "`" + (endsWith(path, ".active") ? " and rename it to .bag" : ""));
+    throw AgeInputError(
+        AgeInputProblem::kUnindexedBag, path, "index_pos 0",
+        "the bag has no index (still being recorded, or the recorder was stopped hard); run "
+        "`rosbag reindex " +
+            path + "`" + (endsWith(path, ".active") ? " and rename it to .bag" : ""));
   }
-  if (index_pos >= scanner.size()) throwTruncated(path, scanner.size(), index_pos, "it ends before its index");
+  if (index_pos >= scanner.size())
+    throwTruncated(path, scanner.size(), index_pos, "it ends before its index");
 
   rosbag::Bag bag;
   try {
@@ -253,8 +267,8 @@ BagAges readAgeBag(const std::string& path, const std::string& topic, const KRan
       ++index;
       const auto msg = m.instantiate<ncs_compensation::AppliedControl>();
       if (!msg) {
-        throw AgeInputError(AgeInputProblem::kWrongType, out.tally.location().format(index), "md5 " + m.getMD5Sum(),
-                            std::string("cannot be read as ") + kType);
+        throw AgeInputError(AgeInputProblem::kWrongType, out.tally.location().format(index),
+                            "md5 " + m.getMD5Sum(), std::string("cannot be read as ") + kType);
       }
       if (index == 1 || msg->plant_session != session) out.tally.startSegment();
       session = msg->plant_session;
@@ -262,16 +276,18 @@ BagAges readAgeBag(const std::string& path, const std::string& topic, const KRan
         ++out.tally.no_packet;  // start-up: no packet applied yet; not an age
       } else if (msg->age < 0) {
         throw AgeInputError(AgeInputProblem::kNegativeAge, out.tally.location().format(index),
-                            "age " + std::to_string(msg->age), "ages are >= 0; only -1 (no packet yet) is allowed");
+                            "age " + std::to_string(msg->age),
+                            "ages are >= 0; only -1 (no packet yet) is allowed");
       } else {
         out.tally.add(msg->k, msg->age, index);
       }
       if (progress && index % 65536 == 0) progress(static_cast<double>(index) / total);
     }
   } catch (const rosbag::BagException& e) {
-    throw AgeInputError(AgeInputProblem::kTruncatedBag, path, "message #" + std::to_string(index) + " of " + chosen,
-                        "reading failed after " + std::to_string(index - 1) + " message(s) (" + e.what() +
-                            "); run `rosbag reindex " + path + "`");
+    throw AgeInputError(AgeInputProblem::kTruncatedBag, path,
+                        "message #" + std::to_string(index) + " of " + chosen,
+                        "reading failed after " + std::to_string(index - 1) + " message(s) (" +
+                            e.what() + "); run `rosbag reindex " + path + "`");
   }
   if (progress) progress(1.0);
   return out;

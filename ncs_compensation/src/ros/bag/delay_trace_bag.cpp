@@ -14,7 +14,8 @@ namespace ncs {
 namespace {
 
 bool endsWith(const std::string& text, const std::string& suffix) {
-  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 bool isDropDecision(const std::string& decision) {
@@ -53,9 +54,11 @@ std::vector<TraceRecord> loadDelayTraceBag(const std::string& path, const std::s
   for (const rosbag::MessageInstance& m : view) {
     const std::string at = where + " message " + std::to_string(index++);
     // instantiate() compares MD5 sums only: any type with ProxyEvent's fields is accepted.
-    const ncs_compensation::ProxyEvent::ConstPtr event = m.instantiate<ncs_compensation::ProxyEvent>();
+    const ncs_compensation::ProxyEvent::ConstPtr event =
+        m.instantiate<ncs_compensation::ProxyEvent>();
     if (!event) {
-      throw ConfigError(at, m.getDataType(), "must be ncs_compensation/ProxyEvent or a type with the same fields");
+      throw ConfigError(at, m.getDataType(),
+                        "must be ncs_compensation/ProxyEvent or a type with the same fields");
     }
     if (stream.empty()) stream = event->stream;
     if (event->stream != stream) {
@@ -68,8 +71,9 @@ std::vector<TraceRecord> loadDelayTraceBag(const std::string& path, const std::s
     if (isDropDecision(event->decision)) {
       entry.record.lost = true;
     } else if (!std::isfinite(event->intended_delay_s) || event->intended_delay_s < 0.0) {
-      throw ConfigError(at + " intended_delay_s", formatDouble(event->intended_delay_s),
-                        "a delivered packet (decision '" + event->decision + "') needs a finite delay >= 0");
+      throw ConfigError(
+          at + " intended_delay_s", formatDouble(event->intended_delay_s),
+          "a delivered packet (decision '" + event->decision + "') needs a finite delay >= 0");
     } else {
       entry.record.delay_s = event->intended_delay_s;
     }
@@ -81,13 +85,15 @@ std::vector<TraceRecord> loadDelayTraceBag(const std::string& path, const std::s
   std::vector<TraceRecord> trace;
   trace.reserve(entries.size());
   for (const Entry& e : entries) trace.push_back(e.record);
-  if (trace.empty()) throw ConfigError(where, "(only duplicates)", "a delay trace needs at least one packet");
+  if (trace.empty())
+    throw ConfigError(where, "(only duplicates)", "a delay trace needs at least one packet");
   return trace;
 }
 
 std::vector<TraceRecord> loadDelayTrace(const DelayOptions& delay) {
   if (delay.model != DelayModelKind::kTrace) return {};
-  return endsWith(delay.file, ".bag") ? loadDelayTraceBag(delay.file, delay.topic) : loadDelayTraceCsv(delay.file);
+  return endsWith(delay.file, ".bag") ? loadDelayTraceBag(delay.file, delay.topic)
+                                      : loadDelayTraceCsv(delay.file);
 }
 
 }  // namespace ncs

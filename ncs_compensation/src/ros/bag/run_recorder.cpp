@@ -26,8 +26,8 @@ std::string stampString(const ros::Time& t) {
 }  // namespace
 
 const std::vector<std::string>& counterNodes() {
-  static const std::vector<std::string> nodes = {"plant", "sensor", "controller", "actuator", "proxy_measurement",
-                                                 "proxy_control"};
+  static const std::vector<std::string> nodes = {
+      "plant", "sensor", "controller", "actuator", "proxy_measurement", "proxy_control"};
   return nodes;
 }
 
@@ -207,7 +207,8 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
     }
     std::ofstream receipts(vdir + "/receipts.csv", std::ios::trunc);
     receipts << "stream,session,sequence,source_k,t_received,verdict\n";
-    std::vector<ncs_compensation::PacketReceipt> by_stream = log.receipts;  // one publisher per stream
+    std::vector<ncs_compensation::PacketReceipt> by_stream =
+        log.receipts;  // one publisher per stream
     std::stable_sort(by_stream.begin(), by_stream.end(),
                      [](const auto& a, const auto& b) { return a.stream < b.stream; });
     for (const auto& r : by_stream) {
@@ -221,7 +222,8 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
   }
   if (!loops_csv) throw std::runtime_error("cannot write " + dir + "/loops.csv");
   writeSummary(dir, results, metrics,
-               RunInfo{scenario_.name, scenario_.source, scenario_.seed, scenario_.sampling_period_s, source});
+               RunInfo{scenario_.name, scenario_.source, scenario_.seed,
+                       scenario_.sampling_period_s, source});
   return missing_total;
 }
 

@@ -9,7 +9,9 @@ Eigen::VectorXd toVector(const std::vector<double>& values, int size) {
   return Eigen::Map<const Eigen::VectorXd>(values.data(), size);
 }
 
-std::vector<double> toStd(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+std::vector<double> toStd(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
 
 Eigen::VectorXd measurementState(const ncs_compensation::Measurement& msg, int states, int inputs) {
   const Eigen::VectorXd x = toVector(msg.x, states);
@@ -21,10 +23,13 @@ Eigen::VectorXd measurementState(const ncs_compensation::Measurement& msg, int s
   return x;
 }
 
-StampVerdict checkSampleStamp(const ros::Time& stamp) { return checkStamp(stamp.toSec(), ros::Time::now().toSec()); }
+StampVerdict checkSampleStamp(const ros::Time& stamp) {
+  return checkStamp(stamp.toSec(), ros::Time::now().toSec());
+}
 
-ncs_compensation::PacketReceipt receiptMsg(const std::string& stream, uint64_t session, uint64_t sequence,
-                                           int64_t source_k, const std::string& verdict) {
+ncs_compensation::PacketReceipt receiptMsg(const std::string& stream, uint64_t session,
+                                           uint64_t sequence, int64_t source_k,
+                                           const std::string& verdict) {
   ncs_compensation::PacketReceipt msg;
   msg.header.stamp = ros::Time::now();
   msg.stream = stream;
@@ -76,8 +81,9 @@ ncs_compensation::AppliedControl toMsg(const AppliedControl& applied, uint64_t p
   return msg;
 }
 
-ncs_compensation::Counters countersMsg(const std::string& node, uint64_t session,
-                                       const std::vector<std::pair<std::string, uint64_t>>& counters) {
+ncs_compensation::Counters countersMsg(
+    const std::string& node, uint64_t session,
+    const std::vector<std::pair<std::string, uint64_t>>& counters) {
   ncs_compensation::Counters msg;
   msg.header.stamp = ros::Time::now();
   msg.node = node;

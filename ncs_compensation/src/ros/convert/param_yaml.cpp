@@ -8,13 +8,18 @@
 namespace ncs {
 
 YAML::Node xmlRpcToYaml(const XmlRpc::XmlRpcValue& value) {
-  XmlRpc::XmlRpcValue& v = const_cast<XmlRpc::XmlRpcValue&>(value);  // XmlRpc accessors are non-const
+  XmlRpc::XmlRpcValue& v =
+      const_cast<XmlRpc::XmlRpcValue&>(value);  // XmlRpc accessors are non-const
   switch (v.getType()) {
-    case XmlRpc::XmlRpcValue::TypeBoolean: return YAML::Node(static_cast<bool>(v) ? "true" : "false");
-    case XmlRpc::XmlRpcValue::TypeInt: return YAML::Node(std::to_string(static_cast<int>(v)));
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      return YAML::Node(static_cast<bool>(v) ? "true" : "false");
+    case XmlRpc::XmlRpcValue::TypeInt:
+      return YAML::Node(std::to_string(static_cast<int>(v)));
     // Round-trip formatting: a parameter must reach the core exactly as the user wrote it.
-    case XmlRpc::XmlRpcValue::TypeDouble: return YAML::Node(formatDouble(static_cast<double>(v)));
-    case XmlRpc::XmlRpcValue::TypeString: return YAML::Node(static_cast<std::string>(v));
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      return YAML::Node(formatDouble(static_cast<double>(v)));
+    case XmlRpc::XmlRpcValue::TypeString:
+      return YAML::Node(static_cast<std::string>(v));
     case XmlRpc::XmlRpcValue::TypeArray: {
       YAML::Node list(YAML::NodeType::Sequence);
       for (int i = 0; i < v.size(); ++i) list.push_back(xmlRpcToYaml(v[i]));
@@ -25,7 +30,8 @@ YAML::Node xmlRpcToYaml(const XmlRpc::XmlRpcValue& value) {
       for (auto it = v.begin(); it != v.end(); ++it) map[it->first] = xmlRpcToYaml(it->second);
       return map;
     }
-    default: return YAML::Node();
+    default:
+      return YAML::Node();
   }
 }
 
@@ -36,12 +42,14 @@ YamlReader paramsAsYaml(const ros::NodeHandle& nh, const std::string& name, bool
   if (!nh.getParam(key, value)) {
     if (required) {
       throw ConfigError("param " + key, "(missing)",
-                        "is required (load a scenario YAML there, e.g. <rosparam file=... ns=\"" + name + "\"/>)");
+                        "is required (load a scenario YAML there, e.g. <rosparam file=... ns=\"" +
+                            name + "\"/>)");
     }
     return YamlReader(YAML::Node(YAML::NodeType::Map), "param " + key + ":");
   }
   YAML::Node node = xmlRpcToYaml(value);
-  if (!node.IsMap()) throw ConfigError("param " + key, "(not a mapping)", "must be a mapping of parameters");
+  if (!node.IsMap())
+    throw ConfigError("param " + key, "(not a mapping)", "must be a mapping of parameters");
   return YamlReader(node, "param " + key + ":");
 }
 

@@ -3,19 +3,19 @@
 #include <std_msgs/Float64MultiArray.h>
 
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/ros/convert/msg_conversions.h"
+#include "ncs_compensation/ros/convert/param_yaml.h"
+#include "ncs_compensation/ros/runtime/node_runner.h"
 #include "ncs_compensation/ros/transport/loop_clock.h"
 #include "ncs_compensation/ros/transport/loop_subscribe.h"
-#include "ncs_compensation/ros/convert/msg_conversions.h"
-#include "ncs_compensation/ros/runtime/node_runner.h"
-#include "ncs_compensation/ros/convert/param_yaml.h"
 
 namespace ncs {
 
 ActuatorNodeOptions parseActuatorOptions(const YamlReader& r, int inputs, double actuator_phase,
                                          bool model_has_input_delay) {
-  r.rejectUnknownKeys(withChannelKeys({"mode", "plant_silence_periods", "output_type",
-                                       "apply_on_arrival", "u_min", "u_max", "hold_timeout_s",
-                                       "safe_command", "diagnostics"}));
+  r.rejectUnknownKeys(
+      withChannelKeys({"mode", "plant_silence_periods", "output_type", "apply_on_arrival", "u_min",
+                       "u_max", "hold_timeout_s", "safe_command", "diagnostics"}));
   ActuatorNodeOptions o;
   const std::string mode = r.getString("mode", "compensated");
   if (mode == "compensated") {
@@ -27,21 +27,24 @@ ActuatorNodeOptions parseActuatorOptions(const YamlReader& r, int inputs, double
   }
   o.plant_silence_periods = r.getDouble("plant_silence_periods", o.plant_silence_periods);
   if (!(o.plant_silence_periods >= 1.0)) {
-    throw ConfigError(r.where("plant_silence_periods"), std::to_string(o.plant_silence_periods), "must be >= 1");
+    throw ConfigError(r.where("plant_silence_periods"), std::to_string(o.plant_silence_periods),
+                      "must be >= 1");
   }
   const std::string output_type = r.getString("output_type", "none");
   if (output_type != "none" && output_type != "float64_multi_array") {
-    throw ConfigError(r.where("output_type"), "'" + output_type + "'", "must be none or float64_multi_array");
+    throw ConfigError(r.where("output_type"), "'" + output_type + "'",
+                      "must be none or float64_multi_array");
   }
   o.command_output = output_type == "float64_multi_array";
   // On a real plant the value acts from the instant it is output: at θ > 0 the plant sees θT of
   // input delay the discrete model must contain (the augmented [x; u(k-1)] model), else the
   // zero-order-hold prediction is wrong.
   if (o.command_output && actuator_phase != 0.0 && !model_has_input_delay) {
-    throw ConfigError(r.where("output_type"), "float64_multi_array with scenario actuator_phase " +
-                                                  std::to_string(actuator_phase),
-                      "a real plant needs actuator_phase 0 (U(k|s) applied at t_k), or a model that "
-                      "contains the θT input delay (plant.continuous: the augmented [x; u(k-1)] model)");
+    throw ConfigError(
+        r.where("output_type"),
+        "float64_multi_array with scenario actuator_phase " + std::to_string(actuator_phase),
+        "a real plant needs actuator_phase 0 (U(k|s) applied at t_k), or a model that "
+        "contains the θT input delay (plant.continuous: the augmented [x; u(k-1)] model)");
   }
   o.apply_on_arrival = r.getBool("apply_on_arrival", false);
   o.output = parseActuatorOutputOptions(r, inputs);
@@ -65,9 +68,11 @@ ActuatorNode::ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       output_(options_.output),
       diagnostics_(parseActuatorDiagnostics(privateParams(private_nh))) {
   applied_pub_ = nh_.advertise<ncs_compensation::AppliedControl>("applied", 100);
-  if (options_.command_output) command_pub_ = nh_.advertise<std_msgs::Float64MultiArray>("command", 10);
+  if (options_.command_output)
+    command_pub_ = nh_.advertise<std_msgs::Float64MultiArray>("command", 10);
   receipts_pub_ = private_nh_.advertise<ncs_compensation::PacketReceipt>("receipts", 1000);
-  for (const char* reason : {"malformed", "zero_stamp", "future_stamp", "past_stamp", "bad_index"}) {
+  for (const char* reason :
+       {"malformed", "zero_stamp", "future_stamp", "past_stamp", "bad_index"}) {
     measurement_rejected_[reason] = 0;
   }
   control_in_ = std::make_unique<ChannelReceiver<ncs_compensation::ControlPacket>>(
@@ -86,21 +91,24 @@ void ActuatorNode::startThreads() {
 }
 
 void ActuatorNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& msg) {
-  const Eigen::VectorXd x = measurementState(*msg, scenario_.measuredStates(), scenario_.plant.inputSize());
+  const Eigen::VectorXd x =
+      measurementState(*msg, scenario_.measuredStates(), scenario_.plant.inputSize());
   const StampVerdict stamp = checkSampleStamp(msg->sample_stamp);
   // kT and t_0 = t_k - kT must fit ros::Duration and ros::Time (an absurd k would throw in the
   // callback).
   const double kT_s = static_cast<double>(msg->k) * period_s_;
   const double t0_s = std::abs(kT_s) < 2147483647.0 ? msg->sample_stamp.toSec() - kT_s : -1.0;
-  const char* refused = x.size() == 0 ? "malformed"
-                        : stamp != StampVerdict::kPlausible ? toString(stamp)
-                        : !(t0_s > 0.0 && t0_s < 4294967295.0) ? "bad_index" : nullptr;
+  const char* refused = x.size() == 0                          ? "malformed"
+                        : stamp != StampVerdict::kPlausible    ? toString(stamp)
+                        : !(t0_s > 0.0 && t0_s < 4294967295.0) ? "bad_index"
+                                                               : nullptr;
   std::lock_guard<std::mutex> lock(mutex_);
   if (refused) {
     ++measurement_rejected_[refused];
     ROS_WARN_THROTTLE(1.0, "%s: refused a measurement (session %lu, k = %ld): %s; counted",
-                      ros::this_node::getName().c_str(), static_cast<unsigned long>(msg->plant_session),
-                      static_cast<long>(msg->k), refused);
+                      ros::this_node::getName().c_str(),
+                      static_cast<unsigned long>(msg->plant_session), static_cast<long>(msg->k),
+                      refused);
     return;
   }
   last_measurement_receipt_ = ros::Time::now();
@@ -163,7 +171,8 @@ void ActuatorNode::output(AppliedControl applied, bool deadline_miss, const ros:
   }
   if (d.entered_safe_state) {
     ROS_WARN("%s: no packet with age <= H applied for %.3f s: safe command from k = %ld",
-             ros::this_node::getName().c_str(), options_.output.hold_timeout_s, static_cast<long>(applied.k));
+             ros::this_node::getName().c_str(), options_.output.hold_timeout_s,
+             static_cast<long>(applied.k));
   }
   applied.u = d.u;
   noteApplied(applied);
@@ -194,7 +203,8 @@ void ActuatorNode::tickLoop() {
         k = 0;
         // The plant's sensor went silent: no instant to apply, but a real plant must not keep the
         // last command forever either.
-        if (have_grid_ && options_.command_output && options_.output.hold_timeout_s > 0 && !silence_safe_sent_) {
+        if (have_grid_ && options_.command_output && options_.output.hold_timeout_s > 0 &&
+            !silence_safe_sent_) {
           std_msgs::Float64MultiArray command;
           command.data = toStd(options_.output.safe_command);
           command_pub_.publish(command);
@@ -260,7 +270,8 @@ CounterSnapshot ActuatorNode::snapshot() {
   out.emplace_back("ticks_late", ticks_late_);
   out.emplace_back("plant_sessions", plant_sessions_);
   out.emplace_back("dds_samples_lost", control_in_->samplesLost());
-  for (const auto& m : measurement_rejected_) out.emplace_back("measurement_rejected_" + m.first, m.second);
+  for (const auto& m : measurement_rejected_)
+    out.emplace_back("measurement_rejected_" + m.first, m.second);
   out.emplace_back("rejected_bad_layout", rejectedBadLayout());
   out.emplace_back("clipped", output_.clipped());
   out.emplace_back("safe_state_entries", output_.safeStateEntries());
@@ -268,9 +279,11 @@ CounterSnapshot ActuatorNode::snapshot() {
   out.emplace_back("safe_state_plant_silent", silence_safe_commands_);
   if (options_.apply_on_arrival) {
     out.emplace_back("arrivals_applied", arrivals_applied_);
-    const double mean_s = arrivals_applied_ ? arrival_delay_sum_s_ / static_cast<double>(arrivals_applied_) : 0;
+    const double mean_s =
+        arrivals_applied_ ? arrival_delay_sum_s_ / static_cast<double>(arrivals_applied_) : 0;
     out.emplace_back("arrival_delay_mean_us", static_cast<uint64_t>(std::max(0.0, mean_s) * 1e6));
-    out.emplace_back("arrival_delay_max_us", static_cast<uint64_t>(std::max(0.0, arrival_delay_max_s_) * 1e6));
+    out.emplace_back("arrival_delay_max_us",
+                     static_cast<uint64_t>(std::max(0.0, arrival_delay_max_s_) * 1e6));
   }
   // Published (by the base) outside the lock: the normal-priority thread must not hold what the
   // real-time loop threads wait for (priority inversion under load).

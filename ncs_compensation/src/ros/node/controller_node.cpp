@@ -2,10 +2,10 @@
 
 #include "ncs_compensation/ControlPacket.h"
 #include "ncs_compensation/SetpointChange.h"
-#include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/ros/convert/msg_conversions.h"
-#include "ncs_compensation/ros/runtime/node_runner.h"
 #include "ncs_compensation/ros/convert/param_yaml.h"
+#include "ncs_compensation/ros/runtime/node_runner.h"
+#include "ncs_compensation/ros/transport/loop_channel.h"
 
 namespace ncs {
 
@@ -39,8 +39,8 @@ ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   measurement_in_ = std::make_unique<ChannelReceiver<ncs_compensation::Measurement>>(
       nh_, "measurement", loopQueue(), [this](const auto& m) { onMeasurement(m); }, channel);
   ROS_INFO("%s: session %lu, H = %d, predicting from %s to %s", ros::this_node::getName().c_str(),
-           static_cast<unsigned long>(session_), predictor_.horizon(), measurement_in_->describe().c_str(),
-           control_out_->describe().c_str());
+           static_cast<unsigned long>(session_), predictor_.horizon(),
+           measurement_in_->describe().c_str(), control_out_->describe().c_str());
 }
 
 ControllerNode::~ControllerNode() {
@@ -58,7 +58,8 @@ void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr
   const StampVerdict stamp = checkSampleStamp(msg->sample_stamp);
   std::lock_guard<std::mutex> lock(mutex_);
   const MeasurementVerdict verdict = filter_.offer(msg->plant_session, msg->k, x, stamp);
-  receipts_pub_.publish(receiptMsg("measurement", msg->plant_session, msg->sequence, msg->k, toString(verdict)));
+  receipts_pub_.publish(
+      receiptMsg("measurement", msg->plant_session, msg->sequence, msg->k, toString(verdict)));
   if (!isAccepted(verdict)) {
     ROS_DEBUG("dropped measurement k=%ld: %s", static_cast<long>(msg->k), toString(verdict));
     return;

@@ -5,36 +5,47 @@
 #include "ncs_compensation/ProxyEvent.h"
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
+#include "ncs_compensation/ros/bag/delay_trace_bag.h"
+#include "ncs_compensation/ros/convert/msg_conversions.h"
+#include "ncs_compensation/ros/convert/param_yaml.h"
+#include "ncs_compensation/ros/runtime/node_runner.h"
 #include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/ros/transport/loop_clock.h"
-#include "ncs_compensation/ros/convert/msg_conversions.h"
-#include "ncs_compensation/ros/runtime/node_runner.h"
-#include "ncs_compensation/ros/convert/param_yaml.h"
-#include "ncs_compensation/ros/bag/delay_trace_bag.h"
 
 namespace ncs {
 namespace {
 
-/// Sets @p key to @p value when absent; refuses a different value (one source of truth: the plant's).
+/// Sets @p key to @p value when absent; refuses a different value (one source of truth: the
+/// plant's).
 void completeFromScenario(YAML::Node node, const std::string& key, const std::string& value,
                           const std::string& where, const std::string& what) {
   if (!node[key].IsDefined() || node[key].IsNull()) {
     node[key] = value;
   } else if (node[key].IsScalar() && std::strtod(node[key].Scalar().c_str(), nullptr) !=
                                          std::strtod(value.c_str(), nullptr)) {
-    throw ConfigError(where + " " + key, node[key].Scalar(), "must equal the scenario's " + what + " (" + value + ")");
+    throw ConfigError(where + " " + key, node[key].Scalar(),
+                      "must equal the scenario's " + what + " (" + value + ")");
   }
 }
 
-uint64_t sessionOf(const ncs_compensation::Measurement& m) { return m.plant_session; }
-uint64_t sessionOf(const ncs_compensation::ControlPacket& m) { return m.controller_session; }
-int64_t sourceOf(const ncs_compensation::Measurement& m) { return m.k; }
-int64_t sourceOf(const ncs_compensation::ControlPacket& m) { return m.source_k; }
+uint64_t sessionOf(const ncs_compensation::Measurement& m) {
+  return m.plant_session;
+}
+uint64_t sessionOf(const ncs_compensation::ControlPacket& m) {
+  return m.controller_session;
+}
+int64_t sourceOf(const ncs_compensation::Measurement& m) {
+  return m.k;
+}
+int64_t sourceOf(const ncs_compensation::ControlPacket& m) {
+  return m.source_k;
+}
 
 }  // namespace
 
 EmulatorOptions proxyOptionsFromParams(const YamlReader& params, const Scenario& scenario) {
-  YAML::Node node = YAML::Clone(withoutChannelKeys(params).node());  // the channel is not the emulator's
+  YAML::Node node =
+      YAML::Clone(withoutChannelKeys(params).node());  // the channel is not the emulator's
   node.remove("diagnostics");  // nor the node's diagnostics (loop_node_base.h)
   const std::string where = params.location();
   completeFromScenario(node, "sampling_period_s", formatDouble(scenario.sampling_period_s), where,
@@ -57,11 +68,12 @@ EmulatorOptions proxyOptionsFromParams(const YamlReader& params, const Scenario&
       delay["states"] = states;
       delay["transition_matrix"] = matrix;
       if (scenario.initial_age_index >= 0 && !delay["initial_state"].IsDefined()) {
-        delay["initial_state"] = std::to_string(scenario.age_chain.states()[scenario.initial_age_index]);
+        delay["initial_state"] =
+            std::to_string(scenario.age_chain.states()[scenario.initial_age_index]);
       }
     }
-    completeFromScenario(delay, "first_k", std::to_string(-scenario.warmup_steps), where + " delay.",
-                         "-warmup_steps");
+    completeFromScenario(delay, "first_k", std::to_string(-scenario.warmup_steps),
+                         where + " delay.", "-warmup_steps");
   }
   return parseEmulatorOptions(YamlReader(node, where));
 }
@@ -104,7 +116,8 @@ DelayProxyNode::DelayProxyNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   }
   if (options.delay.switch_chain.size() > 0) {
     // Ground truth of the scheduled change of network, for the monitor's evaluation (issue 16).
-    private_nh_.setParam("ground_truth/age_switch_at_k", static_cast<int>(options.delay.switch_at_k));
+    private_nh_.setParam("ground_truth/age_switch_at_k",
+                         static_cast<int>(options.delay.switch_at_k));
     ROS_INFO("%s: age chain switches at k = %lld", ros::this_node::getName().c_str(),
              static_cast<long long>(options.delay.switch_at_k));
   }

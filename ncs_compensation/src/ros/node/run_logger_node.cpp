@@ -3,15 +3,15 @@
 #include <std_msgs/String.h>
 
 #include "ncs_compensation/common/config_error.h"
-#include "ncs_compensation/ros/transport/loop_subscribe.h"
-#include "ncs_compensation/ros/runtime/node_runner.h"
 #include "ncs_compensation/ros/convert/param_yaml.h"
+#include "ncs_compensation/ros/runtime/node_runner.h"
+#include "ncs_compensation/ros/transport/loop_subscribe.h"
 
 namespace ncs {
 
 RunLoggerOptions parseRunLoggerOptions(const YamlReader& r) {
-  r.rejectUnknownKeys({"variants", "loops", "output_dir", "timeout_s", "exit_when_done",
-                       "diagnostics"});
+  r.rejectUnknownKeys(
+      {"variants", "loops", "output_dir", "timeout_s", "exit_when_done", "diagnostics"});
   RunLoggerOptions o;
   if (r.has("variants") && r.has("loops")) {
     throw ConfigError(r.where("loops"), "(given with variants)",
@@ -21,7 +21,8 @@ RunLoggerOptions parseRunLoggerOptions(const YamlReader& r) {
     o.loops.clear();
     const YAML::Node list = r.node()["variants"];
     if (!list.IsSequence() || list.size() == 0) {
-      throw ConfigError(r.where("variants"), "(not a list)", "must list variants, e.g. [delay_free, compensated]");
+      throw ConfigError(r.where("variants"), "(not a list)",
+                        "must list variants, e.g. [delay_free, compensated]");
     }
     for (size_t i = 0; i < list.size(); ++i) {
       const std::string where = r.where("variants") + "[" + std::to_string(i) + "]";
@@ -48,7 +49,9 @@ RunLoggerOptions parseRunLoggerOptions(const YamlReader& r) {
   checkLoops(o.loops, r.where("loops"));
   o.output_dir = r.getString("output_dir");
   o.timeout_s = r.getDouble("timeout_s", o.timeout_s);
-  if (o.timeout_s < 0) throw ConfigError(r.where("timeout_s"), std::to_string(o.timeout_s), "must be >= 0 s (0: no timeout)");
+  if (o.timeout_s < 0)
+    throw ConfigError(r.where("timeout_s"), std::to_string(o.timeout_s),
+                      "must be >= 0 s (0: no timeout)");
   o.exit_when_done = r.getBool("exit_when_done", o.exit_when_done);
   return o;
 }
@@ -85,24 +88,30 @@ RunLoggerNode::RunLoggerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
         nullptr, ros::TransportHints()));
     for (const std::string& node : counterNodes()) {
       subscribers_.push_back(subscribeBounded<ncs_compensation::Counters>(
-          nh, ns + node + "/counters", 10, [this, v, node](const ncs_compensation::Counters::ConstPtr& m) {
+          nh, ns + node + "/counters", 10,
+          [this, v, node](const ncs_compensation::Counters::ConstPtr& m) {
             std::lock_guard<std::mutex> lock(mutex_);
             recorder_.addCounters(v, node, *m);
-          }, nullptr, ros::TransportHints()));
+          },
+          nullptr, ros::TransportHints()));
     }
     for (const std::string& proxy : proxyNodes()) {
       subscribers_.push_back(subscribeBounded<ncs_compensation::ProxyEvent>(
-          nh, ns + proxy + "/events", 10000, [this, v](const ncs_compensation::ProxyEvent::ConstPtr& m) {
+          nh, ns + proxy + "/events", 10000,
+          [this, v](const ncs_compensation::ProxyEvent::ConstPtr& m) {
             std::lock_guard<std::mutex> lock(mutex_);
             recorder_.addEvent(v, *m);
-          }, nullptr, ros::TransportHints()));
+          },
+          nullptr, ros::TransportHints()));
     }
     for (const std::string& node : receiptNodes()) {
       subscribers_.push_back(subscribeBounded<ncs_compensation::PacketReceipt>(
-          nh, ns + node + "/receipts", 10000, [this, v](const ncs_compensation::PacketReceipt::ConstPtr& m) {
+          nh, ns + node + "/receipts", 10000,
+          [this, v](const ncs_compensation::PacketReceipt::ConstPtr& m) {
             std::lock_guard<std::mutex> lock(mutex_);
             recorder_.addReceipt(v, *m);
-          }, nullptr, ros::TransportHints()));
+          },
+          nullptr, ros::TransportHints()));
     }
   }
 }
@@ -144,7 +153,8 @@ void RunLoggerNode::waitAndWrite() {
   while (!stopping()) {
     done = complete();
     if (done) break;
-    if (options_.timeout_s > 0 && (ros::WallTime::now() - start).toSec() > options_.timeout_s) break;
+    if (options_.timeout_s > 0 && (ros::WallTime::now() - start).toSec() > options_.timeout_s)
+      break;
     ros::WallDuration(0.05).sleep();
   }
   // Counters are published once a second: wait for a fresh set after the run has ended.

@@ -23,12 +23,12 @@ SensorOptions sensorOptions(const YamlReader& params, int states) {
 
 SensorNode::SensorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     : LoopNodeBase(nh, private_nh, LoopNodeTraits{},
-                   DiagnosticSpec{{"inputs", "applied_received"},
-                                  {"input_dropped_", "applied_stale", "applied_duplicate",
-                                   "applied_malformed", "applied_future", "rejected_bad_layout",
-                                   "dds_write_failures"},
-                                  {"samples", "stale_input"},
-                                  {"stale_input", "prev_input_missing"}},
+                   DiagnosticSpec{
+                       {"inputs", "applied_received"},
+                       {"input_dropped_", "applied_stale", "applied_duplicate", "applied_malformed",
+                        "applied_future", "rejected_bad_layout", "dds_write_failures"},
+                       {"samples", "stale_input"},
+                       {"stale_input", "prev_input_missing"}},
                    parseDiagnosticThresholds(privateParams(private_nh))),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       session_(newSessionId()),

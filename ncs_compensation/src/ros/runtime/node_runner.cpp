@@ -2,6 +2,8 @@
 
 #include <ros/ros.h>
 
+#include <pthread.h>
+#include <sched.h>
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -9,8 +11,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <pthread.h>
-#include <sched.h>
 
 #include "ncs_compensation/cli/cli_args.h"
 #include "ncs_compensation/common/config_error.h"
@@ -34,7 +34,9 @@ int realtimePriority() {
   return static_cast<int>(value);
 }
 
-void onSignal(int) { g_stop = true; }
+void onSignal(int) {
+  g_stop = true;
+}
 
 // roscpp's own threads (the network poll thread that reads every loop message, XML-RPC, the
 // publication queues) carry the loop's traffic; time-shared, they wait behind any other work on
@@ -49,8 +51,8 @@ void promoteProcess() {
   param.sched_priority = std::max(1, priority - 10);
   if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
     g_realtime_warned = true;
-    g_realtime_note = std::string("no real-time priority for this node's threads (") + std::strerror(errno) +
-                      "); running at normal priority";
+    g_realtime_note = std::string("no real-time priority for this node's threads (") +
+                      std::strerror(errno) + "); running at normal priority";
   }
 }
 
@@ -68,7 +70,8 @@ void waitForValidTime() {
   if (!ros::Time::isSimTime()) return;
   bool said = false;
   while (!ros::Time::isValid() && !stopRequested()) {
-    if (!said) ROS_INFO("%s: /use_sim_time is set, waiting for /clock", ros::this_node::getName().c_str());
+    if (!said)
+      ROS_INFO("%s: /use_sim_time is set, waiting for /clock", ros::this_node::getName().c_str());
     said = true;
     ros::Time::waitForValid(ros::WallDuration(0.1));
   }
@@ -76,7 +79,9 @@ void waitForValidTime() {
 
 }  // namespace
 
-bool stopRequested() { return g_stop || !ros::ok(); }
+bool stopRequested() {
+  return g_stop || !ros::ok();
+}
 
 void waitForStop() {
   while (!stopRequested()) ros::WallDuration(0.02).sleep();
@@ -92,7 +97,8 @@ bool promoteToRealtime(const char* what) {
     if (!g_realtime_warned.exchange(true)) {
       g_realtime_note = std::string("no real-time priority for the ") + what + " thread (" +
                         std::strerror(error) + "); running at normal priority";
-      if (ros::isInitialized()) ROS_INFO("%s: %s", ros::this_node::getName().c_str(), g_realtime_note.c_str());
+      if (ros::isInitialized())
+        ROS_INFO("%s: %s", ros::this_node::getName().c_str(), g_realtime_note.c_str());
     }
     return false;
   }
@@ -112,7 +118,8 @@ int runNode(int argc, char** argv, const std::string& name, const std::function<
     if (priority == Priority::kNormal) setenv("NCS_REALTIME_PRIORITY", "0", 1);
     promoteProcess();  // before ros::start() creates roscpp's threads
     waitForValidTime();
-    if (!g_realtime_note.empty()) ROS_INFO("%s: %s", ros::this_node::getName().c_str(), g_realtime_note.c_str());
+    if (!g_realtime_note.empty())
+      ROS_INFO("%s: %s", ros::this_node::getName().c_str(), g_realtime_note.c_str());
     if (!stopRequested()) body();
   } catch (const ConfigError& e) {
     reportFatal(ros::this_node::getName() + ": invalid configuration: " + e.what());

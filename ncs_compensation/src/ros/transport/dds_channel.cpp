@@ -1,8 +1,8 @@
 #include "ncs_compensation/ros/transport/dds_channel.h"
 
-#include <boost/make_shared.hpp>
 #include <dds/dds.h>
 #include <ros/console.h>
+#include <boost/make_shared.hpp>
 
 #include <map>
 #include <mutex>
@@ -38,8 +38,9 @@ dds_entity_t acquireParticipant(int domain, const std::string& topic) {
   std::lock_guard<std::mutex> lock(p.mutex);
   auto it = p.by_domain.find(domain);
   if (it == p.by_domain.end()) {
-    const dds_entity_t e = check(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr),
-                                 "dds_create_participant(domain " + std::to_string(domain) + ")", topic);
+    const dds_entity_t e =
+        check(dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr),
+              "dds_create_participant(domain " + std::to_string(domain) + ")", topic);
     it = p.by_domain.emplace(domain, std::make_pair(e, 0)).first;
   }
   ++it->second.second;
@@ -64,8 +65,12 @@ dds_qos_t* loopQos(const DdsOptions& o) {
   return qos;
 }
 
-ncs_dds_Time toDds(const ros::Time& t) { return {t.sec, t.nsec}; }
-ros::Time fromDds(const ncs_dds_Time& t) { return ros::Time(t.sec, t.nsec); }
+ncs_dds_Time toDds(const ros::Time& t) {
+  return {t.sec, t.nsec};
+}
+ros::Time fromDds(const ncs_dds_Time& t) {
+  return ros::Time(t.sec, t.nsec);
+}
 // The write path only borrows the message's storage (dds_write serializes before returning).
 dds_sequence_double borrow(const std::vector<double>& v) {
   dds_sequence_double s;
@@ -74,7 +79,9 @@ dds_sequence_double borrow(const std::vector<double>& v) {
   s._release = false;
   return s;
 }
-std::vector<double> copy(const dds_sequence_double& s) { return std::vector<double>(s._buffer, s._buffer + s._length); }
+std::vector<double> copy(const dds_sequence_double& s) {
+  return std::vector<double>(s._buffer, s._buffer + s._length);
+}
 
 // Per message type: the generated DDS type, its descriptor and the two conversions.
 template <class Msg>
@@ -144,8 +151,10 @@ struct DdsType<ncs_compensation::ControlPacket> {
   }
 };
 
-dds_entity_t makeTopic(dds_entity_t participant, const dds_topic_descriptor_t* desc, const std::string& name) {
-  return check(dds_create_topic(participant, desc, name.c_str(), nullptr, nullptr), "dds_create_topic", name);
+dds_entity_t makeTopic(dds_entity_t participant, const dds_topic_descriptor_t* desc,
+                       const std::string& name) {
+  return check(dds_create_topic(participant, desc, name.c_str(), nullptr, nullptr),
+               "dds_create_topic", name);
 }
 
 }  // namespace
@@ -192,7 +201,8 @@ DdsReader<Msg>::DdsReader(const std::string& topic, const DdsOptions& options, C
   dds_delete_qos(qos);
   check(reader_, "dds_create_reader", topic_);
   waitset_ = check(dds_create_waitset(participant_), "dds_create_waitset", topic_);
-  const dds_entity_t cond = check(dds_create_readcondition(reader_, DDS_ANY_STATE), "dds_create_readcondition", topic_);
+  const dds_entity_t cond =
+      check(dds_create_readcondition(reader_, DDS_ANY_STATE), "dds_create_readcondition", topic_);
   check(dds_waitset_attach(waitset_, cond, 0), "dds_waitset_attach", topic_);
   guard_ = check(dds_create_guardcondition(participant_), "dds_create_guardcondition", topic_);
   check(dds_waitset_attach(waitset_, guard_, 1), "dds_waitset_attach", topic_);
@@ -221,7 +231,8 @@ void DdsReader<Msg>::run() {
       if (n <= 0) break;
       if (info.valid_data) {
         auto msg = boost::make_shared<Msg>();
-        DdsType<Msg>::fromSample(*static_cast<const typename DdsType<Msg>::Sample*>(samples[0]), msg.get());
+        DdsType<Msg>::fromSample(*static_cast<const typename DdsType<Msg>::Sample*>(samples[0]),
+                                 msg.get());
         dds_return_loan(reader_, samples, n);
         callback_(msg);
       } else {
@@ -234,7 +245,8 @@ void DdsReader<Msg>::run() {
 template <class Msg>
 uint32_t DdsReader<Msg>::matchedWriters() const {
   dds_subscription_matched_status_t st;
-  return dds_get_subscription_matched_status(reader_, &st) == DDS_RETCODE_OK ? st.current_count : 0u;
+  return dds_get_subscription_matched_status(reader_, &st) == DDS_RETCODE_OK ? st.current_count
+                                                                             : 0u;
 }
 
 template <class Msg>

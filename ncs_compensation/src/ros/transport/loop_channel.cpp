@@ -10,7 +10,9 @@ std::vector<std::string> withChannelKeys(std::vector<std::string> keys) {
   return keys;
 }
 
-const char* toString(Transport transport) { return transport == Transport::kDds ? "dds" : "ros"; }
+const char* toString(Transport transport) {
+  return transport == Transport::kDds ? "dds" : "ros";
+}
 
 ChannelOptions parseChannelOptions(const YamlReader& params) {
   ChannelOptions o;
@@ -24,10 +26,12 @@ ChannelOptions parseChannelOptions(const YamlReader& params) {
   const YamlReader d = params.child("dds");
   d.rejectUnknownKeys({"domain_id", "history_depth"});
   const int64_t domain = d.getInt("domain_id", o.dds.domain_id);
-  if (domain < 0 || domain > 230) throw ConfigError(d.where("domain_id"), std::to_string(domain), "must be in 0..230");
+  if (domain < 0 || domain > 230)
+    throw ConfigError(d.where("domain_id"), std::to_string(domain), "must be in 0..230");
   const int64_t depth = d.getInt("history_depth", o.dds.history_depth);
   if (depth < 1 || depth > 1000) {
-    throw ConfigError(d.where("history_depth"), std::to_string(depth), "must be in 1..1000 samples");
+    throw ConfigError(d.where("history_depth"), std::to_string(depth),
+                      "must be in 1..1000 samples");
   }
   o.dds.domain_id = static_cast<int>(domain);
   o.dds.history_depth = static_cast<int>(depth);
@@ -44,7 +48,8 @@ YamlReader withoutChannelKeys(const YamlReader& params) {
 }
 
 std::string ddsTopicName(const std::string& resolved_ros_topic) {
-  return resolved_ros_topic.rfind('/', 0) == 0 ? "ncs" + resolved_ros_topic : "ncs/" + resolved_ros_topic;
+  return resolved_ros_topic.rfind('/', 0) == 0 ? "ncs" + resolved_ros_topic
+                                               : "ncs/" + resolved_ros_topic;
 }
 
 }  // namespace ncs

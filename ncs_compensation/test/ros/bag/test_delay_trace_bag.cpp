@@ -16,7 +16,8 @@ namespace {
 
 using ncs_compensation::ProxyEvent;
 
-ProxyEvent event(const std::string& stream, double t_in, const std::string& decision, double delay) {
+ProxyEvent event(const std::string& stream, double t_in, const std::string& decision,
+                 double delay) {
   ProxyEvent e;
   e.stream = stream;
   e.t_in = ros::Time(t_in);
@@ -26,10 +27,13 @@ ProxyEvent event(const std::string& stream, double t_in, const std::string& deci
   return e;
 }
 
-std::string bagPath(const std::string& name) { return ::testing::TempDir() + name; }
+std::string bagPath(const std::string& name) {
+  return ::testing::TempDir() + name;
+}
 
 /// Writes @p events to @p topic, in the given (publication) order.
-std::string writeBag(const std::string& name, const std::string& topic, const std::vector<ProxyEvent>& events) {
+std::string writeBag(const std::string& name, const std::string& topic,
+                     const std::vector<ProxyEvent>& events) {
   const std::string path = bagPath(name);
   rosbag::Bag bag(path, rosbag::bagmode::Write);
   double stamp = 1.0;
@@ -41,13 +45,12 @@ std::string writeBag(const std::string& name, const std::string& topic, const st
 
 TEST(DelayTraceBag, ReadsARecordedProxyBackInArrivalOrder) {
   // Published at release: packet 11 (delay 0.05) is released before packet 10 (delay 0.3).
-  const std::string path = writeBag("trace_ok.bag", "/proxy_meas/events",
-                                    {event("measurement", 11.0, "forward", 0.05),
-                                     event("measurement", 10.0, "reordered", 0.3),
-                                     event("measurement", 10.0, "duplicate", 0.35),
-                                     event("measurement", 12.0, "lost_bernoulli", NAN),
-                                     event("measurement", 13.0, "lost_burst", NAN),
-                                     event("measurement", 14.0, "late", 0.0)});
+  const std::string path = writeBag(
+      "trace_ok.bag", "/proxy_meas/events",
+      {event("measurement", 11.0, "forward", 0.05), event("measurement", 10.0, "reordered", 0.3),
+       event("measurement", 10.0, "duplicate", 0.35),
+       event("measurement", 12.0, "lost_bernoulli", NAN),
+       event("measurement", 13.0, "lost_burst", NAN), event("measurement", 14.0, "late", 0.0)});
   const std::vector<TraceRecord> trace = loadDelayTraceBag(path, "/proxy_meas/events");
   ASSERT_EQ(trace.size(), 5u);
   EXPECT_DOUBLE_EQ(trace[0].delay_s, 0.3);
@@ -103,7 +106,8 @@ TEST(DelayTraceBag, BadBagsAreRefusedWithFileTopicValueAndRule) {
   EXPECT_EQ(e.where(), bagPath("missing.bag"));
   EXPECT_NE(e.rule().find("cannot be read as a bag"), std::string::npos);
 
-  const std::string ok = writeBag("trace_topics.bag", "/events", {event("control", 1.0, "forward", 0.1)});
+  const std::string ok =
+      writeBag("trace_topics.bag", "/events", {event("control", 1.0, "forward", 0.1)});
   e = errorOf(ok, "/nope");
   EXPECT_EQ(e.where(), ok + " topic /nope");
   EXPECT_NE(e.rule().find("/events"), std::string::npos) << e.what();
@@ -120,19 +124,22 @@ TEST(DelayTraceBag, BadBagsAreRefusedWithFileTopicValueAndRule) {
   EXPECT_EQ(e.where(), wrong_type + " topic /events message 0");
   EXPECT_EQ(e.value(), "std_msgs/String");
 
-  const std::string mixed = writeBag("trace_mixed.bag", "/events",
-                                     {event("control", 1.0, "forward", 0.1), event("measurement", 2.0, "forward", 0.1)});
+  const std::string mixed =
+      writeBag("trace_mixed.bag", "/events",
+               {event("control", 1.0, "forward", 0.1), event("measurement", 2.0, "forward", 0.1)});
   e = errorOf(mixed, "/events");
   EXPECT_EQ(e.where(), mixed + " topic /events message 1");
   EXPECT_NE(e.rule().find("one stream"), std::string::npos);
 
-  const std::string nan_delay = writeBag("trace_nan.bag", "/events",
-                                         {event("control", 1.0, "forward", 0.1), event("control", 2.0, "forward", NAN)});
+  const std::string nan_delay =
+      writeBag("trace_nan.bag", "/events",
+               {event("control", 1.0, "forward", 0.1), event("control", 2.0, "forward", NAN)});
   e = errorOf(nan_delay, "/events");
   EXPECT_EQ(e.where(), nan_delay + " topic /events message 1 intended_delay_s");
   EXPECT_EQ(e.value(), "nan");
 
-  const std::string only_copies = writeBag("trace_copies.bag", "/events", {event("control", 1.0, "duplicate", 0.1)});
+  const std::string only_copies =
+      writeBag("trace_copies.bag", "/events", {event("control", 1.0, "duplicate", 0.1)});
   e = errorOf(only_copies, "/events");
   EXPECT_NE(e.rule().find("at least one packet"), std::string::npos);
 }

@@ -30,7 +30,9 @@ bool fits(const std::vector<uint8_t>& b) {
   return serializedLayoutFits<M>(b.data(), static_cast<uint32_t>(b.size()));
 }
 
-void setU32(std::vector<uint8_t>* b, size_t at, uint32_t v) { std::memcpy(b->data() + at, &v, 4); }
+void setU32(std::vector<uint8_t>* b, size_t at, uint32_t v) {
+  std::memcpy(b->data() + at, &v, 4);
+}
 
 ncs_compensation::ControlPacket controlPacket() {
   ncs_compensation::ControlPacket c;
@@ -63,13 +65,15 @@ TEST(SerializedLayout, EveryLoopMessageFitsExactly) {
   r.stream = "control";
   r.verdict = "accepted";
   EXPECT_TRUE(fits<ncs_compensation::PacketReceipt>(bytesOf(r)));
-  EXPECT_TRUE(fits<ncs_compensation::Measurement>(bytesOf(ncs_compensation::Measurement())));  // empty arrays
+  EXPECT_TRUE(fits<ncs_compensation::Measurement>(
+      bytesOf(ncs_compensation::Measurement())));  // empty arrays
 }
 
 TEST(SerializedLayout, OversizedAndWrappingLengthPrefixesAreRefused) {
   const std::vector<uint8_t> good = bytesOf(controlPacket());
   const size_t u_at = good.size() - 4 - 4 * sizeof(double);  // u is the last field
-  for (uint32_t claim : {0xFFFFFFFFu, 0x80000000u, 0x20000001u, 5u}) {  // 2^29+1 doubles wrap 32 bits
+  for (uint32_t claim :
+       {0xFFFFFFFFu, 0x80000000u, 0x20000001u, 5u}) {  // 2^29+1 doubles wrap 32 bits
     std::vector<uint8_t> b = good;
     setU32(&b, u_at, claim);
     EXPECT_FALSE(fits<ncs_compensation::ControlPacket>(b)) << claim;
@@ -81,7 +85,8 @@ TEST(SerializedLayout, OversizedAndWrappingLengthPrefixesAreRefused) {
   c.names = {"a"};
   c.values = {1};
   std::vector<uint8_t> cb = bytesOf(c);
-  setU32(&cb, 4 + 8 + 4 + 4 + 0 + 8, 0xFFFFFFFFu);  // seq, stamp, frame_id "", node "", session, names
+  setU32(&cb, 4 + 8 + 4 + 4 + 0 + 8,
+         0xFFFFFFFFu);  // seq, stamp, frame_id "", node "", session, names
   EXPECT_FALSE(fits<ncs_compensation::Counters>(cb)) << "string[] claiming 2^32 strings";
 }
 
@@ -107,7 +112,8 @@ TEST(SerializedLayout, WhatPassesDeserializesWithinItsBytes) {
   for (int i = 0; i < 20000; ++i) {
     std::vector<uint8_t> b = good;
     const int edits = 1 + static_cast<int>(rng() % 4);
-    for (int e = 0; e < edits; ++e) b[rng() % b.size()] = static_cast<uint8_t>(rng() % 8 == 0 ? 0xFF : rng() % 4);
+    for (int e = 0; e < edits; ++e)
+      b[rng() % b.size()] = static_cast<uint8_t>(rng() % 8 == 0 ? 0xFF : rng() % 4);
     if (rng() % 3 == 0) b.resize(rng() % (b.size() + 8), 0);
     if (!fits<ncs_compensation::Measurement>(b)) continue;
     ++passed;

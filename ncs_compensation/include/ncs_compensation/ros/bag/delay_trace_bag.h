@@ -20,8 +20,8 @@ namespace ncs {
  *
  * Messages of type ncs_compensation/ProxyEvent, or any type with the same fields (same MD5 sum).
  * One record per packet in arrival order (sorted by t_in, stable): "duplicate" events are skipped
- * (the copy is not a packet of its own); lost_* and trace_exhausted events become lost records; every
- * other event gives delay_s = intended_delay_s.
+ * (the copy is not a packet of its own); lost_* and trace_exhausted events become lost records;
+ * every other event gives delay_s = intended_delay_s.
  * @throws ConfigError naming the file (and topic / message index), the value and the rule: file
  *         missing or not a bag, topic absent or of another type, events of more than one stream,
  *         a delivered event whose intended_delay_s is not finite and ≥ 0, or no record at all

@@ -2,8 +2,9 @@
  * @file msg_conversions.h
  * @brief Conversions between the loop's messages and the core types, with validation.
  *
- * Arrays in messages are validated (length, finite values) before use (docs/design.md §3): a message
- * that does not fit becomes an empty/invalid core value that the core gate rejects and counts.
+ * Arrays in messages are validated (length, finite values) before use (docs/design.md §3): a
+ * message that does not fit becomes an empty/invalid core value that the core gate rejects and
+ * counts.
  */
 #pragma once
 
@@ -19,8 +20,8 @@
 #include "ncs_compensation/Counters.h"
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/PacketReceipt.h"
-#include "ncs_compensation/loop/actuator_buffer.h"
 #include "ncs_compensation/common/stamp_check.h"
+#include "ncs_compensation/loop/actuator_buffer.h"
 
 namespace ncs {
 
@@ -38,8 +39,9 @@ Eigen::VectorXd measurementState(const ncs_compensation::Measurement& msg, int s
 StampVerdict checkSampleStamp(const ros::Time& stamp);
 
 /// A receipt (stamped now) of one packet the receiver classified as @p verdict.
-ncs_compensation::PacketReceipt receiptMsg(const std::string& stream, uint64_t session, uint64_t sequence,
-                                           int64_t source_k, const std::string& verdict);
+ncs_compensation::PacketReceipt receiptMsg(const std::string& stream, uint64_t session,
+                                           uint64_t sequence, int64_t source_k,
+                                           const std::string& verdict);
 
 /**
  * @brief The core packet of a message. When the declared sizes disagree with the array length or
@@ -55,8 +57,9 @@ ncs_compensation::AppliedControl toMsg(const AppliedControl& applied, uint64_t p
                                        const ros::Time& stamp);
 
 /// A Counters message.
-ncs_compensation::Counters countersMsg(const std::string& node, uint64_t session,
-                                       const std::vector<std::pair<std::string, uint64_t>>& counters);
+ncs_compensation::Counters countersMsg(
+    const std::string& node, uint64_t session,
+    const std::vector<std::pair<std::string, uint64_t>>& counters);
 
 /// A random, non-zero session id (a restarted process gets a new one).
 uint64_t newSessionId();

@@ -16,8 +16,8 @@
 
 #include "ncs_compensation/ros/transport/loop_subscribe.h"
 
-#include <memory>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -25,9 +25,9 @@
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/loop/actuator_buffer.h"
 #include "ncs_compensation/loop/actuator_output.h"
-#include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/ros/runtime/loop_node_base.h"
+#include "ncs_compensation/ros/transport/loop_channel.h"
 
 namespace ncs {
 
@@ -36,8 +36,8 @@ struct ActuatorNodeOptions {
   ActuatorMode mode = ActuatorMode::kCompensated;
   double plant_silence_periods = 5;  ///< stop ticking when the plant has been silent this long
   bool command_output = false;       ///< output_type float64_multi_array: publish `command`
-  bool apply_on_arrival = false;     ///< apply U(s|s) when the packet arrives (delay-free reference)
-  ActuatorOutputOptions output;      ///< limits, hold timeout and safe command
+  bool apply_on_arrival = false;  ///< apply U(s|s) when the packet arrives (delay-free reference)
+  ActuatorOutputOptions output;   ///< limits, hold timeout and safe command
 };
 /// @param inputs q; @param actuator_phase θ; a real plant (output_type float64_multi_array) needs
 /// θ = 0 unless @p model_has_input_delay (the augmented model of a continuous plant contains θT)
@@ -75,7 +75,7 @@ class ActuatorNode : public LoopNodeBase {
   std::mutex mutex_;  // guards everything below
   ActuatorBuffer buffer_;
   bool have_grid_ = false;
-  ros::Time t0_;               // t_0 of the current plant session's grid
+  ros::Time t0_;  // t_0 of the current plant session's grid
   uint64_t plant_session_ = 0;
   int64_t next_k_ = 0;
   int64_t newest_measurement_k_ = 0;  // newest k of the plant session's measurements
@@ -91,12 +91,12 @@ class ActuatorNode : public LoopNodeBase {
   uint64_t arrivals_applied_ = 0;
   bool silence_safe_sent_ = false;  // the safe command was output when the plant went silent
   uint64_t silence_safe_commands_ = 0;
-  bool safe_state_ = false;         // the last output was the safe command
+  bool safe_state_ = false;  // the last output was the safe command
   ActuatorDiagnostics diagnostics_;
   int64_t held_since_k_ = -1;  // first instant of the current hold stretch; -1 when applying
   int64_t held_for_k_ = 0;     // instants held in the current stretch
   bool hold_error_ = false;    // the stretch has crossed hold_error_s (reported at once)
-  uint64_t window_instants_ = 0, window_held_ = 0, window_ages_ = 0;  // since the last status
+  uint64_t window_instants_ = 0, window_held_ = 0, window_ages_ = 0;      // since the last status
   int64_t window_age_min_ = 0, window_age_max_ = 0, window_age_sum_ = 0;  // of unheld instants
 
   ros::Subscriber measurement_sub_;  // local (plant host): always TCPROS

@@ -2,13 +2,13 @@
  * @file controller_node.h
  * @brief controller_node: event-driven m-step prediction (eq. 7, 8) on each new measurement.
  *
- * Subscribes `measurement` (ncs_compensation/Measurement, tcpNoDelay or DDS: loop_channel.h), publishes `control`
- * (ncs_compensation/ControlPacket), `~counters` and `~receipts` (PacketReceipt, one per measurement
- * received, with the filter's verdict). Parameters: the scenario under `scenario`
- * (searched upwards from the node's namespace); see config/controller.yaml.
- * Subscribes `setpoint` (std_msgs/Float64MultiArray, p finite entries): held from the next
- * measurement on (SetpointSchedule::holdFrom), reported latched on `~setpoint_used`
- * (SetpointChange); docs/lab_model.md "Set-point from a topic".
+ * Subscribes `measurement` (ncs_compensation/Measurement, tcpNoDelay or DDS: loop_channel.h),
+ * publishes `control` (ncs_compensation/ControlPacket), `~counters` and `~receipts` (PacketReceipt,
+ * one per measurement received, with the filter's verdict). Parameters: the scenario under
+ * `scenario` (searched upwards from the node's namespace); see config/controller.yaml. Subscribes
+ * `setpoint` (std_msgs/Float64MultiArray, p finite entries): held from the next measurement on
+ * (SetpointSchedule::holdFrom), reported latched on `~setpoint_used` (SetpointChange);
+ * docs/lab_model.md "Set-point from a topic".
  */
 #pragma once
 
@@ -25,9 +25,9 @@
 #include "ncs_compensation/ControlPacket.h"
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/loop/measurement_filter.h"
-#include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/ros/runtime/loop_node_base.h"
+#include "ncs_compensation/ros/transport/loop_channel.h"
 
 namespace ncs {
 

@@ -23,10 +23,10 @@
 
 #include "ncs_compensation/ControlPacket.h"
 #include "ncs_compensation/Measurement.h"
-#include "ncs_compensation/network/network_emulator.h"
-#include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/network/network_emulator.h"
 #include "ncs_compensation/ros/runtime/loop_node_base.h"
+#include "ncs_compensation/ros/transport/loop_channel.h"
 
 namespace ncs {
 
@@ -56,7 +56,7 @@ class DelayProxyNode : public LoopNodeBase {
   CounterSnapshot snapshot() override;
 
   Scenario scenario_;
-  std::mutex mutex_;  // guards the emulator and the stored messages
+  std::mutex mutex_;              // guards the emulator and the stored messages
   std::condition_variable wake_;  // an arrival may have scheduled an earlier release
   std::unique_ptr<NetworkEmulator> emulator_;
   std::map<uint64_t, boost::shared_ptr<const void>> stored_;  // message per handle, as received

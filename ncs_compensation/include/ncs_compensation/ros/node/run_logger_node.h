@@ -29,8 +29,8 @@ namespace ncs {
 class YamlReader;
 
 struct RunLoggerOptions {
-  std::vector<LoopSpec> loops = defaultLoops();    ///< loops to log, by namespace and role
-  std::string output_dir;                          ///< required
+  std::vector<LoopSpec> loops = defaultLoops();  ///< loops to log, by namespace and role
+  std::string output_dir;                        ///< required
   double timeout_s = 0.0;      ///< write whatever arrived after this long (0 = wait for completion)
   bool exit_when_done = true;  ///< shut down after writing (ends a launch where it is required)
 };

@@ -26,8 +26,8 @@
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/loop/sensor_sampler.h"
-#include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/ros/runtime/loop_node_base.h"
+#include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/ros/transport/loop_subscribe.h"
 
 namespace ncs {

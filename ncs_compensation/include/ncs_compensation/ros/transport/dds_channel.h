@@ -48,7 +48,8 @@ template <class Msg>
 class DdsReader {
  public:
   using Callback = std::function<void(const boost::shared_ptr<const Msg>&)>;
-  /// Starts the reader thread, which calls @p callback once per sample received, in order of receipt.
+  /// Starts the reader thread, which calls @p callback once per sample received, in order of
+  /// receipt.
   DdsReader(const std::string& topic, const DdsOptions& options, Callback callback);
   ~DdsReader();
   DdsReader(const DdsReader&) = delete;

@@ -9,8 +9,9 @@
  * resolved ROS topic (`ncs` + name, e.g. `ncs/compensated/plant/measurement`): the remaps of
  * loop.launch wire both transports alike. A receiver takes its messages from one transport only
  * and hands them to the same callback: from its own callback queue (TCPROS) or from the DDS reader
- * thread (DDS). Parameters (private, documented in each node's config yaml): `transport` (ros | dds, default ros),
- * `dds/domain_id` (0..230, default 0), `dds/history_depth` (1..1000 samples, default 16).
+ * thread (DDS). Parameters (private, documented in each node's config yaml): `transport` (ros |
+ * dds, default ros), `dds/domain_id` (0..230, default 0), `dds/history_depth` (1..1000 samples,
+ * default 16).
  */
 #pragma once
 
@@ -22,9 +23,9 @@
 #include <string>
 #include <vector>
 
+#include "ncs_compensation/common/yaml_reader.h"
 #include "ncs_compensation/ros/transport/dds_channel.h"
 #include "ncs_compensation/ros/transport/loop_subscribe.h"
-#include "ncs_compensation/common/yaml_reader.h"
 
 namespace ncs {
 
@@ -71,10 +72,14 @@ class ChannelSender {
     if (dds_) dds_->write(*msg);
   }
   /// ROS subscribers plus matched DDS readers.
-  uint32_t subscribers() const { return pub_.getNumSubscribers() + (dds_ ? dds_->matchedReaders() : 0u); }
+  uint32_t subscribers() const {
+    return pub_.getNumSubscribers() + (dds_ ? dds_->matchedReaders() : 0u);
+  }
   /// Failed DDS writes (0 over TCPROS).
   uint64_t writeFailures() const { return dds_ ? dds_->writeFailures() : 0u; }
-  std::string describe() const { return pub_.getTopic() + (dds_ ? " (+DDS " + dds_->topic() + ")" : ""); }
+  std::string describe() const {
+    return pub_.getTopic() + (dds_ ? " (+DDS " + dds_->topic() + ")" : "");
+  }
 
  private:
   ros::Publisher pub_;
@@ -87,11 +92,12 @@ class ChannelReceiver {
  public:
   using Callback = std::function<void(const boost::shared_ptr<const Msg>&)>;
 
-  ChannelReceiver(ros::NodeHandle& nh, const std::string& topic, ros::CallbackQueue* queue, Callback callback,
-                  const ChannelOptions& options) {
+  ChannelReceiver(ros::NodeHandle& nh, const std::string& topic, ros::CallbackQueue* queue,
+                  Callback callback, const ChannelOptions& options) {
     if (options.transport == Transport::kDds) {
       ros_topic_ = nh.resolveName(topic);
-      dds_ = std::make_unique<DdsReader<Msg>>(ddsTopicName(ros_topic_), options.dds, std::move(callback));
+      dds_ = std::make_unique<DdsReader<Msg>>(ddsTopicName(ros_topic_), options.dds,
+                                              std::move(callback));
     } else {
       sub_ = subscribeLoop<Msg>(nh, topic, queue, std::move(callback));
       ros_topic_ = sub_.getTopic();

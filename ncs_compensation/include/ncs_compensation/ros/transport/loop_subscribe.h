@@ -8,9 +8,9 @@
  * tcpNoDelay, to measure what Nagle costs. Default and every other use: tcpNoDelay on.
  *
  * Every subscription made here checks the serialized bytes before roscpp deserializes them
- * (serialized_layout.h, docs/testing.md "Reliability", finding F1): a message whose length prefixes do not
- * fit in its bytes is dropped, logged (throttled) and counted in rejectedBadLayout(), which every
- * loop node publishes in `~counters` as `rejected_bad_layout`.
+ * (serialized_layout.h, docs/testing.md "Reliability", finding F1): a message whose length prefixes
+ * do not fit in its bytes is dropped, logged (throttled) and counted in rejectedBadLayout(), which
+ * every loop node publishes in `~counters` as `rejected_bad_layout`.
  */
 #pragma once
 
@@ -32,23 +32,29 @@ inline std::atomic<uint64_t>& rejectedBadLayoutCounter() {
   static std::atomic<uint64_t> count{0};
   return count;
 }
-inline uint64_t rejectedBadLayout() { return rejectedBadLayoutCounter().load(); }
+inline uint64_t rejectedBadLayout() {
+  return rejectedBadLayoutCounter().load();
+}
 
 /// roscpp's callback helper, with the layout check before deserialization.
 template <class Msg>
-class BoundedCallbackHelper : public ros::SubscriptionCallbackHelperT<const boost::shared_ptr<const Msg>&> {
+class BoundedCallbackHelper
+    : public ros::SubscriptionCallbackHelperT<const boost::shared_ptr<const Msg>&> {
  public:
   using Base = ros::SubscriptionCallbackHelperT<const boost::shared_ptr<const Msg>&>;
   BoundedCallbackHelper(const typename Base::Callback& callback, std::string topic)
       : Base(callback), topic_(std::move(topic)) {}
 
-  ros::VoidConstPtr deserialize(const ros::SubscriptionCallbackHelperDeserializeParams& params) override {
+  ros::VoidConstPtr deserialize(
+      const ros::SubscriptionCallbackHelperDeserializeParams& params) override {
     if (!serializedLayoutFits<Msg>(params.buffer, params.length)) {
       ++rejectedBadLayoutCounter();
-      ROS_WARN_THROTTLE(1.0, "%s: refused a %u-byte message on %s: its length prefixes do not fit its bytes "
-                        "(%s layout); dropped and counted (rejected_bad_layout)",
-                        ros::this_node::getName().c_str(), params.length, topic_.c_str(),
-                        ros::message_traits::DataType<Msg>::value());
+      ROS_WARN_THROTTLE(
+          1.0,
+          "%s: refused a %u-byte message on %s: its length prefixes do not fit its bytes "
+          "(%s layout); dropped and counted (rejected_bad_layout)",
+          ros::this_node::getName().c_str(), params.length, topic_.c_str(),
+          ros::message_traits::DataType<Msg>::value());
       return ros::VoidConstPtr();  // roscpp skips the callback of a null message
     }
     return Base::deserialize(params);
@@ -61,7 +67,8 @@ class BoundedCallbackHelper : public ros::SubscriptionCallbackHelperT<const boos
 /// A subscription whose bytes are checked before deserialization (every subscriber of the loop).
 template <class Msg, class Callback>
 ros::Subscriber subscribeBounded(ros::NodeHandle& nh, const std::string& topic, uint32_t queue_size,
-                                 Callback callback, ros::CallbackQueue* queue, const ros::TransportHints& hints) {
+                                 Callback callback, ros::CallbackQueue* queue,
+                                 const ros::TransportHints& hints) {
   ros::SubscribeOptions o = ros::SubscribeOptions::create<Msg>(
       topic, queue_size, boost::function<void(const boost::shared_ptr<const Msg>&)>(callback),
       ros::VoidPtr(), queue);
@@ -78,7 +85,8 @@ ros::Subscriber subscribeLoop(ros::NodeHandle& nh, const std::string& topic,
   bool no_delay = true;
   std::string key;
   if (nh.searchParam("tcp_nodelay", key)) nh.getParam(key, no_delay);
-  return subscribeBounded<Msg>(nh, topic, queue_size, callback, queue, ros::TransportHints().tcpNoDelay(no_delay));
+  return subscribeBounded<Msg>(nh, topic, queue_size, callback, queue,
+                               ros::TransportHints().tcpNoDelay(no_delay));
 }
 
 /// Serves a loop callback queue on a thread of its own (real-time priority when permitted) until
