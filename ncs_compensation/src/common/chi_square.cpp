@@ -145,4 +145,14 @@ Eigen::MatrixXd transitionCounts(const std::vector<int>& path, int states) {
   return counts;
 }
 
+double normalQuantileTwoSided(double confidence) {
+  // P(|Z| <= z) = erf(z / sqrt 2): bisection is exact enough and has no tables to get wrong.
+  double lo = 0.0, hi = 40.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (std::erf(mid / std::sqrt(2.0)) < confidence ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 }  // namespace ncs

@@ -8,6 +8,7 @@
 
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
+#include "ncs_compensation/fit/matrix_power.h"
 #include "ncs_compensation/model/markov_chain.h"
 
 namespace ncs {
@@ -18,28 +19,6 @@ using BoolMatrix = Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>;
 // Likelihood
 
 namespace {
-
-Eigen::MatrixXd matrixPower(const Eigen::MatrixXd& P, int64_t g) {
-  Eigen::MatrixXd result = Eigen::MatrixXd::Identity(P.rows(), P.cols());
-  Eigen::MatrixXd base = P;
-  for (; g > 0; g >>= 1) {
-    if (g & 1) result = result * base;
-    if (g > 1) base = base * base;
-  }
-  return result;
-}
-
-// d/dP sum_ij W_ij (P^g)_ij = sum_{t<g} (P^t)^T W (P^{g-1-t})^T: the upper-right block of
-// [[P^T, W], [0, P^T]]^g, so a gap of any length costs O(log g) products.
-Eigen::MatrixXd powerAdjoint(const Eigen::MatrixXd& P, const Eigen::MatrixXd& W, int64_t g) {
-  if (g == 1) return W;
-  const Eigen::Index n = P.rows();
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * n, 2 * n);
-  M.topLeftCorner(n, n) = P.transpose();
-  M.bottomRightCorner(n, n) = P.transpose();
-  M.topRightCorner(n, n) = W;
-  return matrixPower(M, g).topRightCorner(n, n);
-}
 
 // The minimized objective, -log L - alpha sum log P up to a constant, as a sum of Poisson
 // deviance terms over every row (g, i) with n = sum_j C'_g(i, j) > 0:
@@ -198,16 +177,6 @@ double logLikelihood(const TransitionStatistics& stats, const Eigen::MatrixXd& P
     }
   }
   return value;
-}
-
-double normalQuantileTwoSided(double confidence) {
-  // P(|Z| <= z) = erf(z / sqrt 2): bisection is exact enough and has no tables to get wrong.
-  double lo = 0.0, hi = 40.0;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (std::erf(mid / std::sqrt(2.0)) < confidence ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
 }
 
 // ---------------------------------------------------------------------------------------------

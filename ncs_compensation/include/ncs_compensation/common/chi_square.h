@@ -1,6 +1,7 @@
 /**
  * @file chi_square.h
- * @brief Pearson chi-square tests and the chi-square distribution's tail.
+ * @brief Pearson chi-square tests, the chi-square distribution's tail, and the two-sided normal
+ *        quantile of the fit's intervals.
  *
  * Used by the delay monitor's change test (docs/monitor.md), by the unit tests of the delay proxy
  * (realized Markov transitions against the configured matrix, i.i.d. table frequencies) and by the
@@ -53,5 +54,9 @@ ChiSquareResult chiSquareTransitions(const Eigen::MatrixXd& counts, const Eigen:
 /// counts(i, j) of consecutive pairs (path[t], path[t+1]) of state indices in 0..states−1.
 /// @throws std::invalid_argument for an index outside that range
 Eigen::MatrixXd transitionCounts(const std::vector<int>& path, int states);
+
+/// Two-sided standard normal quantile z with P(|Z| <= z) = @p confidence (the fit's Wald
+/// intervals, docs/fit.md).
+double normalQuantileTwoSided(double confidence);
 
 }  // namespace ncs

@@ -31,6 +31,8 @@
 #include <tuple>
 #include <vector>
 
+#include "ncs_compensation/common/chi_square.h"  // normalQuantileTwoSided, of the intervals
+
 namespace ncs {
 
 /// Which entries of P may be non-zero.
@@ -227,8 +229,5 @@ MarkovFitResult fitMarkovChain(const TransitionStatistics& stats, const MarkovFi
 
 /// log L(P) of the statistics (data only); -inf when an observed pair has probability 0.
 double logLikelihood(const TransitionStatistics& stats, const Eigen::MatrixXd& P);
-
-/// Two-sided standard normal quantile z with P(|Z| <= z) = @p confidence.
-double normalQuantileTwoSided(double confidence);
 
 }  // namespace ncs
