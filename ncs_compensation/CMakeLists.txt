@@ -62,7 +62,8 @@ function(ncs_add_ros_library name)
 endfunction()
 
 foreach(dir common cli model loop results network fit monitor stability design
-            ros/runtime ros/convert ros/transport ros/bag ros/node ros/nodelet nodes tools)
+            ros/runtime ros/convert ros/transport ros/bag ros/loop_node ros/node ros/nodelet nodes
+            tools)
   add_subdirectory(src/${dir})
 endforeach()
 

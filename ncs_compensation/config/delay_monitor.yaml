@@ -44,3 +44,15 @@ stability_period_s: 30.0
 # Diagnostics WARN when the mean-square margin 1 - rho(T) of the live chain is below this, in
 # [0, 1); ERROR when the live chain is not mean-square stable (margin <= 0). Default 0.05.
 stability_margin_warn: 0.05
+
+# Diagnostics (docs/ros_loop.md): one status on /diagnostics named after the node, every
+# diagnostics/period_s and at once when a new estimate is published. The monitor weighs no drop
+# or deadline-miss fractions of its own (it is not part of the loop): its level is its verdict,
+# ERROR when the live chain makes the loop mean-square unstable, WARN on a detected change or a
+# margin under stability_margin_warn, else OK. Its ~counters: samples, no_packet, censored, gaps,
+# tests, alarms, plant_sessions, receipts_accepted, receipts_dropped.
+#   diagnostics/period_s: update period (s, 0.05..60, default 1.0).
+#   diagnostics/drop_warn_fraction, drop_error_fraction, miss_warn_fraction,
+#   miss_error_fraction: accepted as for every node (see actuator.yaml); unused here.
+diagnostics:
+  period_s: 1.0

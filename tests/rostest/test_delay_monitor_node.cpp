@@ -1,8 +1,10 @@
 // The delay monitor node on a live loop whose network switches age chain (issue 16): it detects
 // the switch, and its estimate on a window equals the offline fit (fit_delay_chain) on that window.
 #include <gtest/gtest.h>
+
 #include <ros/ros.h>
 #include <yaml-cpp/yaml.h>
+#include <algorithm>
 
 #include <cmath>
 #include <cstdlib>
@@ -64,8 +66,19 @@ TEST(DelayMonitorNode, DetectsTheSwitchAndMatchesTheFitOnItsWindow) {
       static_cast<long long>(first_alarm_k), switch_at_k,
       static_cast<long long>(first_alarm_k - switch_at_k), static_cast<long long>(alarms_before));
 
-  // The last estimate's window, fitted offline by the tool from the ages this test saw.
-  const DelayChainEstimate e = estimates.back();
+  // The newest estimate whose window the fit can read as the monitor did: a late actuator tick
+  // (a deadline miss, reported with age -1: no packet applied) breaks the monitor's pairs, while
+  // the fit would score the pair around it over a gap with P^2. Such ticks are rare but happen.
+  auto clean = [&ages](const DelayChainEstimate& c) {
+    for (int64_t k = c.k_first; k <= c.k_last; ++k) {
+      if (!ages.count(k) || ages[k] < 0) return false;
+    }
+    return true;
+  };
+  auto chosen = std::find_if(estimates.rbegin(), estimates.rend(), clean);
+  ASSERT_TRUE(chosen != estimates.rend()) << "every estimate's window has a no-packet sample";
+  // fitted offline by the tool from the ages this test saw.
+  const DelayChainEstimate e = *chosen;
   ASSERT_EQ(e.gaps, 0) << "the monitor saw gaps: the fit would score them with P^g";
   const std::string csv = work_dir + "/monitor_window.csv",
                     fit = work_dir + "/monitor_window_fit.yaml";

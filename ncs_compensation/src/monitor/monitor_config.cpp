@@ -23,7 +23,7 @@ MonitorConfig parseMonitorConfig(const YamlReader& r, const MarkovChain& scenari
                                  double sampling_period_s) {
   r.rejectUnknownKeys({"states", "transition_matrix", "window_s", "test_period_s", "min_fill",
                        "false_alarms_per_hour", "confidence", "hold_target", "publish_period_s",
-                       "stability_period_s", "stability_margin_warn"});
+                       "stability_period_s", "stability_margin_warn", "diagnostics"});
   MonitorConfig c;
   DelayMonitorOptions& o = c.monitor;
   if (r.has("states") || r.has("transition_matrix")) {

@@ -4,8 +4,8 @@
 
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/ros/loop_node/loop_node_base.h"
 #include "ncs_compensation/ros/node/actuator_node.h"
-#include "ncs_compensation/ros/runtime/loop_node_base.h"
 
 namespace ncs {
 namespace {

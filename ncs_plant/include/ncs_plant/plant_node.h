@@ -22,7 +22,7 @@
 #include "ncs_compensation/AppliedControl.h"
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/loop/scenario.h"
-#include "ncs_compensation/ros/runtime/loop_node_base.h"
+#include "ncs_compensation/ros/loop_node/loop_node_base.h"
 #include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_plant/plant_simulator.h"
 

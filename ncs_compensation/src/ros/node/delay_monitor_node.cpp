@@ -31,8 +31,9 @@ MarkovChain chainOf(const ChainEstimate& e) {
 }  // namespace
 
 DelayMonitorNode::DelayMonitorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
-    : nh_(nh),
-      private_nh_(private_nh),
+    // No loop queue: the monitor is no part of the loop and runs at normal priority.
+    : LoopNodeBase(nh, private_nh, LoopNodeTraits{1, false, true}, DiagnosticSpec{},
+                   parseDiagnosticThresholds(privateParams(private_nh))),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       config_(parseMonitorConfig(privateParams(private_nh_), scenario_.age_chain,
                                  scenario_.sampling_period_s)),
@@ -41,11 +42,8 @@ DelayMonitorNode::DelayMonitorNode(ros::NodeHandle nh, ros::NodeHandle private_n
   estimate_pub_ = private_nh_.advertise<ncs_compensation::DelayChainEstimate>("estimate", 10, true);
   applied_sub_ = nh_.subscribe("actuator/applied", 1000, &DelayMonitorNode::onApplied, this);
   receipts_sub_ = nh_.subscribe("actuator/receipts", 1000, &DelayMonitorNode::onReceipt, this);
-  updater_.setHardwareID("delay_monitor");
-  updater_.add("age chain", this, &DelayMonitorNode::diagnose);
   publish_timer_ = nh_.createWallTimer(ros::WallDuration(config_.publish_period_s),
                                        [this](const ros::WallTimerEvent&) { publish(); });
-  stability_thread_ = std::thread([this] { stabilityLoop(); });
   const DelayMonitorOptions& o = config_.monitor;
   ROS_INFO(
       "%s: window %lld samples, test every %lld, alpha %.3g per test (%.3g false alarms/h), %d "
@@ -56,19 +54,31 @@ DelayMonitorNode::DelayMonitorNode(ros::NodeHandle nh, ros::NodeHandle private_n
 }
 
 DelayMonitorNode::~DelayMonitorNode() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
-  }
-  wake_.notify_all();
-  if (stability_thread_.joinable()) stability_thread_.join();
+  stop();
 }
 
-void DelayMonitorNode::spin() {
-  ros::AsyncSpinner spinner(1);
-  spinner.start();
-  waitForStop();
-  publish();
+void DelayMonitorNode::startThreads() {
+  startThread([this] { stabilityLoop(); });
+}
+
+void DelayMonitorNode::wakeThreads() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  wake_.notify_all();
+}
+
+CounterSnapshot DelayMonitorNode::snapshot() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const AgeWindowCounters& c = monitor_->window().counters();
+  return {plant_session_.value_or(0),
+          {{"samples", static_cast<uint64_t>(c.samples)},
+           {"no_packet", static_cast<uint64_t>(c.no_packet)},
+           {"censored", static_cast<uint64_t>(c.censored)},
+           {"gaps", static_cast<uint64_t>(c.gaps)},
+           {"tests", static_cast<uint64_t>(monitor_->tests())},
+           {"alarms", static_cast<uint64_t>(monitor_->alarms())},
+           {"plant_sessions", static_cast<uint64_t>(sessions_)},
+           {"receipts_accepted", static_cast<uint64_t>(receipts_accepted_)},
+           {"receipts_dropped", static_cast<uint64_t>(receipts_dropped_)}}};
 }
 
 void DelayMonitorNode::onApplied(const ncs_compensation::AppliedControl::ConstPtr& msg) {
@@ -149,26 +159,26 @@ void DelayMonitorNode::publish() {
     m.receipts_dropped = receipts_dropped_;
   }
   estimate_pub_.publish(m);
-  updater_.force_update();
+  requestDiagnostics();
 }
 
-void DelayMonitorNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& status) {
+void DelayMonitorNode::assess(diagnostic_updater::DiagnosticStatusWrapper& status) {
   std::lock_guard<std::mutex> lock(mutex_);
   using diagnostic_msgs::DiagnosticStatus;
   const double margin = ms_radius_ ? 1.0 - *ms_radius_ : std::nan("");
   if (ms_radius_ && margin <= 0.0) {
-    status.summary(DiagnosticStatus::ERROR,
-                   "the live age chain makes the loop mean-square unstable");
+    status.mergeSummary(DiagnosticStatus::ERROR,
+                        "the live age chain makes the loop mean-square unstable");
   } else if (shown_test_ && shown_test_->alarm) {
-    status.summary(DiagnosticStatus::WARN,
-                   "the network is not the configured age chain (change detected)");
+    status.mergeSummary(DiagnosticStatus::WARN,
+                        "the network is not the configured age chain (change detected)");
   } else if (ms_radius_ && margin < config_.stability_margin_warn) {
-    status.summary(DiagnosticStatus::WARN,
-                   "mean-square stability margin of the live chain is small");
+    status.mergeSummary(DiagnosticStatus::WARN,
+                        "mean-square stability margin of the live chain is small");
   } else if (!shown_test_) {
-    status.summary(DiagnosticStatus::OK, "filling the window");
+    status.mergeSummary(DiagnosticStatus::OK, "filling the window");
   } else {
-    status.summary(DiagnosticStatus::OK, "the network matches the configured age chain");
+    status.mergeSummary(DiagnosticStatus::OK, "the network matches the configured age chain");
   }
   const AgeWindow& w = monitor_->window();
   status.add("samples", w.counters().samples);
@@ -200,7 +210,7 @@ void DelayMonitorNode::stabilityLoop() {
   pthread_setschedparam(pthread_self(), SCHED_OTHER, &param);
   setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
   std::unique_lock<std::mutex> lock(mutex_);
-  while (!stopping_) {
+  while (!stopping()) {
     if (!monitor_->window().empty() && monitor_->window().counts().sum() > 0.0) {
       const MarkovChain chain = chainOf(monitor_->estimate());
       lock.unlock();
@@ -216,7 +226,7 @@ void DelayMonitorNode::stabilityLoop() {
     // Until the first verdict, look again every second: the window fills well before the period.
     const double wait_s =
         ms_radius_ ? config_.stability_period_s : std::min(1.0, config_.stability_period_s);
-    wake_.wait_for(lock, std::chrono::duration<double>(wait_s), [this] { return stopping_; });
+    wake_.wait_for(lock, std::chrono::duration<double>(wait_s), [this] { return stopping(); });
   }
 }
 

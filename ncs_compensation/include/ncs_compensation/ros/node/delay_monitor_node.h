@@ -28,24 +28,26 @@
 #include "ncs_compensation/PacketReceipt.h"
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/monitor/monitor_config.h"
+#include "ncs_compensation/ros/loop_node/loop_node_base.h"
 #include "ncs_compensation/stability/extended_model.h"
 
 namespace ncs {
 
-class DelayMonitorNode {
+class DelayMonitorNode : public LoopNodeBase {
  public:
   DelayMonitorNode(ros::NodeHandle nh, ros::NodeHandle private_nh);
-  ~DelayMonitorNode();
-  void spin();
+  ~DelayMonitorNode() override;
 
  private:
   void onApplied(const ncs_compensation::AppliedControl::ConstPtr& msg);
   void onReceipt(const ncs_compensation::PacketReceipt::ConstPtr& msg);
   void publish();
-  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& status);
   void stabilityLoop();
+  void startThreads() override;
+  void wakeThreads() override;
+  CounterSnapshot snapshot() override;
+  void assess(diagnostic_updater::DiagnosticStatusWrapper& status) override;
 
-  ros::NodeHandle nh_, private_nh_;
   Scenario scenario_;
   MonitorConfig config_;
   ExtendedModel model_;
@@ -56,13 +58,10 @@ class DelayMonitorNode {
   int64_t sessions_ = 0, receipts_accepted_ = 0, receipts_dropped_ = 0;
   std::optional<double> ms_radius_;
   std::optional<ChangeTest> shown_test_;
-  bool stopping_ = false;
   std::condition_variable wake_;
-  std::thread stability_thread_;
   ros::Subscriber applied_sub_, receipts_sub_;
   ros::Publisher estimate_pub_;
   ros::WallTimer publish_timer_;
-  diagnostic_updater::Updater updater_;
 };
 
 }  // namespace ncs

@@ -22,7 +22,7 @@
 
 #include "ncs_compensation/loop/loop_simulator.h"
 #include "ncs_compensation/ros/bag/run_recorder.h"
-#include "ncs_compensation/ros/runtime/loop_node_base.h"
+#include "ncs_compensation/ros/loop_node/loop_node_base.h"
 
 namespace ncs {
 

@@ -26,7 +26,7 @@
 #include "ncs_compensation/Measurement.h"
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/loop/sensor_sampler.h"
-#include "ncs_compensation/ros/runtime/loop_node_base.h"
+#include "ncs_compensation/ros/loop_node/loop_node_base.h"
 #include "ncs_compensation/ros/transport/loop_channel.h"
 #include "ncs_compensation/ros/transport/loop_subscribe.h"
 

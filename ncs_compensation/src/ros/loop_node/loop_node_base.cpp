@@ -1,4 +1,4 @@
-#include "ncs_compensation/ros/runtime/loop_node_base.h"
+#include "ncs_compensation/ros/loop_node/loop_node_base.h"
 
 #include <diagnostic_msgs/DiagnosticStatus.h>
 
