@@ -12,7 +12,7 @@
   <param name="/use_sim_time" value="$(arg use_sim_time)" type="bool"/>
   <arg name="scenario" default="$(find ncs_compensation)/config/paper_scenario.yaml"/>
   <arg name="sampling_period_s" default="0.02"/>
-  <arg name="output_dir" default="/tmp/ncs_results"/>
+  <arg name="output_dir" default="/tmp/ncs_evaluation"/>
   <arg name="record" default="true"/>
   <arg name="proxy_control_config" default="$(find ncs_compensation)/config/proxy_paper_age.yaml"/>
   <arg name="output" default="log"/>

@@ -17,7 +17,7 @@
 # variants: [delay_free, uncompensated, compensated]
 
 # Results directory (required): the results contract is written there (docs/results_contract.md).
-output_dir: /tmp/ncs_results
+output_dir: /tmp/ncs_evaluation
 
 # Seconds to wait for a complete run before writing what arrived (>= 0; 0 = wait until every
 # instant k = -W..N is logged or the node is stopped). Missing instants are counted and reported.

@@ -15,7 +15,7 @@ foreach(name actuator_buffer actuator_output loop_simulator measurement_filter s
   ncs_add_test(loop ${name} ncs_loop)
 endforeach()
 foreach(name metrics paper_claim replay results_writer)
-  ncs_add_test(results ${name} ncs_results)
+  ncs_add_test(evaluation ${name} ncs_evaluation)
 endforeach()
 foreach(name age_schedule emulator_options network_emulator)
   ncs_add_test(network ${name} ncs_network)

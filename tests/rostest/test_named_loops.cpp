@@ -7,8 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "ncs_compensation/evaluation/replay.h"
 #include "ncs_compensation/loop/scenario.h"
-#include "ncs_compensation/results/replay.h"
 #include "ncs_compensation/ros/convert/param_yaml.h"
 #include "wait_for_logger.h"
 

@@ -2,7 +2,7 @@
 # included only by csdp_solver.cpp and only ever runs in a forked child (isolated_call.cpp).
 ncs_add_library(ncs_stability csdp_solver.cpp extended_model.cpp isolated_call.cpp lmi_compact.cpp lmi_condition.cpp
                 monte_carlo.cpp ms_stability.cpp stability_analysis.cpp stability_tool.cpp)
-target_link_libraries(ncs_stability PUBLIC ncs_results ncs_cli PRIVATE sdp lapack blas m)
+target_link_libraries(ncs_stability PUBLIC ncs_evaluation ncs_cli PRIVATE sdp lapack blas m)
 # csdpVersion(): the upstream version of the libsdp-dev package it is built against (dpkg's
 # "6.2.0-4+b1" without epoch and Debian revision), read when CMake configures.
 execute_process(COMMAND dpkg-query -W -f=\${Version} libsdp-dev OUTPUT_VARIABLE NCS_CSDP_PACKAGE_VERSION

@@ -11,7 +11,7 @@
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/common/yaml_reader.h"
-#include "ncs_compensation/results/results_writer.h"
+#include "ncs_compensation/evaluation/results_writer.h"
 
 namespace ncs {
 namespace {

@@ -1,8 +1,8 @@
 # The command-line tools' few-line mains.
 add_executable(simulate_scenario simulate_scenario_main.cpp)
-target_link_libraries(simulate_scenario ncs_results ncs_cli)
+target_link_libraries(simulate_scenario ncs_evaluation ncs_cli)
 add_executable(replay_check replay_check_main.cpp)
-target_link_libraries(replay_check ncs_results ncs_cli)
+target_link_libraries(replay_check ncs_evaluation ncs_cli)
 add_executable(check_stability check_stability_main.cpp)
 target_link_libraries(check_stability ncs_stability)
 add_executable(design_gain design_gain_main.cpp)

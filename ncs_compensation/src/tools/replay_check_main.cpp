@@ -5,7 +5,7 @@
 #include "ncs_compensation/cli/cli_args.h"
 #include "ncs_compensation/cli/tool_runner.h"
 #include "ncs_compensation/common/config_error.h"
-#include "ncs_compensation/results/replay.h"
+#include "ncs_compensation/evaluation/replay.h"
 
 namespace {
 

@@ -4,9 +4,9 @@
 #include "ncs_compensation/cli/cli_args.h"
 #include "ncs_compensation/cli/tool_runner.h"
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/evaluation/metrics.h"
+#include "ncs_compensation/evaluation/results_writer.h"
 #include "ncs_compensation/loop/scenario.h"
-#include "ncs_compensation/results/metrics.h"
-#include "ncs_compensation/results/results_writer.h"
 
 namespace {
 

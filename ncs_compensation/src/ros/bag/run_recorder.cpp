@@ -9,9 +9,9 @@
 
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
-#include "ncs_compensation/results/metrics.h"
-#include "ncs_compensation/results/replay.h"
-#include "ncs_compensation/results/results_writer.h"
+#include "ncs_compensation/evaluation/metrics.h"
+#include "ncs_compensation/evaluation/replay.h"
+#include "ncs_compensation/evaluation/results_writer.h"
 #include "ncs_compensation/ros/convert/msg_conversions.h"
 
 namespace ncs {

@@ -5,10 +5,10 @@
 #include <string>
 
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/evaluation/metrics.h"
+#include "ncs_compensation/evaluation/replay.h"
+#include "ncs_compensation/evaluation/results_writer.h"
 #include "ncs_compensation/loop/scenario.h"
-#include "ncs_compensation/results/metrics.h"
-#include "ncs_compensation/results/replay.h"
-#include "ncs_compensation/results/results_writer.h"
 
 namespace ncs {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "ncs_compensation/results/metrics.h"
+#include "ncs_compensation/evaluation/metrics.h"
 
 namespace ncs {
 namespace {

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "ncs_compensation/evaluation/metrics.h"
 #include "ncs_compensation/loop/scenario.h"
-#include "ncs_compensation/results/metrics.h"
 
 namespace ncs {
 namespace {

@@ -1,4 +1,4 @@
-#include "ncs_compensation/results/results_writer.h"
+#include "ncs_compensation/evaluation/results_writer.h"
 
 #include <sys/stat.h>
 

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "ncs_compensation/evaluation/metrics.h"
 #include "ncs_compensation/loop/loop_simulator.h"
-#include "ncs_compensation/results/metrics.h"
 
 namespace ncs {
 

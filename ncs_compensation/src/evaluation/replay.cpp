@@ -1,4 +1,4 @@
-#include "ncs_compensation/results/replay.h"
+#include "ncs_compensation/evaluation/replay.h"
 
 #include <algorithm>
 #include <fstream>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "ncs_compensation/common/config_error.h"
-#include "ncs_compensation/results/results_writer.h"
+#include "ncs_compensation/evaluation/results_writer.h"
 
 namespace ncs {
 

@@ -4,8 +4,8 @@
 #include <sstream>
 
 #include "ncs_compensation/common/matrix_format.h"
+#include "ncs_compensation/evaluation/results_writer.h"
 #include "ncs_compensation/loop/scenario.h"
-#include "ncs_compensation/results/results_writer.h"
 
 namespace ncs {
 namespace {
@@ -27,7 +27,7 @@ TEST(ResultsWriter, WritesTheContractAndReadsItBackExactly) {
         simulateLoop(v, s.plantModel(), s.predictor(), s.setpoint, ages, s.loopOptions()));
     metrics.push_back(computeMetrics(results.back()));
   }
-  const std::string dir = ::testing::TempDir() + "/ncs_results_test";
+  const std::string dir = ::testing::TempDir() + "/ncs_evaluation_test";
   for (size_t i = 0; i < results.size(); ++i) writeTrajectory(dir, results[i], metrics[i]);
   writeSummary(dir, results, metrics, RunInfo{s.name, "paper_scenario.yaml", 3, 0.5, "test"});
 
@@ -65,7 +65,7 @@ namespace {
 // no rows, instead of an exception from an empty column list.
 TEST(ResultsWriter, AnEmptyRunIsAHeaderOnly) {
   EXPECT_EQ(trajectoryHeader(0, 0, 0), "k,setpoint,age,source_k,held");
-  const std::string dir = ::testing::TempDir() + "/ncs_results_empty";
+  const std::string dir = ::testing::TempDir() + "/ncs_evaluation_empty";
   LoopResult empty;
   ASSERT_NO_THROW(writeTrajectory(dir, empty, computeMetrics(empty)));
   std::ifstream in(dir + "/compensated/trajectory.csv");

@@ -1,4 +1,4 @@
-#include "ncs_compensation/results/metrics.h"
+#include "ncs_compensation/evaluation/metrics.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,3 +1,0 @@
-# The results contract: metrics, the CSV/summary writer, and the replay of a run.
-ncs_add_library(ncs_results metrics.cpp replay.cpp results_writer.cpp)
-target_link_libraries(ncs_results PUBLIC ncs_loop)
