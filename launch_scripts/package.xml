@@ -15,4 +15,6 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>diagnostic_aggregator</exec_depend>
+  <!-- loop.launch composed:=true loads the loop's nodes into a nodelet manager -->
+  <exec_depend>nodelet</exec_depend>
 </package>

@@ -4,7 +4,9 @@
 # Usage: test_format.sh JUNIT_XML
 set -u
 xml="$1"
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+# Physical path: run from catkin_ws/src/tests (a symlink), ../.. would be catkin_ws/src, whose
+# tracked files are the packages' symlinks, not the sources.
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd -P)"
 JUNIT_SUITE=format
 # shellcheck source=junit_checks.sh
 source "$here/junit_checks.sh"

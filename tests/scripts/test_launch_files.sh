@@ -24,11 +24,13 @@ check_script=/usr/share/roslaunch/scripts/roslaunch-check
 export ROS_MASTER_URI=http://localhost:11422
 
 # required_args FILE: "name:=placeholder" for every arg without a default. roslaunch --ros-args
-# also lists the args that have a fixed value= (computed inside the file): those are not the
-# caller's to give, and a placeholder would replace the computed value.
+# also lists the args that have a fixed value= (computed inside the file) and those whose default
+# is empty: the first are not the caller's to give, and a placeholder would replace the computed
+# value; the second have their default.
 required_args() {
   local fixed
-  fixed="$(grep -o '<arg name="[^"]*" value=' "$1" | sed 's/<arg name="\([^"]*\)".*/\1/' | tr '\n' ' ')"
+  fixed="$(grep -o '<arg name="[^"]*" \(value\|default\)=' "$1" | sed 's/<arg name="\([^"]*\)".*/\1/' |
+    tr '\n' ' ')"
   roslaunch --ros-args "$1" 2>/dev/null |
     awk -v fixed=" $fixed " '/^Required Arguments:/ { on = 1; next } /^Optional Arguments:/ { on = 0 }
          on && $1 ~ /:$/ { name = substr($1, 1, length($1) - 1);
