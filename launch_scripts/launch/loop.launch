@@ -41,7 +41,7 @@
           output="$(arg output)"/>
     <node if="$(arg plant_side)" pkg="$(eval 'nodelet' if composed else 'ncs_plant')"
           type="$(eval 'nodelet' if composed else 'plant_node')"
-          args="$(eval 'load ncs_plant/PlantNodelet loop_manager' if composed else '')"
+          args="$(eval 'load ncs_plant/PlantNodelet loop_manager --no-bond' if composed else '')"
           name="plant" output="$(arg output)">
       <rosparam file="$(find ncs_plant)/config/plant.yaml" command="load"/>
       <param name="transport" value="$(arg transport)"/>
@@ -56,7 +56,7 @@
 
     <node pkg="$(eval 'nodelet' if composed else 'ncs_compensation')"
           type="$(eval 'nodelet' if composed else 'controller_node')"
-          args="$(eval 'load ncs_compensation/ControllerNodelet loop_manager' if composed else '')"
+          args="$(eval 'load ncs_compensation/ControllerNodelet loop_manager --no-bond' if composed else '')"
           name="controller" output="$(arg output)">
       <param name="transport" value="$(arg transport)"/>
       <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
@@ -68,7 +68,7 @@
 
     <node if="$(arg plant_side)" pkg="$(eval 'nodelet' if composed else 'ncs_compensation')"
           type="$(eval 'nodelet' if composed else 'actuator_node')"
-          args="$(eval 'load ncs_compensation/ActuatorNodelet loop_manager' if composed else '')"
+          args="$(eval 'load ncs_compensation/ActuatorNodelet loop_manager --no-bond' if composed else '')"
           name="actuator" output="$(arg output)">
       <rosparam file="$(find ncs_compensation)/config/actuator.yaml" command="load"/>
       <param name="transport" value="$(arg transport)"/>
@@ -83,7 +83,7 @@
     <group if="$(arg proxy)">
       <node pkg="$(eval 'nodelet' if composed else 'ncs_compensation')"
             type="$(eval 'nodelet' if composed else 'delay_proxy_node')"
-            args="$(eval 'load ncs_compensation/DelayProxyNodelet loop_manager' if composed else '')"
+            args="$(eval 'load ncs_compensation/DelayProxyNodelet loop_manager --no-bond' if composed else '')"
             name="proxy_measurement" output="$(arg output)">
         <rosparam file="$(arg proxy_measurement_config)" command="load"/>
         <param name="transport" value="$(arg transport)"/>
@@ -94,7 +94,7 @@
       </node>
       <node pkg="$(eval 'nodelet' if composed else 'ncs_compensation')"
             type="$(eval 'nodelet' if composed else 'delay_proxy_node')"
-            args="$(eval 'load ncs_compensation/DelayProxyNodelet loop_manager' if composed else '')"
+            args="$(eval 'load ncs_compensation/DelayProxyNodelet loop_manager --no-bond' if composed else '')"
             name="proxy_control" output="$(arg output)">
         <rosparam file="$(arg proxy_control_config)" command="load"/>
         <param name="transport" value="$(arg transport)"/>

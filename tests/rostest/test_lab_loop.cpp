@@ -112,7 +112,7 @@ TEST_F(LabLoop, SensorStampsOnTheGridReportsUPrevAndRefusesStaleInput) {
   loop_->start("cartpole");
   const int64_t k_gap = rec_->measurements().back().msg.k;
   ASSERT_TRUE(waitForK(k_gap + 5, 10.0)) << "no measurements after the plant's restart";
-  const auto& last = rec_->measurements().back().msg;
+  const auto last = rec_->measurements().back().msg;  // a copy: measurements() returns by value
   const double off_grid = (last.sample_stamp - first.sample_stamp).toSec() -
                           static_cast<double>(last.k - first.k) * period_s_;
   EXPECT_LT(std::abs(off_grid), 1e-6);
