@@ -10,6 +10,7 @@
   <arg name="window_s" default="600.0"/>          <!-- sliding window, seconds -->
   <arg name="test_period_s" default="10.0"/>      <!-- seconds between change tests -->
   <arg name="false_alarms_per_hour" default="0.1"/> <!-- target false-alarm rate -->
+  <arg name="actuator_mode" default="compensated"/> <!-- the loop's actuator mode: compensated | consistent -->
   <arg name="output" default="screen"/>
   <node ns="$(arg variant)" pkg="ncs_compensation" type="delay_monitor_node" name="delay_monitor"
         output="$(arg output)">
@@ -17,5 +18,6 @@
     <param name="window_s" value="$(arg window_s)"/>
     <param name="test_period_s" value="$(arg test_period_s)"/>
     <param name="false_alarms_per_hour" value="$(arg false_alarms_per_hour)"/>
+    <param name="actuator_mode" value="$(arg actuator_mode)"/>
   </node>
 </launch>

@@ -17,7 +17,7 @@
   <arg name="command_topic" default="/command"/>             <!-- the plant's command input -->
   <arg name="output_type" default="float64_multi_array"/>    <!-- float64_multi_array | none -->
   <arg name="scenario" default="$(find ncs_compensation)/config/cartpole_scenario.yaml"/>
-  <arg name="mode" default="compensated"/>                   <!-- compensated | uncompensated -->
+  <arg name="mode" default="compensated"/>                   <!-- compensated | uncompensated | consistent (U(k|s) corrected for the inputs really applied; docs/consistent.md) -->
   <arg name="variant" default="$(arg mode)"/>                <!-- namespace and results name -->
   <arg name="apply_on_arrival" default="false"/>             <!-- true: the delay-free reference -->
   <arg name="hold_timeout_s" default="0.5"/>                 <!-- actuator: safe command after this long without a fresh packet; 0 = never -->

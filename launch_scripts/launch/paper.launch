@@ -1,8 +1,11 @@
-<!-- The paper scenario with its three loops side by side, fed the same age sequence (the control
-     proxies of /uncompensated and /compensated run the same age model with the same seed):
+<!-- The paper scenario with its three loops side by side, and a fourth beyond the paper, fed the
+     same age sequence (the control proxies of /uncompensated, /compensated and /consistent run
+     the same age model with the same seed):
        /delay_free     direct links, compensated actuator (ages 0)
        /uncompensated  age model on the control channel, actuator applies U(s|s)   (eq. 5)
        /compensated    age model on the control channel, actuator buffer U(k|s)    (eq. 9)
+       /consistent     age model on the control channel, actuator corrects U(k|s) for the inputs
+                       it really applied (mode consistent, docs/consistent.md)
      The run logger writes the results contract to $(arg output_dir) and ends the launch;
      rosbag records every topic to $(arg output_dir)/ncs.bag when record:=true. -->
 <launch>
@@ -39,6 +42,7 @@
     <arg name="proxy" value="false"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="start_delay_s" value="$(arg start_delay_s)"/>
+    <arg name="logged" value="true"/>
     <arg name="transport" value="$(arg transport)"/>
     <arg name="diagnostics_aggregator" value="false"/>
     <arg name="composed" value="$(arg composed)"/>
@@ -50,6 +54,7 @@
     <arg name="proxy_control_config" value="$(arg proxy_control_config)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="start_delay_s" value="$(arg start_delay_s)"/>
+    <arg name="logged" value="true"/>
     <arg name="transport" value="$(arg transport)"/>
     <arg name="diagnostics_aggregator" value="false"/>
     <arg name="composed" value="$(arg composed)"/>
@@ -60,6 +65,19 @@
     <arg name="proxy_control_config" value="$(arg proxy_control_config)"/>
     <arg name="output" value="$(arg output)"/>
     <arg name="start_delay_s" value="$(arg start_delay_s)"/>
+    <arg name="logged" value="true"/>
+    <arg name="transport" value="$(arg transport)"/>
+    <arg name="diagnostics_aggregator" value="false"/>
+    <arg name="composed" value="$(arg composed)"/>
+  </include>
+  <include file="$(find ncs_launch)/launch/loop.launch">
+    <arg name="use_sim_time" value="$(arg use_sim_time)"/>
+    <arg name="variant" value="consistent"/>
+    <arg name="mode" value="consistent"/>
+    <arg name="proxy_control_config" value="$(arg proxy_control_config)"/>
+    <arg name="output" value="$(arg output)"/>
+    <arg name="start_delay_s" value="$(arg start_delay_s)"/>
+    <arg name="logged" value="true"/>
     <arg name="transport" value="$(arg transport)"/>
     <arg name="diagnostics_aggregator" value="false"/>
     <arg name="composed" value="$(arg composed)"/>

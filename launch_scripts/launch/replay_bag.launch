@@ -9,7 +9,9 @@
   <arg name="scenario" default="$(find ncs_compensation)/config/paper_scenario.yaml"/>
   <arg name="sampling_period_s" default="0.02"/>
   <arg name="output_dir"/>
-  <arg name="variants" default="[delay_free, uncompensated, compensated]"/>
+  <!-- the loops in the bag (default: paper.launch's four; a bag of an older three-loop run needs
+       variants:="[delay_free, uncompensated, compensated]") -->
+  <arg name="variants" default="[delay_free, uncompensated, compensated, consistent]"/>
   <!-- Write what arrived after this long when the bag lacks instants (they are counted). -->
   <arg name="timeout_s" default="120"/>
 

@@ -26,6 +26,7 @@
     <arg name="proxy_measurement_config" value="$(arg proxy_measurement_config)"/>
     <arg name="proxy_control_config" value="$(arg proxy_control_config)"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="logged" value="true"/>
   </include>
   <node pkg="ncs_compensation" type="run_logger_node" name="run_logger" output="screen" required="true">
     <param name="output_dir" value="$(arg output_dir)"/>

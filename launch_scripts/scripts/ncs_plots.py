@@ -2,7 +2,8 @@
 """ncs_plots: the report of a run (docs/reports.md) from the results contract only.
 
 Reads <results>/summary.csv, <results>/<loop>/{trajectory,ages,proxy_events}.csv for every loop
-summary.csv names (the paper's delay_free, uncompensated, compensated, or loops by namespace such as
+summary.csv names (the paper's delay_free, uncompensated, compensated, the consistent actuator's
+consistent (docs/consistent.md), or loops by namespace such as
 lab/robot1, whose roles loops.csv gives), the scenario
 YAML (configured P^r), fit.yaml and stability*.yaml when given, and writes into --out the PNG plots
 and summary.md embedding them. Headless (matplotlib Agg). Missing optional inputs are named in
@@ -20,10 +21,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import yaml  # noqa: E402
 
-VARIANTS = ["delay_free", "uncompensated", "compensated"]
-COLORS = {"delay_free": "tab:green", "uncompensated": "tab:red", "compensated": "tab:blue"}
+VARIANTS = ["delay_free", "uncompensated", "compensated", "consistent"]
+COLORS = {"delay_free": "tab:green", "uncompensated": "tab:red", "compensated": "tab:blue",
+          "consistent": "tab:purple"}
 # Loops by other names get these in summary.csv order.
-PALETTE = ["tab:purple", "tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
+PALETTE = ["tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray"]
 DPI = 80
 
 
@@ -70,7 +72,8 @@ def save(fig, out, name):
 
 
 def plot_signals(results, out, trajectories):
-    """Figs. 3-5 of the paper: x1, x2 and y against k, the three variants, with the set-point."""
+    """Figs. 3-5 of the paper: x1, x2 and y against k, every loop (the paper's three and the
+    consistent one), with the set-point."""
     names = []
     any_rows = next(iter(trajectories.values()))
     header = list(any_rows[0].keys()) if any_rows else []
@@ -97,7 +100,7 @@ _colors = {}
 
 
 def color(loop):
-    """The paper's colours for its three loops, the palette for loops by other names."""
+    """Fixed colours for the four variants, the palette for loops by other names."""
     if loop in COLORS:
         return COLORS[loop]
     return _colors.setdefault(loop, PALETTE[len(_colors) % len(PALETTE)])
@@ -242,11 +245,30 @@ def stability_section(label, data, path):
         return [f"- {label}: not available (`{path}` does not exist)"]
     lmi = data.get("lmi") or {}
     gamma = lmi.get("robustness_gamma")
+    # check_stability --compare-modes: the compensated (derived) and the consistent loop.
+    modes = [f"  - {m.get('formulation')} loop: mean-square radius {m.get('ms_radius_nominal')} "
+             f"({'stable' if m.get('ms_stable_nominal') else 'NOT stable'}), (18) {m.get('lmi_status')}"
+             for m in data.get("modes_compared") or []]
     return [f"- {label} (`{os.path.basename(path)}`, chain: {data.get('chain')}): nominal mean-square "
             f"**{'stable' if data.get('ms_stable_nominal') else 'NOT stable'}** (radius "
             f"{data.get('ms_radius_nominal')}); robust stability by LMI (18) "
             f"**{'certified' if data.get('stable') else 'NOT certified'}** ({lmi.get('status')}, margin t* = "
-            f"{lmi.get('margin')}); robustness gamma {gamma if gamma is not None else 'not computed'}"]
+            f"{lmi.get('margin')}); robustness gamma {gamma if gamma is not None else 'not computed'}"] + modes
+
+
+def actuator_flags_section(ages):
+    """Per loop, how many instants of ages.csv the actuator flagged (ROS runs only; the columns
+    clipped and safe_state exist since the run logger writes them)."""
+    flags = ["held", "deadline_miss", "clipped", "safe_state"]
+    rows = []
+    for loop, records in ages.items():
+        if not records or any(f not in records[0] for f in flags):
+            continue
+        rows.append([loop, len(records)] + [sum(1 for r in records if r[f] != "0") for f in flags])
+    if not rows:
+        return []
+    return ["Instants the actuator flagged (ages.csv, warm-up included):", "",
+            markdown_table(["loop", "instants"] + flags, rows), ""]
 
 
 def main():
@@ -287,7 +309,9 @@ def main():
           "## Metrics", "", markdown_table(list(summary[0].keys()), [list(r.values()) for r in summary]), "",
           "## Trajectories (the paper's Figs. 3-5)", ""]
     md += [f"![{n}]({n})" for n in plots[:-1]]
-    md += ["", "## Ages", "", f"From {ages_source}.", "", f"![ages]({plots[-1]})", "", "## Proxies' realized delays", ""]
+    md += ["", "## Ages", "", f"From {ages_source}.", "", f"![ages]({plots[-1]})", ""]
+    md += actuator_flags_section(ages)
+    md += ["## Proxies' realized delays", ""]
     if delay_plot:
         rows = [[f"{v}/{s}", len(d), f"{min(d):.3f}", f"{sum(d) / len(d):.3f}", f"{max(d):.3f}"]
                 for (v, s), d in sorted(delays.items())]

@@ -1,15 +1,17 @@
 #!/usr/bin/python3
 """ncs_watch: a live view of the loops without rviz (docs/reports.md).
 
-One compact line per variant, refreshed REFRESH times a second, from the topics of a run (live or
-`rosbag play`): /<variant>/plant/measurement (k, y = C x, deadline misses),
-/<variant>/actuator/applied (age, held) and /<variant>/*/counters (drops: the sum of every
-counter named dropped_* or lost_*), and, when a delay monitor runs (docs/monitor.md),
-/<variant>/delay_monitor/estimate: the change test (ok / CHANGED with its p-value), the advised
-horizon H* and the live mean-square margin. On a terminal the lines are redrawn in place; otherwise
+One compact line per loop, refreshed REFRESH times a second, from the topics of a run (live or
+`rosbag play`). A loop is a namespace: the paper's delay_free, uncompensated, compensated and
+consistent (the default), or any other (`--loops lab/robot1,loop_0`). Per loop:
+/<loop>/plant/measurement (k, y = C x, deadline misses), /<loop>/actuator/applied (age, held) and
+/<loop>/*/counters (drops: the sum of every counter named dropped_* or lost_*), and, when a delay
+monitor runs (docs/monitor.md), /<loop>/delay_monitor/estimate: the change test (ok / CHANGED
+with its p-value), the advised horizon H* and the live mean-square margin. On a terminal the lines are redrawn in place; otherwise
 (a pipe, a log) each refresh is printed as plain lines. Ends on Ctrl-C, or after --count refreshes.
 """
 import argparse
+import re
 import sys
 import threading
 
@@ -17,8 +19,10 @@ import rospy
 import yaml
 from ncs_compensation.msg import AppliedControl, Counters, DelayChainEstimate, Measurement
 
-VARIANTS = ["delay_free", "uncompensated", "compensated"]
-COUNTER_NODES = ["plant", "controller", "actuator", "proxy_measurement", "proxy_control"]
+PAPER_LOOPS = ["delay_free", "uncompensated", "compensated", "consistent"]
+COUNTER_NODES = ["plant", "sensor", "controller", "actuator", "proxy_measurement", "proxy_control"]
+# A relative ROS graph name: segments of a letter then letters, digits or underscores.
+LOOP_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)*$")
 
 
 class VariantView:
@@ -64,16 +68,18 @@ def output_matrix():
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated (default: all three)")
+    p.add_argument("--loops", default=",".join(PAPER_LOOPS),
+                   help="comma-separated loop namespaces (default: the paper's four loops)")
     p.add_argument("--refresh", type=float, default=4.0, help="refreshes per second (default 4)")
     p.add_argument("--count", type=int, default=0, help="stop after this many refreshes (0: until Ctrl-C)")
     p.add_argument("--plain", action="store_true", help="plain lines even on a terminal")
     p.add_argument("--scenario", help="scenario YAML for C (default: the /scenario parameter)")
     a = p.parse_args(rospy.myargv()[1:])
-    variants = [v for v in a.variants.split(",") if v]
-    bad = [v for v in variants if v not in VARIANTS]
-    if bad:
-        sys.exit(f"ncs_watch: --variants: {bad[0]!r} is not one of {VARIANTS}")
+    variants = [v.strip("/") for v in a.loops.split(",") if v]
+    bad = [v for v in variants if not LOOP_NAME.match(v)]
+    if bad or not variants:
+        sys.exit(f"ncs_watch: --loops: {(bad or [a.loops])[0]!r} is not a loop namespace "
+                 "(segments of a letter then letters, digits or _, joined by /)")
     if not a.refresh > 0:
         sys.exit(f"ncs_watch: --refresh: {a.refresh} must be > 0")
     rospy.init_node("ncs_watch", anonymous=True, disable_signals=False)

@@ -3,11 +3,20 @@
 # paper_scenario.yaml). Topics: subscribes `control` (ControlPacket) and `measurement` (the local
 # plant's samples: grid and plant session), publishes `applied` (AppliedControl, one per instant)
 # `~counters` (Counters, 1 Hz and at shutdown: accepted, dropped_<reason> of the control packets,
-# measurement_rejected_<reason> of the local samples, rejected_bad_layout, ...) and `~receipts`
-# (PacketReceipt per control packet received, with its verdict). Unknown keys are refused.
+# measurement_rejected_<reason> of the local samples, rejected_bad_layout, unknown_inputs, ...)
+# and `~receipts` (PacketReceipt per control packet received, with its verdict). Unknown keys are
+# refused.
 
 # compensated: apply U(k|s) from the buffer, hold the last value when the age exceeds H
 # (paper eq. 9, Sec. 3.3). uncompensated: apply U(s|s) whatever the age (eq. 5).
+# consistent (beyond the paper, docs/consistent.md): apply U(k|s) − K Σ_{j<r} A^{r−1−j} B
+# (u(s+j) − U(s+j|s)), i.e. N h(k) − K X̃(k|s) with X̃ integrated from X(s) with the inputs this
+# actuator really applied at s..k−1; A, B, K are the scenario's nominal model (the controller's),
+# the packet is unchanged; hold the last value when the age exceeds H, as compensated. Equal to
+# compensated bit for bit while the applied inputs are the packet's own. An input not in its
+# history (the first packets after a start or a plant restart) is taken as U(t|s) and counted as
+# `unknown_inputs` in ~counters (reported in the diagnostics). The history holds the value chosen
+# before the u_min/u_max clip and the safe command below.
 # Default compensated.
 mode: compensated
 
@@ -23,8 +32,12 @@ plant_silence_periods: 5
 #     (launch_scripts/cyclonedds/unicast.xml: unicast peers, no multicast).
 #   dds/domain_id: DDS domain of the channel (integer 0..230, default 0); both ends must agree.
 #   dds/history_depth: keep-last depth of the DDS writer and reader (samples, 1..1000, default 16).
+#   dds/delivery: how the DDS reader hands a sample to the node (waitset | listener, default
+#     waitset): waitset, the reader's own thread waits and takes it; listener, Cyclone's
+#     data-available listener in Cyclone's delivering thread (its scheduling: the Cyclone XML,
+#     launch_scripts/cyclonedds/unicast.xml). Compared by `ncs bench --dds`.
 # transport: ros
-# dds: {domain_id: 0, history_depth: 16}
+# dds: {domain_id: 0, history_depth: 16, delivery: waitset}
 
 # What the actuator outputs to a plant that is not ours (lab_loop.launch, docs/lab.md):
 #   none (default): only `applied` (AppliedControl), for plant_node, the simulated plant.

@@ -24,8 +24,12 @@
 #     (launch_scripts/cyclonedds/unicast.xml: unicast peers, no multicast).
 #   dds/domain_id: DDS domain of the channel (integer 0..230, default 0); both ends must agree.
 #   dds/history_depth: keep-last depth of the DDS writer and reader (samples, 1..1000, default 16).
+#   dds/delivery: how the DDS reader hands a sample to the node (waitset | listener, default
+#     waitset): waitset, the reader's own thread waits and takes it; listener, Cyclone's
+#     data-available listener in Cyclone's delivering thread (its scheduling: the Cyclone XML,
+#     launch_scripts/cyclonedds/unicast.xml). Compared by `ncs bench --dds`.
 # transport: ros
-# dds: {domain_id: 0, history_depth: 16}
+# dds: {domain_id: 0, history_depth: 16, delivery: waitset}
 {}
 
 # Diagnostics (docs/ros_loop.md): one status on /diagnostics named after the node, every

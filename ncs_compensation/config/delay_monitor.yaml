@@ -41,6 +41,12 @@ publish_period_s: 1.0
 # seconds, in (0, 3600]. Default 30.
 stability_period_s: 30.0
 
+# The watched loop's actuator mode (the actuator's `mode` parameter), whose loop the live
+# mean-square test models: compensated (the paper's loop, the derived Pi(r)) or consistent (the
+# consistent actuator's loop, docs/consistent.md). uncompensated is refused: no model of that loop
+# exists here. Default compensated.
+actuator_mode: compensated
+
 # Diagnostics WARN when the mean-square margin 1 - rho(T) of the live chain is below this, in
 # [0, 1); ERROR when the live chain is not mean-square stable (margin <= 0). Default 0.05.
 stability_margin_warn: 0.05

@@ -87,3 +87,13 @@ setpoint:
   steps:
     - {k: 0, value: [1.0]}
     - {k: 100, value: [0.0]}
+
+# State impulses (beyond the paper; default: none, the key absent or []), applied by the offline
+# simulator and by ncs_plant's plant_node alike (so replay_check replays them).
+# Each {k, x} adds x to the plant state X(k) at sample k, before the sensor measures it, in every
+# variant alike: it shows what a disturbance does to each loop (docs/consistent.md). k: sample
+# index, 0 <= k <= steps - 1; x: one entry per state of the plant (the physical state x when
+# the plant is given as plant.continuous; the model state's U(k-1) part is left alone), the
+# state's units, finite. Several entries add up. sensor_node (a real plant) refuses them.
+# disturbances:
+#   - {k: 50, x: [0.5, 0.0]}

@@ -6,14 +6,14 @@
 
 # Loops to log: a list of {namespace: NS, role: ROLE}. NS is a ROS namespace of any depth
 # (e.g. /lab/robot1), absolute when it starts with '/', else resolved in the logger's namespace;
-# each NS once. ROLE is the variant the loop runs: delay_free | uncompensated | compensated.
-# Default (when neither loops nor variants is given): the paper's three loops,
+# each NS once. ROLE is the variant the loop runs: delay_free | uncompensated | compensated |
+# consistent. Default (when neither loops nor variants is given): paper.launch's four loops,
 # [{namespace: /delay_free, role: delay_free}, {namespace: /uncompensated, role: uncompensated},
-#  {namespace: /compensated, role: compensated}].
+#  {namespace: /compensated, role: compensated}, {namespace: /consistent, role: consistent}].
 # loops: [{namespace: /lab/robot1, role: compensated}, {namespace: /lab/robot2, role: uncompensated}]
 
 # Shorthand for loops named after their variant: a list of delay_free | uncompensated |
-# compensated, each logged at /<variant> with that role. Give loops or variants, not both.
+# compensated | consistent, each logged at /<variant> with that role. Give loops or variants, not both.
 # variants: [delay_free, uncompensated, compensated]
 
 # Results directory (required): the results contract is written there (docs/results_contract.md).

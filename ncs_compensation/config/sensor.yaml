@@ -42,7 +42,8 @@ connection_timeout_s: 30.0
 # local actuator).
 expected_subscribers: 2
 
-# The loop channel, as in actuator.yaml: transport ros | dds, dds {domain_id, history_depth}.
+# The loop channel, as in actuator.yaml: transport ros | dds, dds {domain_id, history_depth,
+# delivery}.
 # transport: ros
 
 # Diagnostics (docs/ros_loop.md): one status on /diagnostics named after the node, every

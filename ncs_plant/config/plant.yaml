@@ -14,7 +14,8 @@ start_delay_s: 1.0
 connection_timeout_s: 30.0
 
 # Number of subscribers of `measurement` to wait for (>= 0, default 2: the controller or its
-# proxy, and the local actuator). The plant also waits for a publisher of `applied`.
+# proxy, and the local actuator; subscribers in one process count once; loop.launch adds the run
+# logger when `logged:=true`). The plant also waits for a publisher of `applied`.
 expected_subscribers: 2
 
 # The loop channel (docs/multihost_dds.md; set by loop.launch's arg `transport`):
@@ -25,8 +26,12 @@ expected_subscribers: 2
 #     (launch_scripts/cyclonedds/unicast.xml: unicast peers, no multicast).
 #   dds/domain_id: DDS domain of the channel (integer 0..230, default 0); both ends must agree.
 #   dds/history_depth: keep-last depth of the DDS writer and reader (samples, 1..1000, default 16).
+#   dds/delivery: how the DDS reader hands a sample to the node (waitset | listener, default
+#     waitset): waitset, the reader's own thread waits and takes it; listener, Cyclone's
+#     data-available listener in Cyclone's delivering thread (its scheduling: the Cyclone XML,
+#     launch_scripts/cyclonedds/unicast.xml). Compared by `ncs bench --dds`.
 # transport: ros
-# dds: {domain_id: 0, history_depth: 16}
+# dds: {domain_id: 0, history_depth: 16, delivery: waitset}
 
 # Diagnostics (docs/ros_loop.md): one status on /diagnostics named after the node, every
 # diagnostics/period_s and at once on a level change the node detects. Over each window:

@@ -44,7 +44,8 @@ PlantNode::PlantNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       options_(parsePlantOptions(privateParams(private_nh))),
       session_(newSessionId()),
-      sim_(std::make_unique<PlantSimulator>(scenario_.plantModel(), -scenario_.warmup_steps)),
+      sim_(std::make_unique<PlantSimulator>(scenario_.plantModel(), -scenario_.warmup_steps,
+                                            scenario_.disturbances)),
       last_stepped_k_(-scenario_.warmup_steps - 1) {
   measurement_out_ = std::make_unique<ChannelSender<ncs_compensation::Measurement>>(
       nh_, "measurement", parseChannelOptions(privateParams(private_nh)));
@@ -76,8 +77,8 @@ void PlantNode::onApplied(const ncs_compensation::AppliedControl::ConstPtr& msg)
     ++applied_future_;
     return;
   }
-  const Eigen::VectorXd u = toVector(msg->u, scenario_.plant.inputSize());
-  if (u.size() != scenario_.plant.inputSize() || !u.allFinite()) {
+  const Eigen::VectorXd u = appliedInput(*msg, scenario_.plant.inputSize());
+  if (u.size() == 0) {
     ++applied_malformed_;
     return;
   }

@@ -8,11 +8,20 @@ int64_t SampleClock::indexAt(double t_s) const {
   return static_cast<int64_t>(std::floor((t_s - t0_s_) / period_s_));
 }
 
-PlantSimulator::PlantSimulator(PlantModel plant, int64_t first_k)
+PlantSimulator::PlantSimulator(PlantModel plant, int64_t first_k,
+                               std::vector<Disturbance> disturbances)
     : plant_(std::move(plant)),
+      disturbances_(std::move(disturbances)),
       k_(first_k),
       x_(Eigen::VectorXd::Zero(plant_.matrices().stateSize())),
-      last_u_(Eigen::VectorXd::Zero(plant_.matrices().inputSize())) {}
+      last_u_(Eigen::VectorXd::Zero(plant_.matrices().inputSize())) {
+  disturb();
+}
+
+void PlantSimulator::disturb() {
+  for (const Disturbance& d : disturbances_)
+    if (d.k == k_) x_ += d.x;
+}
 
 Sample PlantSimulator::sample() {
   return Sample{k_, sequence_++, x_};
@@ -33,6 +42,7 @@ PlantStep PlantSimulator::step(const std::optional<Eigen::VectorXd>& u) {
   out.u = last_u_;
   x_ = plant_.step(x_, last_u_, k_);
   ++k_;
+  disturb();
   return out;
 }
 

@@ -26,6 +26,18 @@ TEST(SampleClock, MapsIndicesAndTimes) {
   EXPECT_EQ(clock.indexAt(99.99), -1);
 }
 
+TEST(PlantSimulator, AddsTheScenarioDisturbancesBeforeSampling) {
+  // As the offline simulator: X(k) += x at instant k, so the sample of k sees it.
+  PlantSimulator sim(scalarPlant(), 0,
+                     {Disturbance{0, Eigen::VectorXd::Constant(1, 0.25)},
+                      Disturbance{2, Eigen::VectorXd::Constant(1, 1.0)}});
+  EXPECT_DOUBLE_EQ(sim.sample().x(0), 0.25);
+  sim.step(Eigen::VectorXd::Zero(1));  // x = 0.125
+  EXPECT_DOUBLE_EQ(sim.sample().x(0), 0.125);
+  sim.step(Eigen::VectorXd::Zero(1));  // x = 0.0625 + 1
+  EXPECT_DOUBLE_EQ(sim.sample().x(0), 1.0625);
+}
+
 TEST(PlantSimulator, StepsWithTheAppliedValueAndHoldsOnADeadlineMiss) {
   PlantSimulator sim(scalarPlant(), -4);
   Sample s = sim.sample();

@@ -11,10 +11,14 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "bench_stats.h"
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "bare_pair", ros::init_options::AnonymousName);
+  // Named by pid, not AnonymousName: that suffix is the wall clock at init, and the two processes
+  // of a pair, started together, were seen to get the same one (the master then shuts one down).
+  ros::init(argc, argv, "bare_pair_" + std::to_string(::getpid()));
   std::printf("bare_pair: ready\n");
   std::fflush(stdout);
   ros::NodeHandle nh, pnh("~");

@@ -1,6 +1,9 @@
 // Google Benchmark (prints, asserts nothing): controller compute per measurement
 // (Predictor::predict, eq. 7/8) and actuator work per tick (ActuatorBuffer::accept + apply, eq. 9)
 // vs the state size n ∈ {2, 8, 20} and the horizon H = m ∈ {3, 10, 50}; q = p = 1 as in the paper.
+// actuatorWorstAge: one tick (accept + apply) at the worst age r = H, the compensated mode against
+// the consistent one (docs/consistent.md: r products by the n×n A), n ∈ {2, 4, 8, 12, 20} ×
+// H ∈ {3, 10, 25, 50}.
 //   bench_compute [--benchmark_repetitions=5 --benchmark_report_aggregates_only=true]
 #include <benchmark/benchmark.h>
 
@@ -55,6 +58,43 @@ void actuatorTick(benchmark::State& state) {
   }
 }
 
+/// mode 0: compensated, 1: consistent. Every tick a packet computed H samples ago arrives, so the
+/// age applied stays r = H and the consistent mode sums H terms over known applied inputs.
+void actuatorWorstAge(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int H = static_cast<int>(state.range(1));
+  const bool consistent = state.range(2) == 1;
+  const ncs::Predictor predictor = makePredictor(n, H);
+  const ncs::PredictorOptions& o = predictor.options();
+  ncs::ActuatorBuffer buffer(
+      1, H, consistent ? ncs::ActuatorMode::kConsistent : ncs::ActuatorMode::kCompensated,
+      ncs::ConsistentModel{o.A, o.B, o.K});
+  ncs::ControlPacket packet;
+  packet.u = Eigen::MatrixXd::Random(1, H + 1);
+  int64_t k = H;
+  // H + 1 ticks before timing so the history holds every input the sum needs.
+  auto tick = [&] {
+    packet.source_k = k - H;
+    packet.sequence = static_cast<uint64_t>(k);
+    ncs::AcceptResult r = buffer.accept(packet, k);
+    ncs::AppliedControl a = buffer.apply(k++);
+    benchmark::DoNotOptimize(r);
+    benchmark::DoNotOptimize(a.u.data());
+  };
+  for (int i = 0; i <= H; ++i) tick();
+  for (auto _ : state) tick();
+  state.counters["unknown_inputs"] = static_cast<double>(buffer.counters().unknown_inputs);
+}
+
+void worstAgeSizes(benchmark::internal::Benchmark* b) {
+  for (int mode : {0, 1}) {
+    for (int n : {2, 4, 8, 12, 20}) {
+      for (int H : {3, 10, 25, 50}) b->Args({n, H, mode});
+    }
+  }
+  b->ArgNames({"n", "H", "consistent"})->Unit(benchmark::kMicrosecond);
+}
+
 void sizes(benchmark::internal::Benchmark* b) {
   for (int n : {2, 8, 20}) {
     for (int m : {3, 10, 50}) b->Args({n, m});
@@ -66,4 +106,5 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(predict)->Apply(sizes);
 BENCHMARK(actuatorTick)->Apply(sizes);
+BENCHMARK(actuatorWorstAge)->Apply(worstAgeSizes);
 BENCHMARK_MAIN();

@@ -8,7 +8,7 @@
 # largest size with 30 % of the samples removed (gaps; R has no counterpart).
 set -euo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+ROOT="$(cd -P "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 WS="$ROOT/catkin_ws"
 TMP=/tmp/ncs_bench_fit
 SIZES="1000000 10000000"

@@ -9,7 +9,7 @@
 # the machine baseline (timer_probe.cpp) and the vCPU steal time. Every figure comes from the
 # "ROW" lines of tests/bench/{loop_probe,bare_pair,timer_probe}.cpp (kept in --raw FILE).
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+ROOT="$(cd -P "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 WS="$ROOT/catkin_ws"
 BIN="$WS/devel/lib/ncs_tests"
 HERE="$ROOT/tests/bench"

@@ -6,7 +6,7 @@
 #   tests/bench/bench_monitor.sh [HOURS_PER_SEED] [SEEDS]   (defaults 100 and 10; 100 switch runs)
 # Needs a built workspace (./launch_scripts/ncs build).
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+ROOT="$(cd -P "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 TOOL="$ROOT/catkin_ws/devel/lib/ncs_compensation/evaluate_delay_monitor"
 CONFIG="$ROOT/ncs_compensation/config"
 HOURS="${1:-100}"

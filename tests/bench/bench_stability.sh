@@ -1,30 +1,43 @@
 #!/usr/bin/env bash
 # Benchmark (prints, asserts nothing): check_stability's analysis (exact mean-square test + one
-# CSDP solve of the LMI (18) margin) with the current methods (--lmi-form compact, --ms-method
-# krylov) against the reference ones (--lmi-form reference, --ms-method dense), same run:
+# CSDP solve of the LMI (18) margin) with the reduced LMI form (--lmi-form reduced, the default)
+# against the compact form it replaced (--lmi-form compact), both with the Krylov mean-square
+# test, in the same run; the reference forms ((18) itself, dense operator) on the smallest cases:
 #   tests/bench/bench_stability.sh [--max-m M] [--max-m-old M] [--gamma-max-m M] [--timeout S]
+#                                  [--sizes-m LIST] [--max-n-old N] [--max-m-ref M]
 #   --max-m M        table 1 runs m = 1..M on the paper plant (default 10)
-#   --max-m-old M    the reference methods only up to m = M (default 6; m = 6 takes ~1 min)
-#   --gamma-max-m M  also the robustness margin gamma (bisection, 13 solves) up to m = M (default 3)
+#   --max-m-old M    the compact form only up to m = M (default 8; m = 8 takes ~1 min)
+#   --gamma-max-m M  also the robustness margin gamma (bisection, ~13 solves) up to m = M
+#                    (default 4)
 #   --timeout S      CSDP timeout per solve in seconds (default 600); a timed-out case prints "-"
+#   --sizes-m LIST   table 2 runs n = 2..6 at each m of LIST (default "2 4")
+#   --max-n-old N    table 2 runs the compact form for m > 2 only up to n = N (default 5)
+#   --max-m-ref M    table 3: (18) itself (--lmi-form reference --ms-method dense) against the
+#                    reduced form on the paper plant, m = 1..M (default 3)
 # Table 1: paper plant (n = 2), K = [10.3 3.38]; for m != 3 the delay chain over ages 1..m has
 # row i uniform over the reachable ages 1..min(i+1, m) (the paper's P^r is for m = 3 only).
-# Table 2: m = 2, n = 2..6: random plants (seeded), A with spectral radius 1.05, K by discrete LQR
-# (Q = I, R = 1), D = 0.1 I, E1 = 0.1 * random, E2 = 0.1 * random, the m = 2 chain above.
+# Table 2: random plants (seeded), A with spectral radius 1.05, K by discrete LQR
+# (Q = I, R = 1), D = 0.1 I, E1 = 0.1 * random, E2 = 0.1 * random, the chain above; gamma at
+# m = 2 only.
 # Seconds are the tool's analysis_time_s (mean-square test + LMI solve, isolated CSDP child
-# included, Monte Carlo reduced to 1 path x 1 step); d_rho = |rho_new - rho_old|.
+# included, Monte Carlo reduced to 1 path x 1 step); ratio = old s / new s; same = equal verdicts
+# (and |d_gamma| <= 1e-3 where gamma ran). Timings on a shared machine are noisy: compare the
+# ratios within one run.
 # Needs a built workspace (./launch_scripts/ncs build).
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+ROOT="$(cd -P "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 TOOL="$ROOT/catkin_ws/devel/lib/ncs_compensation/check_stability"
 PAPER="$ROOT/ncs_compensation/config/paper_scenario.yaml"
-MAX_M=10 MAX_M_OLD=6 GAMMA_M=3 TIMEOUT=600
+MAX_M=10 MAX_M_OLD=8 GAMMA_M=4 TIMEOUT=600 SIZES_M="2 4" MAX_N_OLD=5 MAX_M_REF=3
 while [ $# -gt 0 ]; do
   case "$1" in
     --max-m) MAX_M="$2"; shift 2 ;;
     --max-m-old) MAX_M_OLD="$2"; shift 2 ;;
     --gamma-max-m) GAMMA_M="$2"; shift 2 ;;
     --timeout) TIMEOUT="$2"; shift 2 ;;
+    --sizes-m) SIZES_M="$2"; shift 2 ;;
+    --max-n-old) MAX_N_OLD="$2"; shift 2 ;;
+    --max-m-ref) MAX_M_REF="$2"; shift 2 ;;
     *) echo "bench_stability: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -82,31 +95,67 @@ run() {  # run SCENARIO OUT FORM METHOD GAMMA(0/1) -> prints "seconds rho status
   fi
 }
 
-table() {  # table LABEL M N SEED OLD(0/1) GAMMA(0/1)
-  local sc="$WORK/s.yaml" new old
-  make_scenario "$sc" "$2" "$3" "$4"
-  read -r tn rn sn vn gn <<<"$(run "$sc" "$WORK/new.yaml" compact krylov "$6")"
-  to=- ro=- so=- vo=- go=-
-  [ "$5" = 1 ] && read -r to ro so vo go <<<"$(run "$sc" "$WORK/old.yaml" reference dense "$6")"
-  local drho=- dg=-
-  [ "$ro" != - ] && [ "$rn" != - ] && drho="$(/usr/bin/python3 -c "print('%.1e' % abs($rn - $ro))")"
-  [ "$go" != - ] && [ "$go" != "~" ] && [ "$gn" != - ] && [ "$gn" != "~" ] && dg="$(/usr/bin/python3 -c "print('%.1e' % abs($gn - $go))")"
-  [ "$gn" = "~" ] && gn=none
-  [ "$go" = "~" ] && go=none
-  printf "| %3s | %2d | %2d | %3d | %5s | %5s | %8s | %8s | %9s | %8s | %-10s | %-10s | %8s | %8s | %7s |\n" \
-    "$1" "$2" "$3" $(($3 * ($2 + 1))) "$vn" "$vo" "$tn" "$to" "$rn" "$drho" "$sn" "$so" "$gn" "$go" "$dg"
+diff_or_dash() {  # diff_or_dash A B -> |A - B|, or "-" unless both are numbers
+  /usr/bin/python3 - "$1" "$2" <<'PY'
+import sys
+try:
+    print('%.1e' % abs(float(sys.argv[1]) - float(sys.argv[2])))
+except ValueError:
+    print('-')
+PY
 }
 
-echo "check_stability analysis time, new (compact LMI, Krylov MS) vs old (reference LMI (18), dense MS)"
-echo "($(nproc) cores, $(uname -m), CSDP timeout ${TIMEOUT} s; '-' = not run or failed;"
-echo " gamma none = (18) not feasible even at gamma = 0)"
-echo "command: tests/bench/bench_stability.sh --max-m $MAX_M --max-m-old $MAX_M_OLD --gamma-max-m $GAMMA_M --timeout $TIMEOUT"
+table() {  # table LABEL M N SEED OLD(0/1) GAMMA(0/1) [OLD_FORM OLD_METHOD]
+  local sc="$WORK/s.yaml" old_form="${7:-compact}" old_method="${8:-krylov}"
+  make_scenario "$sc" "$2" "$3" "$4"
+  read -r tn rn sn vn gn <<<"$(run "$sc" "$WORK/new.yaml" reduced krylov "$6")"
+  to=- ro=- so=- vo=- go=-
+  [ "$5" = 1 ] && read -r to ro so vo go <<<"$(run "$sc" "$WORK/old.yaml" "$old_form" "$old_method" "$6")"
+  local ratio=- dg same=-
+  [ "$tn" != - ] && [ "$to" != - ] && ratio="$(/usr/bin/python3 -c "print('%.1f' % ($to / max($tn, 1e-3)))")"
+  dg="$(diff_or_dash "$gn" "$go")"
+  if [ "$sn" != - ] && [ "$so" != - ]; then
+    same=yes
+    [ "$sn" != "$so" ] && same=NO
+    [ "$gn" != "$go" ] && { [ "$dg" = - ] || /usr/bin/python3 -c "import sys; sys.exit($dg <= 1e-3)"; } && same=NO
+  fi
+  [ "$gn" = "~" ] && gn=none
+  [ "$go" = "~" ] && go=none
+  printf "| %4s | %2d | %2d | %3d | %5s | %5s | %8s | %8s | %6s | %9s | %-10s | %-10s | %8s | %8s | %7s | %4s |\n" \
+    "$1" "$2" "$3" $(($3 * ($2 + 1))) "$vn" "$vo" "$tn" "$to" "$ratio" "$rn" "$sn" "$so" "$gn" "$go" "$dg" "$same"
+}
+
+header() {
+  echo "| case | m | n | N | vars new | vars old | new s | old s | ratio | rho | LMI new | LMI old | gamma new | gamma old | d_gamma | same |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+}
+
+echo "check_stability analysis time, new (reduced LMI form) vs old (compact LMI form), Krylov MS"
+echo "($(nproc) cores, $(uname -m), CSDP timeout ${TIMEOUT} s, load $(uptime | sed 's/.*load average: //');"
+echo " '-' = not run or failed; gamma none = (18) not feasible even at gamma = 0)"
+echo "command: tests/bench/bench_stability.sh --max-m $MAX_M --max-m-old $MAX_M_OLD --gamma-max-m $GAMMA_M --timeout $TIMEOUT --sizes-m '$SIZES_M' --max-n-old $MAX_N_OLD --max-m-ref $MAX_M_REF"
 echo
-echo "| case | m | n | N | vars new | vars old | new s | old s | rho | d_rho | LMI new | LMI old | gamma new | gamma old | d_gamma |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "Table 1: paper plant, m = 1..$MAX_M"
+echo
+header
 for m in $(seq 1 "$MAX_M"); do
   table paper "$m" 2 0 $((m <= MAX_M_OLD)) $((m <= GAMMA_M))
 done
-for n in 2 3 4 5 6; do
-  table rnd 2 "$n" "$n" 1 1
+for m in $SIZES_M; do
+  echo
+  echo "Table 2: random plants, n = 2..6, m = $m"
+  echo
+  header
+  for n in 2 3 4 5 6; do
+    table rnd "$m" "$n" "$n" $((n <= MAX_N_OLD || m <= 2)) $((m == 2))
+  done
 done
+if [ "$MAX_M_REF" -ge 1 ]; then
+  echo
+  echo "Table 3: reduced form (new) vs (18) itself with the dense mean-square operator (old)"
+  echo
+  header
+  for m in $(seq 1 "$MAX_M_REF"); do
+    table ref "$m" 2 0 1 $((m <= GAMMA_M)) reference dense
+  done
+fi

@@ -14,18 +14,15 @@
 #include <ncs_compensation/Measurement.h>
 #include <ncs_compensation/ProxyEvent.h>
 #include <ros/ros.h>
-#include <unistd.h>
 
-#include <dirent.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench_proc.h"
 #include "bench_stats.h"
 
 namespace {
@@ -37,32 +34,9 @@ struct ProcTimes {
 // Direct children of the roslaunch process are the nodes; their name is the __name:= argument.
 ProcTimes readChildren(int launch_pid) {
   ProcTimes t;
-  DIR* d = opendir("/proc");
-  if (!d) return t;
-  const double hz = static_cast<double>(sysconf(_SC_CLK_TCK));
-  while (dirent* e = readdir(d)) {
-    const std::string pid = e->d_name;
-    if (pid.empty() || !std::all_of(pid.begin(), pid.end(), ::isdigit)) continue;
-    std::ifstream st("/proc/" + pid + "/stat");
-    std::string line;
-    if (!std::getline(st, line)) continue;
-    const size_t close = line.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream rest(line.substr(close + 2));
-    std::vector<std::string> f;
-    std::string w;
-    while (rest >> w) f.push_back(w);
-    // Fields after the name: state(0) ppid(1) ... utime(11) stime(12).
-    if (f.size() < 13 || std::stoi(f[1]) != launch_pid) continue;
-    std::ifstream cl("/proc/" + pid + "/cmdline");
-    std::string arg, name;
-    while (std::getline(cl, arg, '\0')) {
-      if (arg.rfind("__name:=", 0) == 0) name = arg.substr(8);
-    }
-    if (name.empty()) continue;
-    t.cpu_s[name] = (std::stod(f[11]) + std::stod(f[12])) / hz;
+  for (const auto& p : ncs_bench::readChildren(launch_pid)) {
+    if (!p.second.name.empty()) t.cpu_s[p.second.name] = p.second.cpu_s;
   }
-  closedir(d);
   return t;
 }
 

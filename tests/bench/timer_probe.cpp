@@ -4,8 +4,9 @@
 // default 50) so only the kernel, higher-priority threads or the hypervisor can delay it. The
 // vCPU steal time (/proc/stat) over the same interval says how much CPU the hypervisor took.
 //
-//   bench_timer_probe LABEL RATE_HZ DURATION_S
-// prints "ROW timer LABEL n=… p50=… p99=… max=… over1ms=… over5ms=… steal_ms=… rt=0|1".
+//   bench_timer_probe LABEL RATE_HZ DURATION_S [THRESHOLD_S]
+// prints "ROW timer LABEL n=… p50=… p99=… max=… over1ms=… over5ms=… steal_ms=… rt=0|1"; with
+// THRESHOLD_S (e.g. θT, the loop's actuation phase) also "over_thr=…": wake-ups later than it.
 #include <pthread.h>
 #include <sched.h>
 #include <time.h>
@@ -54,13 +55,18 @@ bool promote() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: bench_timer_probe LABEL RATE_HZ DURATION_S\n");
+  if (argc != 4 && argc != 5) {
+    std::fprintf(stderr, "usage: bench_timer_probe LABEL RATE_HZ DURATION_S [THRESHOLD_S]\n");
     return 2;
   }
   const std::string label = argv[1];
   const double rate_hz = std::atof(argv[2]);
   const double duration_s = std::atof(argv[3]);
+  const double threshold_s = argc == 5 ? std::atof(argv[4]) : -1.0;
+  if (argc == 5 && !(threshold_s > 0.0 && threshold_s <= 10.0)) {
+    std::fprintf(stderr, "bench_timer_probe: THRESHOLD_S must be in (0, 10], got %s\n", argv[4]);
+    return 2;
+  }
   if (!(rate_hz > 0.0 && rate_hz <= 1e5) || !(duration_s > 0.0 && duration_s <= 3600.0)) {
     std::fprintf(
         stderr,
@@ -76,7 +82,7 @@ int main(int argc, char** argv) {
   const double steal_start = stealMs();
   timespec target{};
   clock_gettime(CLOCK_MONOTONIC, &target);
-  size_t over_1ms = 0, over_5ms = 0;
+  size_t over_1ms = 0, over_5ms = 0, over_thr = 0;
   for (size_t i = 0; i < count; ++i) {
     target.tv_nsec += period_ns;
     while (target.tv_nsec >= 1000000000L) {
@@ -91,9 +97,12 @@ int main(int argc, char** argv) {
     late_s.push_back(late);
     over_1ms += late > 1e-3;
     over_5ms += late > 5e-3;
+    over_thr += threshold_s > 0.0 && late > threshold_s;
   }
-  std::printf("ROW timer %s %s over1ms=%zu over5ms=%zu steal_ms=%.0f rt=%d\n", label.c_str(),
+  std::printf("ROW timer %s %s over1ms=%zu over5ms=%zu steal_ms=%.0f rt=%d", label.c_str(),
               ncs_bench::summaryMs(late_s).c_str(), over_1ms, over_5ms, stealMs() - steal_start,
               realtime ? 1 : 0);
+  if (threshold_s > 0.0) std::printf(" over_thr=%zu", over_thr);
+  std::printf("\n");
   return 0;
 }

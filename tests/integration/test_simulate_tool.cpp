@@ -33,14 +33,21 @@ TEST(SimulateTool, WritesTheResultsContractForThePaperScenario) {
   const Outcome r = runTool("--scenario " + kPaper + " --out " + out + " --seeds 1-3");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string summary = slurp(out + "/summary.csv");
-  EXPECT_EQ(lineCount(summary), 4) << summary;
-  for (const char* v : {"delay_free", "uncompensated", "compensated"}) {
+  EXPECT_EQ(lineCount(summary), 5) << summary;  // header + the four variants
+  for (const char* v : {"delay_free", "uncompensated", "compensated", "consistent"}) {
     const std::string traj = slurp(out + "/" + v + "/trajectory.csv");
     EXPECT_EQ(lineCount(traj), 201) << v;  // header + k = 0..199
     EXPECT_EQ(traj.rfind("k,setpoint,x1,x2,y1,u1,age,source_k,held\n0,1,", 0), 0u) << v;
   }
   EXPECT_NE(slurp(out + "/summary.md").find("| compensated |"), std::string::npos);
-  EXPECT_EQ(lineCount(slurp(out + "/seeds.csv")), 1 + 3 * 3);
+  EXPECT_NE(slurp(out + "/summary.md").find("| consistent |"), std::string::npos);
+  EXPECT_EQ(lineCount(slurp(out + "/seeds.csv")), 1 + 3 * 4);
+  EXPECT_NE(r.output.find("over 3 seeds"), std::string::npos) << r.output;
+  const std::string seeds_md = slurp(out + "/seeds_summary.md");
+  EXPECT_NE(seeds_md.find("IAE / delay-free median (max)"), std::string::npos) << seeds_md;
+  EXPECT_NE(seeds_md.find("| delay_free | 3 |"), std::string::npos) << seeds_md;
+  EXPECT_NE(slurp(out + "/seeds_summary.csv").find("consistent,3,iae_over_delay_free,"),
+            std::string::npos);
   // Same seed, same bytes.
   const std::string before = slurp(out + "/compensated/trajectory.csv");
   ASSERT_EQ(runTool("--scenario " + kPaper + " --out " + out).exit_code, 0);

@@ -68,13 +68,32 @@ TEST(StabilityTool, ChainFromAFitFileAndThePaperFormulation) {
   EXPECT_NE(yaml.find("chain: " + fit), std::string::npos) << yaml;
 }
 
+TEST(StabilityTool, ConsistentLoopAndBothModesCompared) {
+  const std::string out = ::testing::TempDir() + "/ncs_stab_consistent.yaml";
+  const Outcome r = runTool("--scenario " + kPaper + " --formulation consistent --compare-modes" +
+                            " --output " + out + kFast);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("formulation consistent"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("consistent model, |Z_0| = 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Compensation modes compared"), std::string::npos) << r.output;
+  const std::string yaml = slurp(out);
+  // The paper scenario's figures (docs/stability.md): same rho(T), gamma 0.7144 against 0.7212.
+  for (const char* key : {"  formulation: consistent", "modes_compared:",
+                          "  - formulation: derived", "  - formulation: consistent",
+                          "    ms_radius_nominal: 0.84344", "    lmi_status: infeasible",
+                          "    robustness_gamma: 0.7143", "    robustness_gamma: 0.7211"}) {
+    EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
+  }
+}
+
 TEST(StabilityTool, BadInputGetsClearErrorsAndCodes) {
   EXPECT_EQ(runTool("").exit_code, 2);
   EXPECT_EQ(runTool("--scenario " + kPaper + " --bogus").exit_code, 2);
   EXPECT_EQ(runTool("--scenario " + kPaper + " --formulation printed").exit_code, 3);
   const Outcome form = runTool("--scenario " + kPaper + " --lmi-form dense");
   EXPECT_EQ(form.exit_code, 3) << form.output;
-  EXPECT_NE(form.output.find("must be 'compact' or 'reference'"), std::string::npos) << form.output;
+  EXPECT_NE(form.output.find("must be 'reduced', 'compact' or 'reference'"), std::string::npos)
+      << form.output;
   EXPECT_EQ(runTool("--scenario " + kPaper + " --ms-method arnoldi").exit_code, 3);
   const std::string bad = ::testing::TempDir() + "/ncs_fit_bad.yaml";
   std::ofstream(bad) << "states: [1, 2]\ntransition_matrix: [[0.7, 0.4], [0.6, 0.4]]\n";

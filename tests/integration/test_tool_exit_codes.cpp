@@ -95,7 +95,7 @@ TEST(ExitCodes, SimulateScenarioRefusesOversizedRunsBeforeAllocating) {
   EXPECT_EQ(r.exit_code, 3);
   expectLine(r, "simulate_scenario: " + dir() +
                     "/steps.yaml: steps + warmup_steps: value 1000000000000 + 4 is "
-                    "invalid: needs an estimated 5.7e+05 GiB of memory (3 variants x steps rows of "
+                    "invalid: needs an estimated 7.6e+05 GiB of memory (4 variants x steps rows of "
                     "the trajectory and "
                     "the age path), above the bound of 2.0 GiB");
   r = simulate("--out " + dir() + "/never --scenario " +
@@ -141,7 +141,8 @@ TEST(ExitCodes, ReplayCheck) {
   EXPECT_EQ(r.exit_code, 3) << r.output;
   expectLine(r, "replay_check: " + out +
                     "/compensated/ages.csv:1: value header 'k,age' is invalid: must be "
-                    "k,age,source_k,held,deadline_miss");
+                    "k,age,source_k,held,deadline_miss,clipped,safe_state (or, from older "
+                    "runs, k,age,source_k,held,deadline_miss)");
 }
 
 // --- check_stability ---------------------------------------------------------------------------
@@ -169,15 +170,25 @@ TEST(ExitCodes, CheckStability) {
 }
 
 TEST(ExitCodes, CheckStabilityRefusesAnOversizedExtendedModel) {
+  // The dense mean-square operator of N = 122 does not fit; the Krylov test and the reduced LMI
+  // (three ages of 61) would, so the size that refuses those is larger.
   const std::string path = scenarioWith("big_m.yaml", {"  m: 3", "  horizon: 3", "warmup_steps: 4"},
                                         {"  m: 60", "  horizon: 60", "warmup_steps: 61"});
-  const Outcome r = stability("--scenario " + path);
+  Outcome r = stability("--scenario " + path + " --ms-method dense");
   EXPECT_EQ(r.exit_code, 3);
   expectLine(r, "check_stability: " + path +
                     ": controller.m: value 60 is invalid: needs an estimated 29.7 GiB of "
-                    "memory (extended size N = n(m+1) = 122 with 3 modes: the mean-square operator "
-                    "and the LMI's "
-                    "Schur complement), above the bound of 2.0 GiB");
+                    "memory (extended size N = n(m+1) = 122 with 3 modes: the mean-square test "
+                    "(dense)), above the bound of 2.0 GiB");
+  const std::string huge =
+      scenarioWith("huge_m.yaml", {"  m: 3", "  horizon: 3", "warmup_steps: 4"},
+                   {"  m: 1000", "  horizon: 1000", "warmup_steps: 1001"});
+  r = stability("--scenario " + huge);
+  EXPECT_EQ(r.exit_code, 3);
+  expectLine(r, "check_stability: " + huge +
+                    ": controller.m: value 1000 is invalid: needs an estimated 4.0 GiB of "
+                    "memory (extended size N = n(m+1) = 2002 with 3 modes: the mean-square test "
+                    "(krylov)), above the bound of 2.0 GiB");
 }
 
 // --- fit_delay_chain ---------------------------------------------------------------------------

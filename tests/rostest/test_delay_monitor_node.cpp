@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -82,8 +83,12 @@ TEST(DelayMonitorNode, DetectsTheSwitchAndMatchesTheFitOnItsWindow) {
   ASSERT_EQ(e.gaps, 0) << "the monitor saw gaps: the fit would score them with P^g";
   const std::string csv = work_dir + "/monitor_window.csv",
                     fit = work_dir + "/monitor_window_fit.yaml";
+  // The run logger makes output_dir only when it writes the results, which may come after this
+  // point: the test makes it itself (a fresh machine has no directory from an earlier run).
+  std::filesystem::create_directories(work_dir);
   {
     std::ofstream out(csv);
+    ASSERT_TRUE(out.good()) << csv << " cannot be opened for writing";
     out << "k,age\n";
     for (int64_t k = e.k_first; k <= e.k_last; ++k) {
       ASSERT_TRUE(ages.count(k)) << "the test missed k = " << k;

@@ -248,7 +248,10 @@ class Injector {
     control("future_stamp", [&](ControlPacket& c) { c.sample_stamp = future; });
     control("future", [&](ControlPacket& c) { c.source_k = k + 1000; });
     control("stale_session", [&](ControlPacket& c) { c.plant_session = g_plant_session + 1; });
-    // Applied values for the plant: instant k (not stepped yet) with bad values, and a future one.
+    // Applied values for the plant: instant k + 1 with bad values, and a future one. The plant
+    // steps k + 1 at t_(k+1) and the actuator sends its value at t_(k+1) + θT: a margin of
+    // (1 + θ)T for this callback, which a slow (sanitized) run needs; k + 1 is not "future"
+    // for the plant, whose clock is past t_k.
     auto applied = [&](int64_t at, std::vector<double> u) {
       AppliedControl a;
       a.header.stamp = now;
@@ -259,8 +262,8 @@ class Injector {
     };
     std::vector<double> bad(q, 0.0);
     bad[0] = nan;
-    applied(k, bad);
-    applied(k, std::vector<double>(q + 1, 0.0));
+    applied(k + 1, bad);
+    applied(k + 1, std::vector<double>(q + 1, 0.0));
     applied(k + 100000,
             std::vector<double>(q, 0.0));  // beyond the run, so the logger never logs it
   }
@@ -340,6 +343,12 @@ TEST_F(HostileInput, BadAppliedValuesAreRefused) {
   EXPECT_EQ(c("plant.applied_future"), 1u);
   EXPECT_EQ(c("plant.applied_duplicate"), 0u) << "a refused value must not take the instant's slot";
   EXPECT_EQ(c("plant.rejected_inputs"), 0u) << "no bad value reached a plant step";
+  // The run logger hears them too: they must not replace the actuator's record of instant k,
+  // whether they arrive before or after it (under ASan the actuator's may come first).
+  EXPECT_EQ(c("run_logger.applied_malformed"), 2u);
+  EXPECT_EQ(c("run_logger.applied_duplicate"), 0u);
+  EXPECT_EQ(c("run_logger.measurement_malformed"), 0u) << "the hostile ones are another session's";
+  EXPECT_EQ(c("run_logger.measurement_duplicate"), 0u);
 }
 
 TEST_F(HostileInput, CraftedLengthPrefixesAreRejectedAndMemoryStaysBounded) {

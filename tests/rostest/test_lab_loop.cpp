@@ -3,7 +3,8 @@
 // actuator's `command`. Each case runs a loop of its own in its own namespace, nodes started and
 // killed by pid (loop_harness.h). Checked: the sensor's stamps on the grid, stale input refused
 // (never a made-up state), u_prev = the actuator's value, the compensated loop regulating after a
-// push where the uncompensated one does worse on the same ages, the safe command after a
+// push where the uncompensated one does worse on the same ages, at T = 60 ms with a faster gain the
+// compensated loop losing the pole where the consistent one holds it, the safe command after a
 // controller kill and the recovery, and bad configurations refused or counted.
 #include <cmath>
 #include <cstdio>
@@ -155,6 +156,56 @@ TEST_F(LabLoop, CompensatedRegulatesAfterAPushUncompensatedDoesWorseOnTheSameAge
       comp.max_angle, unc.max_angle, mean_us, max_us);
   RecordProperty("iae_compensated_over_delay_free", std::to_string(comp.iae / free.iae));
   RecordProperty("iae_uncompensated_over_delay_free", std::to_string(unc.iae / free.iae));
+}
+
+// The faster gain at T = 60 ms (tests/rostest/config/cartpole_t60_scenario.yaml, loaded in each
+// case's namespace): after the push the paper's compensation loses the pole (measured: it spins,
+// max |phi| 12.2 rad), the consistent actuator on the same ages holds it (measured 0.116 rad);
+// the assertions' margins are factors of 7 and 2.5 (docs/lab.md).
+TEST_F(LabLoop, AtSixtyMillisecondsCompensatedLosesThePoleConsistentHoldsIt) {
+  std::map<std::string, Regulation> runs;
+  std::map<std::string, std::map<int64_t, int64_t>> ages;  // by k: a missed sample shifts no age
+  std::map<std::string, uint64_t> consistent_counters;
+  int64_t steps = 0;
+  for (const std::string variant : {"compensated", "consistent"}) {
+    const std::string ns = "/lab_t60_" + variant;
+    const Scenario t60 = parseScenario(paramsAsYaml(ros::NodeHandle(ns), "scenario", true));
+    ASSERT_DOUBLE_EQ(t60.sampling_period_s, 0.06) << ns << "/scenario";
+    steps = t60.steps;
+    makeLoop(ns, variant == "compensated" ? "params" : "consistent");
+    start(kLabOrder, 0.0);
+    ASSERT_TRUE(waitForK(steps, 30.0))
+        << variant << ": the run did not complete; logs in " << ncs_test::logDir();
+    runs[variant] = regulation(*rec_, steps);
+    for (const auto& a : rec_->applied())
+      if (a.msg.k >= 0 && a.msg.k < steps && !a.msg.deadline_miss)
+        ages[variant][a.msg.k] = a.msg.age;
+    if (variant == "consistent")
+      consistent_counters = rec_->countersAfter("actuator", ros::WallTime::now(), 3.0);
+    loop_->stopAll();
+  }
+  const Regulation &comp = runs["compensated"], &cons = runs["consistent"];
+  // A loaded machine can miss a sample or a tick (the sensor and the actuator count them); the
+  // verdict needs the run, not every instant of it.
+  for (const auto& r : runs)
+    EXPECT_GE(r.second.samples, steps - 5) << r.first << ": samples missing";
+  int same = 0, compared = 0;
+  for (const auto& [k, age] : ages["compensated"]) {
+    const auto it = ages["consistent"].find(k);
+    if (it == ages["consistent"].end()) continue;
+    ++compared;
+    same += it->second == age;
+  }
+  EXPECT_GE(compared, steps - 10);
+  EXPECT_EQ(same, compared) << "the two loops must see the same ages (seeded proxy)";
+  EXPECT_GT(comp.max_angle, M_PI / 2) << "the paper's compensation loses the pole at T = 60 ms";
+  EXPECT_LT(cons.max_angle, 0.3) << "the consistent actuator keeps the pole up";
+  ASSERT_TRUE(consistent_counters.count("unknown_inputs")) << "the counter is published";
+  std::printf(
+      "T = 60 ms: max |phi| compensated %.3f rad, consistent %.3f rad (IAE %.4f, %.4f); "
+      "consistent unknown_inputs %lu\n",
+      comp.max_angle, cons.max_angle, comp.iae, cons.iae,
+      static_cast<unsigned long>(consistent_counters["unknown_inputs"]));
 }
 
 TEST_F(LabLoop, ControllerKilledSafeCommandWithinHoldTimeoutThenRecovery) {

@@ -2,7 +2,9 @@
 // again (controller, plant, actuator, each proxy), and several start orders. Each case runs a loop
 // of its own in its own namespace; the test starts the nodes itself (loop_harness.h) and checks
 // what the loop published against the buffer's rules and the nodes' counters.
+#include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <set>
 
 #include "loop_fixture.h"
@@ -222,14 +224,27 @@ TEST_F(Lifecycle, ActuatorKilledPlantHoldsAndCountsEveryMissedStep) {
   loop_->signal("plant", SIGINT);
 
   // The plant flags each step without the actuator's value (prev_deadline_miss, holding u(k-1))
-  // and counts them: exactly the instants with no on-time applied sample.
+  // and counts them: exactly the instants with no on-time applied sample, but for the new
+  // actuator's first values. Those reach the plant only once roscpp has connected the plant to the
+  // new publisher (after the master's publisherUpdate), which races with the actuator's own start
+  // (it needs only the plant's measurements): the values sent before are lost on the way, and the
+  // plant holds and flags those instants too. They must be the new actuator's first instants, in a
+  // row, and few (measured 0 in 2 of 3 runs, 4 in the third).
   std::set<int64_t> on_time;
-  for (const auto& a : applied)
+  int64_t first_after = std::numeric_limits<int64_t>::max();
+  for (const auto& a : applied) {
     if (!a.msg.deadline_miss) on_time.insert(a.msg.k);
+    if (a.at > killed) first_after = std::min(first_after, static_cast<int64_t>(a.msg.k));
+  }
+  std::set<int64_t> lost;  // sent on time by the new actuator, not received by the plant
   uint64_t flagged = 0, gap = 0;
   for (size_t i = 1; i < measurements.size(); ++i) {
     const auto& m = measurements[i].msg;
     flagged += m.prev_deadline_miss;
+    if (m.prev_deadline_miss && on_time.count(m.k - 1) && m.k - 1 >= first_after) {
+      lost.insert(m.k - 1);
+      continue;
+    }
     EXPECT_EQ(m.prev_deadline_miss, !on_time.count(m.k - 1)) << "step k = " << m.k - 1;
     if (m.prev_deadline_miss && measurements[i].at > killed) ++gap;
     if (m.prev_deadline_miss) {
@@ -238,6 +253,12 @@ TEST_F(Lifecycle, ActuatorKilledPlantHoldsAndCountsEveryMissedStep) {
         EXPECT_EQ(m.u_prev, prev.u_prev) << "a missed step holds the previous input";
     }
   }
+  if (!lost.empty()) {
+    EXPECT_EQ(*lost.begin(), first_after) << "a value lost after the new actuator's first";
+    EXPECT_EQ(static_cast<size_t>(*lost.rbegin() - *lost.begin() + 1), lost.size())
+        << "the lost values are not in a row";
+    EXPECT_LE(lost.size(), 10u) << "the plant took more than 10 periods to connect";
+  }
   EXPECT_EQ(measurements.back().msg.deadline_misses, flagged) << "the plant's count";
   EXPECT_GE(gap, 20u) << "the actuator was away for 25 periods";
   // Before the kill and after the restart the actuator applied what its buffer held.
@@ -245,8 +266,10 @@ TEST_F(Lifecycle, ActuatorKilledPlantHoldsAndCountsEveryMissedStep) {
   for (const auto& a : applied) (a.at < killed ? before : after).push_back(a);
   ncs_test::expectAppliedFollowsBuffer(before, rec_->delivered(), horizon_);
   ncs_test::expectAppliedFollowsBuffer(after, rec_->delivered(), horizon_);
-  std::printf("actuator restart: the plant held and flagged %lu steps (%lu in the gap)\n",
-              static_cast<unsigned long>(flagged), static_cast<unsigned long>(gap));
+  std::printf(
+      "actuator restart: the plant held and flagged %lu steps (%lu in the gap, %zu first values "
+      "of the new actuator before the plant's link to it)\n",
+      static_cast<unsigned long>(flagged), static_cast<unsigned long>(gap), lost.size());
 }
 
 class ProxyRestart : public Lifecycle, public ::testing::WithParamInterface<std::string> {};

@@ -1,6 +1,7 @@
-// The ROS loop is the paper's loop: each variant's logged trajectory equals the core simulator
-// replayed with the logged ages (1e-9 relative), with no deadline miss at T = 20 ms, and the age
-// model realizes exactly the age sequence the offline simulator draws for the scenario's seed.
+// The ROS loop is the paper's loop: each variant's logged trajectory (the paper's three and the
+// consistent one) equals the core simulator replayed with the logged ages (1e-9 relative), with
+// no deadline miss at T = 20 ms, and the age model realizes exactly the age sequence the offline
+// simulator draws for the scenario's seed.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 
@@ -53,13 +54,13 @@ TEST_F(PaperLoop, EveryVariantEqualsTheSimulatorReplayedWithItsAges) {
 
 TEST_F(PaperLoop, NoDeadlineMissAtTwentyMilliseconds) {
   const auto summary = readSummary(g_results_dir + "/summary.csv");
-  ASSERT_EQ(summary.size(), 3u);
+  ASSERT_EQ(summary.size(), allVariants().size());
   for (const auto& row : summary) EXPECT_EQ(row.second.at(7), "0") << row.first;
 }
 
 TEST_F(PaperLoop, TheAgeModelRealizesTheOfflineAgeSequence) {
   const std::vector<int64_t> drawn = scenario_.sampleAges(scenario_.seed);
-  for (Variant v : {Variant::kUncompensated, Variant::kCompensated}) {
+  for (Variant v : {Variant::kUncompensated, Variant::kCompensated, Variant::kConsistent}) {
     const auto logged = readAges(g_results_dir + "/" + toString(v) + "/ages.csv");
     size_t compared = 0;
     for (const AgeRecord& a : logged) {

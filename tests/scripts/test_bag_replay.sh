@@ -20,7 +20,7 @@ check bag_is_indexed bash -c "rosbag info '$work/live/ncs.bag' | grep -q 'ncs_co
 check replay_writes_results bash -c "timeout 180 roslaunch -p 11411 ncs_launch replay_bag.launch bag:='$work/live/ncs.bag' \
   output_dir:='$work/replayed' sampling_period_s:=0.02 timeout_s:=60 > '$work/replay.log' 2>&1 && test -f '$work/replayed/summary.csv'"
 check summary_csv_identical cmp "$work/live/summary.csv" "$work/replayed/summary.csv"
-for v in delay_free uncompensated compensated; do
+for v in delay_free uncompensated compensated consistent; do
   check "${v}_trajectory_identical" cmp "$work/live/$v/trajectory.csv" "$work/replayed/$v/trajectory.csv"
   check "${v}_ages_identical" cmp "$work/live/$v/ages.csv" "$work/replayed/$v/ages.csv"
 done

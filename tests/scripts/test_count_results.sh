@@ -61,4 +61,31 @@ d="$work/run_tests_failed"; mkdir -p "$d/ncs_tests"
 gtest_xml "$d/ncs_tests/gtest-test_y.xml" 1 0
 check failed_run_tests_is_a_failure expect_last "$d" 1 "1 passed, 1 failed" 2
 
+# A failure's values, not only its file:line, reach the FAILED line (CI prints nothing else).
+d="$work/failure_message"; mkdir -p "$d/ncs_tests"
+cat > "$d/ncs_tests/gtest-test_z.xml" <<'XML'
+<?xml version="1.0" encoding="UTF-8"?><testsuites><testsuite name="S"><testcase name="f" status="run" classname="S"><failure message="/src/t.cpp:58&#x0A;Expected equality of these values:&#x0A;  row.at(7)&#x0A;    Which is: &quot;3&quot;">x</failure></testcase></testsuite></testsuites>
+XML
+failed_line_has_values() {
+  local out
+  out="$(/usr/bin/python3 "$count" "$d")"
+  echo "$out" | grep -qxF 'FAILED: S.f (gtest-test_z.xml): /src/t.cpp:58 | Expected equality of these values: | row.at(7) | Which is: "3"' ||
+    { echo "got: $out"; return 1; }
+}
+check failed_line_keeps_the_values failed_line_has_values
+only_failures() {
+  local out rc=0
+  out="$(/usr/bin/python3 "$count" --failures-only "$d")" || rc=$?
+  [ "$rc" -eq 1 ] && [ "$(echo "$out" | wc -l)" -eq 1 ] && [[ "$out" == FAILED:* ]] ||
+    { echo "exit $rc: $out"; return 1; }
+}
+check failures_only_prints_no_totals only_failures
+# Given result files, as the sanitize pass gives one run's: a passing file is exit 0, silent.
+passing_file_is_silent() {
+  local out rc=0
+  out="$(/usr/bin/python3 "$count" --failures-only "$work/passing_rostest/ncs_tests/gtest-test_y.xml")" || rc=$?
+  [ "$rc" -eq 0 ] && [ -z "$out" ] || { echo "exit $rc: $out"; return 1; }
+}
+check failures_only_on_a_passing_file passing_file_is_silent
+
 write_junit "$xml" count_results

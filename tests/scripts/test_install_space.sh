@@ -41,7 +41,7 @@ check short_scenario grep -q '^steps: 20$' "$work/short.yaml"
 check paper_launch_runs clean "timeout 90 roslaunch -p $port ncs_launch paper.launch scenario:='$work/short.yaml' \
   output_dir:='$work/run' record:=false sampling_period_s:=0.02 > '$work/launch.log' 2>&1 ||
   { tail -20 '$work/launch.log'; exit 1; }"
-for v in delay_free uncompensated compensated; do
+for v in delay_free uncompensated compensated consistent; do
   check "${v}_trajectory_has_20_rows" bash -c "[ \$(wc -l < '$work/run/$v/trajectory.csv') -eq 21 ]"
 done
 check summary_written test -s "$work/run/summary.csv"

@@ -70,7 +70,7 @@ private_case start_delay_negative "$plant_bin/plant_node" /plant/start_delay_s "
 private_case connection_timeout_zero "$plant_bin/plant_node" /plant/connection_timeout_s "0.0" \
   "connection_timeout_s: value 0.000000 is invalid: must be > 0 s"
 private_case mode_unknown "$bin/actuator_node" /actuator/mode "bogus" \
-  "mode: value 'bogus' is invalid: must be compensated or uncompensated"
+  "mode: value 'bogus' is invalid: must be compensated, uncompensated or consistent"
 private_case silence_below_one "$bin/actuator_node" /actuator/plant_silence_periods "0.5" \
   "plant_silence_periods: value 0.500000 is invalid: must be >= 1"
 rosparam set /run_logger/output_dir "$work/out"

@@ -19,7 +19,8 @@ mkdir -p "$work/live"  # rosbag record does not create directories
 check live_run_records_a_bag bash -c "timeout 180 roslaunch -p $port ncs_launch paper.launch output_dir:='$work/live' \
   sampling_period_s:=0.02 > '$work/live.log' 2>&1 && test -f '$work/live/ncs.bag'"
 # The loop without proxies feeds its controller plant/measurement directly.
-for loop in compensated:controller/measurement uncompensated:controller/measurement delay_free:plant/measurement; do
+for loop in compensated:controller/measurement uncompensated:controller/measurement consistent:controller/measurement \
+  delay_free:plant/measurement; do
   ns="${loop%%:*}" topic="${loop#*:}"
   check "${ns}_replayed" bash -c "timeout 120 roslaunch -p $port ncs_launch replay_controller.launch \
     bag:='$work/live/ncs.bag' ns:=$ns measurement_topic:=$topic output:='$work/$ns.bag' \

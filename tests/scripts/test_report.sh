@@ -24,7 +24,7 @@ cp "$scenario" "$work/live/scenario.yaml"
 check report_runs bash -c "'$root/launch_scripts/ncs' report --no-build '$work/live' > '$work/report.log' 2>&1"
 check bag_to_results_shows_progress grep -q "bag_to_results: .* messages (100 %)" "$work/report.log"
 files=(summary.csv loops.csv)
-for v in delay_free uncompensated compensated; do
+for v in delay_free uncompensated compensated consistent; do
   files+=("$v/trajectory.csv" "$v/steps.csv" "$v/ages.csv" "$v/proxy_events.csv" "$v/receipts.csv")
 done
 for f in "${files[@]}"; do
@@ -64,7 +64,8 @@ check bag_to_results_rejects_a_bad_loop bash -c "'${NCS_DEVEL:-$root/catkin_ws/d
   grep -q 'lab/robot1:lab' '$work/bad_loop.log'"
 # A results directory without a bag (e.g. the offline simulator's, which has no ages.csv).
 mkdir -p "$work/csv_only"
-cp -r "$work/live/summary.csv" "$work/live/delay_free" "$work/live/uncompensated" "$work/live/compensated" "$work/csv_only/"
+cp -r "$work/live/summary.csv" "$work/live/delay_free" "$work/live/uncompensated" "$work/live/compensated" \
+  "$work/live/consistent" "$work/csv_only/"
 rm -f "$work/csv_only"/*/ages.csv
 check report_of_csvs_without_bag bash -c "'$root/launch_scripts/ncs' report --no-build '$work/csv_only' > /dev/null 2>&1 && \
   grep -q '^From trajectory.csv' '$work/csv_only/report/summary.md' && grep -q '^No fit' '$work/csv_only/report/summary.md' && \
@@ -87,14 +88,14 @@ rosbag play --quiet "$work/live/ncs.bag" > /dev/null 2>&1
 sleep 1
 kill -INT "$watch_pid" 2>/dev/null
 wait "$watch_pid"
-check watch_prints_a_line_per_variant bash -c "for v in delay_free uncompensated compensated; do \
+check watch_prints_a_line_per_variant bash -c "for v in delay_free uncompensated compensated consistent; do \
   grep -q \"^\$v \" '$work/watch.log' || exit 1; done"
 # The final instant k = N, with the deadline misses the run logger counted (summary.csv, last column).
-check watch_sees_the_final_instant bash -c "for v in delay_free uncompensated compensated; do \
+check watch_sees_the_final_instant bash -c "for v in delay_free uncompensated compensated consistent; do \
   misses=\$(grep \"^\$v,\" '$work/live/summary.csv' | awk -F, '{print \$NF}'); \
-  tail -3 '$work/watch.log' | grep \"^\$v \" | grep -q \"k=200 .*deadline_misses=\$misses\\\$\" || \
-    { tail -3 '$work/watch.log'; exit 1; }; done"
-check watch_shows_the_compensated_age bash -c "tail -3 '$work/watch.log' | grep '^compensated ' | grep -Eq 'age=[0-9]+ '"
+  tail -4 '$work/watch.log' | grep \"^\$v \" | grep -q \"k=200 .*deadline_misses=\$misses\\\$\" || \
+    { tail -4 '$work/watch.log'; exit 1; }; done"
+check watch_shows_the_compensated_age bash -c "tail -4 '$work/watch.log' | grep '^compensated ' | grep -Eq 'age=[0-9]+ '"
 kill "$core_pid" 2>/dev/null; wait "$core_pid" 2>/dev/null; core_pid=""
 
 write_junit "$xml" report

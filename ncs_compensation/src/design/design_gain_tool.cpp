@@ -26,7 +26,7 @@ namespace {
 
 const char* kUsage =
     "usage: design_gain --scenario FILE --output gain.yaml [--chain fit.yaml] [--Q M] [--R M]\n"
-    "                   [--search] [--max-evaluations N] [--formulation derived|paper]\n"
+    "                   [--search] [--max-evaluations N] [--formulation derived|paper|consistent]\n"
     "                   [--seeds SPEC] [--solver-timeout S] [--gamma-max G] [--gamma-tol T]\n"
     "  --scenario FILE        plant, K, m and delay chain (see config/paper_scenario.yaml)\n"
     "  --output FILE          gain.yaml: K, ms_radius, gamma (load it as controller.K: {file: "
@@ -37,9 +37,11 @@ const char* kUsage =
     "                         (default: identity of the model's state size / of q)\n"
     "  --search               maximize the robustness margin gamma of (18) from the LQR gain\n"
     "  --max-evaluations N    gamma evaluations of the search, the start's included (default 40)\n"
-    "  --formulation F        derived (default) or paper, for the radius and gamma\n"
+    "  --formulation F        derived (default), paper or consistent (the consistent actuator's\n"
+    "                         loop, also for the IAE), for the radius and gamma\n"
     "  --seeds SPEC           seeds of the mean IAE (default 1-20); IAE is also given for the\n"
-    "                         scenario's seed; compensated variant, the same ages for every K\n"
+    "                         scenario's seed; compensated (consistent) loop, same ages for every "
+    "K\n"
     "                         (drawn from the scenario's delay section, also with --chain)\n"
     "  --solver-timeout S     seconds per CSDP solve (default 300)\n"
     "  --gamma-max G          gamma search limit (default 1024)\n"
@@ -83,9 +85,14 @@ std::string brief(const Eigen::MatrixXd& m) {
   return out + "]";
 }
 
-double compensatedIae(const Scenario& s, uint64_t seed) {
-  return computeMetrics(simulateLoop(Variant::kCompensated, s.plantModel(), s.predictor(),
-                                     s.setpoint, s.sampleAges(seed), s.loopOptions()))
+// The loop the gain will run in: the consistent actuator's for its formulation, else the paper's.
+Variant loopOf(Formulation formulation) {
+  return formulation == Formulation::kConsistent ? Variant::kConsistent : Variant::kCompensated;
+}
+
+double loopIae(const Scenario& s, uint64_t seed, Variant variant) {
+  return computeMetrics(simulateLoop(variant, s.plantModel(), s.predictor(), s.setpoint,
+                                     s.sampleAges(seed), s.loopOptions()))
       .iae;
 }
 
@@ -97,8 +104,9 @@ GainRow makeRow(const std::string& label, const GainEvaluation& eval, const Scen
   const ExtendedModel model(s.plant, eval.K, s.m, options.formulation, label);
   row.lmi_status =
       solveLmiMargin(makeLmiData(model, chain), options.sdp, options.robustness.verdict).status;
-  row.iae_seed = compensatedIae(s, s.seed);
-  for (int64_t seed : seeds) row.iae_mean += compensatedIae(s, static_cast<uint64_t>(seed));
+  const Variant variant = loopOf(options.formulation);
+  row.iae_seed = loopIae(s, s.seed, variant);
+  for (int64_t seed : seeds) row.iae_mean += loopIae(s, static_cast<uint64_t>(seed), variant);
   row.iae_mean /= static_cast<double>(seeds.size());
   return row;
 }
@@ -204,8 +212,8 @@ int run(const CliArgs& args, std::ostream& out) {
       << "  LQR weights     Q = " << matrixString(Q) << ", R = " << matrixString(R) << "\n";
   if (args.has("search"))
     out << "  search          " << used << " gamma evaluations from the LQR gain\n";
-  out << "  IAE             compensated variant, seed " << scenario.seed << " and mean over seeds "
-      << seeds_spec << ", the same ages for every K\n";
+  out << "  IAE             " << toString(loopOf(options.formulation)) << " loop, seed "
+      << scenario.seed << " and mean over seeds " << seeds_spec << ", the same ages for every K\n";
   size_t width = 4;
   for (const GainRow& r : rows) width = std::max(width, brief(r.eval.K).size() + 2);
   out << std::left << "  " << std::setw(10) << "gain" << std::setw(width) << "K" << std::setw(11)

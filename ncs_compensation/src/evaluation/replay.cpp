@@ -10,6 +10,12 @@
 #include "ncs_compensation/evaluation/results_writer.h"
 
 namespace ncs {
+namespace {
+
+constexpr const char* kAgesHeader = "k,age,source_k,held,deadline_miss,clipped,safe_state";
+constexpr const char* kAgesHeaderLegacy = "k,age,source_k,held,deadline_miss";
+
+}  // namespace
 
 void writeAges(const std::string& dir, Variant variant, const std::vector<AgeRecord>& ages) {
   writeAges(dir, toString(variant), ages);
@@ -21,10 +27,11 @@ void writeAges(const std::string& dir, const std::string& loop,
   makeDirectories(variant_dir);
   std::ofstream out(variant_dir + "/ages.csv", std::ios::trunc);
   if (!out) throw IoError(variant_dir + "/ages.csv", "cannot be opened for writing");
-  out << "k,age,source_k,held,deadline_miss\n";
+  out << kAgesHeader << "\n";
   for (const auto& a : ages) {
     out << a.k << "," << a.age << "," << a.source_k << "," << (a.held ? 1 : 0) << ","
-        << (a.deadline_miss ? 1 : 0) << "\n";
+        << (a.deadline_miss ? 1 : 0) << "," << (a.clipped ? 1 : 0) << "," << (a.safe_state ? 1 : 0)
+        << "\n";
   }
 }
 
@@ -33,24 +40,37 @@ std::vector<AgeRecord> readAges(const std::string& path) {
   if (!in) throw IoError(path, "cannot be opened for reading");
   std::string line;
   std::getline(in, line);
-  if (line != "k,age,source_k,held,deadline_miss") {
+  const bool legacy = line == kAgesHeaderLegacy;
+  if (line != kAgesHeader && !legacy) {
     throw ConfigError(path + ":1", "header '" + line + "'",
-                      "must be k,age,source_k,held,deadline_miss");
+                      std::string("must be ") + kAgesHeader + " (or, from older runs, " +
+                          kAgesHeaderLegacy + ")");
   }
+  const int fields = legacy ? 5 : 7;
   std::vector<AgeRecord> out;
   int number = 1;
   while (std::getline(in, line)) {
     ++number;
-    AgeRecord a;
-    int held = 0, miss = 0;
-    char c1, c2, c3, c4;
+    int64_t v[7] = {0, 0, 0, 0, 0, 0, 0};
     std::istringstream ss(line);
-    if (!(ss >> a.k >> c1 >> a.age >> c2 >> a.source_k >> c3 >> held >> c4 >> miss)) {
-      throw ConfigError(path + ":" + std::to_string(number), "'" + line + "'",
-                        "must be five integers k,age,source_k,held,deadline_miss");
+    bool ok = true;
+    for (int i = 0; i < fields && ok; ++i) {
+      char comma = ',';
+      ok = (i == 0 || (ss >> comma && comma == ',')) && static_cast<bool>(ss >> v[i]);
     }
-    a.held = held != 0;
-    a.deadline_miss = miss != 0;
+    if (!ok) {
+      throw ConfigError(path + ":" + std::to_string(number), "'" + line + "'",
+                        "must be " + std::to_string(fields) + " comma-separated integers " +
+                            (legacy ? kAgesHeaderLegacy : kAgesHeader));
+    }
+    AgeRecord a;
+    a.k = v[0];
+    a.age = v[1];
+    a.source_k = v[2];
+    a.held = v[3] != 0;
+    a.deadline_miss = v[4] != 0;
+    a.clipped = v[5] != 0;
+    a.safe_state = v[6] != 0;
     out.push_back(a);
   }
   return out;
@@ -90,7 +110,8 @@ ReplayReport replayVariant(const Scenario& scenario, const std::string& dir, Var
   const std::vector<int64_t> ages =
       agesForReplay(records, scenario.warmup_steps, scenario.steps, vdir + "/ages.csv");
   // A ROS "delay-free" loop is the compensated actuator without a proxy: replaying it as such
-  // with its logged ages (0 when the network kept up) checks both the physics and the ages.
+  // with its logged ages (0 when the network kept up) checks both the physics and the ages. The
+  // consistent loop replays through its own actuator mode, with the same ages.
   const Variant simulated = variant == Variant::kDelayFree ? Variant::kCompensated : variant;
   LoopResult sim = simulateLoop(simulated, scenario.plantModel(), scenario.predictor(),
                                 scenario.setpoint, ages, scenario.loopOptions());

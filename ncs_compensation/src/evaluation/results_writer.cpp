@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -152,15 +153,25 @@ void writeSeedSummary(const std::string& dir, const std::vector<SeedMetrics>& ru
   std::ofstream md = openForWrite(dir + "/seeds_summary.md");
   md << "# " << info.scenario_name << " over seeds\n\n"
      << "| variant | seeds | IAE mean ± std | ISE mean ± std | overshoot % mean ± std | "
-        "settling steps mean (max) | not settled | max age |\n"
-     << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
-  char cell[160];
+        "settling steps mean (max) | not settled | max age | IAE / delay-free median (max) |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  // The delay-free IAE of each seed, to compare every loop with the one without the network.
+  std::map<uint64_t, double> free_iae;
+  for (const auto& r : runs)
+    if (r.variant == Variant::kDelayFree) free_iae[r.seed] = r.metrics.iae;
+  char cell[200];
   for (Variant v : allVariants()) {
-    Stat iae, ise, overshoot, settling, age;
+    Stat iae, ise, overshoot, settling, age, ratio;
+    std::vector<double> ratios;
     int seeds = 0, not_settled = 0;
     for (const auto& r : runs) {
       if (r.variant != v) continue;
       ++seeds;
+      const auto free = free_iae.find(r.seed);
+      if (free != free_iae.end() && free->second > 0.0) {
+        ratios.push_back(r.metrics.iae / free->second);
+        ratio.add(ratios.back());
+      }
       iae.add(r.metrics.iae);
       ise.add(r.metrics.ise);
       overshoot.add(r.metrics.overshoot_pct);
@@ -173,17 +184,26 @@ void writeSeedSummary(const std::string& dir, const std::vector<SeedMetrics>& ru
                                                          {"ise", &ise},
                                                          {"overshoot_pct", &overshoot},
                                                          {"settling_steps", &settling},
-                                                         {"max_age", &age}};
+                                                         {"max_age", &age},
+                                                         {"iae_over_delay_free", &ratio}};
     for (const auto& s : stats) {
+      if (s.second->count == 0 && s.second == &ratio) continue;  // no delay-free run to compare
       out << toString(v) << "," << seeds << "," << s.first << "," << formatDouble(s.second->mean())
           << "," << formatDouble(s.second->stddev()) << "," << formatDouble(s.second->lo) << ","
           << formatDouble(s.second->hi) << "," << (s.second == &settling ? not_settled : 0) << "\n";
     }
+    std::sort(ratios.begin(), ratios.end());
+    const size_t half = ratios.size() / 2;
+    const double median = ratios.empty()           ? NAN
+                          : ratios.size() % 2 == 1 ? ratios[half]
+                                                   : 0.5 * (ratios[half - 1] + ratios[half]);
     std::snprintf(
         cell, sizeof(cell),
-        "| %s | %d | %.3f ± %.3f | %.3f ± %.3f | %.1f ± %.1f | %.1f (%.0f) | %d | %.0f |\n",
+        "| %s | %d | %.3f ± %.3f | %.3f ± %.3f | %.1f ± %.1f | %.1f (%.0f) | %d | %.0f | %.4f "
+        "(%.4f) |\n",
         toString(v).c_str(), seeds, iae.mean(), iae.stddev(), ise.mean(), ise.stddev(),
-        overshoot.mean(), overshoot.stddev(), settling.mean(), settling.hi, not_settled, age.hi);
+        overshoot.mean(), overshoot.stddev(), settling.mean(), settling.hi, not_settled, age.hi,
+        median, ratio.hi);
     md << cell;
   }
 }

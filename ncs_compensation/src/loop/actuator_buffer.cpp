@@ -1,6 +1,8 @@
 #include "ncs_compensation/loop/actuator_buffer.h"
 
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace ncs {
 
@@ -28,6 +30,18 @@ const char* toString(DropReason reason) {
   return "unknown";
 }
 
+const char* toString(ActuatorMode mode) {
+  switch (mode) {
+    case ActuatorMode::kCompensated:
+      return "compensated";
+    case ActuatorMode::kUncompensated:
+      return "uncompensated";
+    case ActuatorMode::kConsistent:
+      return "consistent";
+  }
+  return "unknown";
+}
+
 uint64_t ActuatorCounters::droppedTotal() const {
   uint64_t total = 0;
   for (uint64_t d : dropped) total += d;
@@ -35,16 +49,31 @@ uint64_t ActuatorCounters::droppedTotal() const {
 }
 
 ActuatorBuffer::ActuatorBuffer(int inputs, int horizon, ActuatorMode mode)
+    : ActuatorBuffer(inputs, horizon, mode, ConsistentModel{}) {}
+
+ActuatorBuffer::ActuatorBuffer(int inputs, int horizon, ActuatorMode mode, ConsistentModel model)
     : inputs_(inputs),
       horizon_(horizon),
       mode_(mode),
-      last_applied_(Eigen::VectorXd::Zero(inputs)) {}
+      last_applied_(Eigen::VectorXd::Zero(inputs)) {
+  if (mode == ActuatorMode::kConsistent) {
+    if (model.A.size() == 0) {
+      throw std::invalid_argument("ActuatorBuffer: the consistent mode needs the nominal model");
+    }
+    if (model.inputSize() != inputs) {
+      throw std::invalid_argument("ActuatorBuffer: model has " + std::to_string(model.inputSize()) +
+                                  " inputs, buffer " + std::to_string(inputs));
+    }
+    correction_ = InputConsistentCorrection(std::move(model), horizon);
+  }
+}
 
 void ActuatorBuffer::resetForPlantSession(uint64_t session) {
   plant_session_ = session;
   has_packet_ = false;
   packet_ = ControlPacket();
   last_applied_.setZero();
+  if (mode_ == ActuatorMode::kConsistent) correction_.reset();
 }
 
 AcceptResult ActuatorBuffer::accept(const ControlPacket& packet, int64_t current_k) {
@@ -76,6 +105,17 @@ AcceptResult ActuatorBuffer::accept(const ControlPacket& packet, int64_t current
 }
 
 AppliedControl ActuatorBuffer::apply(int64_t k) {
+  AppliedControl out = select(k);
+  last_applied_ = out.u;
+  if (mode_ == ActuatorMode::kConsistent) correction_.record(k, out.u);
+  return out;
+}
+
+void ActuatorBuffer::recordOutput(int64_t k, const Eigen::VectorXd& u) {
+  if (mode_ == ActuatorMode::kConsistent && u.size() == inputs_) correction_.record(k, u);
+}
+
+AppliedControl ActuatorBuffer::select(int64_t k) {
   AppliedControl out;
   out.k = k;
   ++counters_.applied;
@@ -93,14 +133,15 @@ AppliedControl ActuatorBuffer::apply(int64_t k) {
   if (mode_ == ActuatorMode::kUncompensated) {
     out.u = packet_.u.col(0);
   } else if (out.age >= 0 && out.age <= horizon_) {
-    out.u = packet_.u.col(out.age);
+    out.u = mode_ == ActuatorMode::kConsistent
+                ? correction_.control(packet_.u, packet_.source_k, k, &counters_.unknown_inputs)
+                : Eigen::VectorXd(packet_.u.col(out.age));
   } else {
     // Network collapse (§3.3): nothing in the buffer is meant for instant k, keep the last value.
     out.u = last_applied_;
     out.held = true;
     ++counters_.held;
   }
-  last_applied_ = out.u;
   return out;
 }
 

@@ -12,6 +12,8 @@ std::string toString(Variant variant) {
       return "uncompensated";
     case Variant::kCompensated:
       return "compensated";
+    case Variant::kConsistent:
+      return "consistent";
   }
   return "unknown";
 }
@@ -20,11 +22,12 @@ Variant parseVariant(const std::string& text, const std::string& where) {
   for (Variant v : allVariants())
     if (toString(v) == text) return v;
   throw ConfigError(where, "'" + text + "'",
-                    "must be one of delay_free, uncompensated, compensated");
+                    "must be one of delay_free, uncompensated, compensated, consistent");
 }
 
 std::vector<Variant> allVariants() {
-  return {Variant::kDelayFree, Variant::kUncompensated, Variant::kCompensated};
+  return {Variant::kDelayFree, Variant::kUncompensated, Variant::kCompensated,
+          Variant::kConsistent};
 }
 
 std::string loopName(const LoopResult& result) {
@@ -65,18 +68,34 @@ LoopResult simulateLoop(Variant variant, const PlantModel& plant, const Predicto
   }
 
   const int n = plant.matrices().stateSize(), q = plant.matrices().inputSize();
+  for (size_t i = 0; i < options.disturbances.size(); ++i) {
+    const Disturbance& d = options.disturbances[i];
+    const std::string where = "disturbances[" + std::to_string(i) + "]";
+    if (d.k < 0 || d.k >= N) {
+      throw ConfigError(where + ".k", std::to_string(d.k),
+                        "must be in [0, steps - 1 = " + std::to_string(N - 1) + "]");
+    }
+    if (d.x.size() != n) {
+      throw ConfigError(where + ".x", std::to_string(d.x.size()) + " entries",
+                        "must have one entry per model state (" + std::to_string(n) + ")");
+    }
+  }
   LoopResult result;
   result.variant = variant;
   result.rows.reserve(static_cast<size_t>(N));
-  ActuatorBuffer buffer(q, H,
-                        variant == Variant::kUncompensated ? ActuatorMode::kUncompensated
-                                                           : ActuatorMode::kCompensated);
+  const ActuatorMode mode = variant == Variant::kUncompensated ? ActuatorMode::kUncompensated
+                            : variant == Variant::kConsistent  ? ActuatorMode::kConsistent
+                                                               : ActuatorMode::kCompensated;
+  const PredictorOptions& model = predictor.options();
+  ActuatorBuffer buffer(q, H, mode, ConsistentModel{model.A, model.B, model.K});
   // States before the run are the rest state: a measurement older than the warm-up is still 0.
   std::vector<Eigen::VectorXd> history;  // X(k) at index k + W
   history.reserve(static_cast<size_t>(W + N));
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
   uint64_t sequence = 0;
   for (int64_t k = -W; k < N; ++k) {
+    for (const Disturbance& d : options.disturbances)
+      if (d.k == k) x += d.x;
     history.push_back(x);
     const int64_t age = variant == Variant::kDelayFree ? 0 : ages[static_cast<size_t>(k + W)];
     const int64_t s = k - age;

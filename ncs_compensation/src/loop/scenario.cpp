@@ -79,11 +79,45 @@ SetpointSchedule parseSetpoint(const YamlReader& r, int outputs) {
   return SetpointSchedule(std::move(steps), outputs, r.where("steps"));
 }
 
+std::vector<Disturbance> parseDisturbances(const YamlReader& root, int64_t steps, int states,
+                                           int model_states) {
+  std::vector<Disturbance> out;
+  if (!root.has("disturbances")) return out;
+  const YAML::Node list = root.node()["disturbances"];
+  if (!list.IsSequence()) {
+    throw ConfigError(root.where("disturbances"), "(not a list)",
+                      "must be a list of {k: <sample index>, x: [<one per state>]}");
+  }
+  for (size_t i = 0; i < list.size(); ++i) {
+    const YamlReader item(list[i], root.where("disturbances") + "[" + std::to_string(i) + "]");
+    if (!list[i].IsMap())
+      throw ConfigError(item.location(), "(not a mapping)", "must be {k: ..., x: [...]}");
+    item.rejectUnknownKeys({"k", "x"});
+    Disturbance d;
+    d.k = item.getInt("k");
+    if (d.k < 0 || d.k >= steps) {
+      throw ConfigError(item.where("k"), std::to_string(d.k),
+                        "must be in [0, steps - 1 = " + std::to_string(steps - 1) + "]");
+    }
+    const Eigen::VectorXd x = item.getVector("x");
+    if (x.size() != states) {
+      throw ConfigError(
+          item.where("x"), std::to_string(x.size()) + " entries",
+          "must have one entry per state of the plant (" + std::to_string(states) + ")");
+    }
+    d.x = Eigen::VectorXd::Zero(model_states);
+    d.x.head(states) = x;
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
 }  // namespace
 
 Scenario parseScenario(const YamlReader& root) {
   root.rejectUnknownKeys({"name", "sampling_period_s", "actuator_phase", "steps", "warmup_steps",
-                          "seed", "plant", "uncertainty", "controller", "delay", "setpoint"});
+                          "seed", "plant", "uncertainty", "controller", "delay", "setpoint",
+                          "disturbances"});
   Scenario s;
   s.source = root.location();
   s.name = root.getString("name");
@@ -165,14 +199,14 @@ Scenario parseScenario(const YamlReader& root) {
                       "must be >= horizon + 1 = " + std::to_string(s.horizon + 1) +
                           " so the actuator buffer is full at k = 0");
   }
-  // Three variants' rows (k, h, X, Y, U per step) kept for the results, and the age path.
+  // Four variants' rows (k, h, X, Y, U per step) kept for the results, and the age path.
   const double row_bytes = sizeof(int64_t) * 4 + 4 * 32.0 + 8.0 * (2 * p + n + q);
   requireMemoryWithinBound(
       root.where("steps") + " + warmup_steps",
       std::to_string(s.steps) + " + " + std::to_string(s.warmup_steps),
-      3.0 * static_cast<double>(s.steps) * row_bytes +
+      4.0 * static_cast<double>(s.steps) * row_bytes +
           12.0 * (static_cast<double>(s.steps) + static_cast<double>(s.warmup_steps)),
-      "3 variants x steps rows of the trajectory and the age path");
+      "4 variants x steps rows of the trajectory and the age path");
 
   const YamlReader d = root.child("delay");
   d.rejectUnknownKeys({"states", "transition_matrix", "initial_state"});
@@ -202,6 +236,7 @@ Scenario parseScenario(const YamlReader& root) {
     }
   }
   s.setpoint = parseSetpoint(root.child("setpoint"), p);
+  s.disturbances = parseDisturbances(root, s.steps, s.measuredStates(), s.plant.stateSize());
   return s;
 }
 

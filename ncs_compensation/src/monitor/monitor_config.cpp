@@ -23,7 +23,8 @@ MonitorConfig parseMonitorConfig(const YamlReader& r, const MarkovChain& scenari
                                  double sampling_period_s) {
   r.rejectUnknownKeys({"states", "transition_matrix", "window_s", "test_period_s", "min_fill",
                        "false_alarms_per_hour", "confidence", "hold_target", "publish_period_s",
-                       "stability_period_s", "stability_margin_warn", "diagnostics"});
+                       "stability_period_s", "stability_margin_warn", "actuator_mode",
+                       "diagnostics"});
   MonitorConfig c;
   DelayMonitorOptions& o = c.monitor;
   if (r.has("states") || r.has("transition_matrix")) {
@@ -62,6 +63,18 @@ MonitorConfig parseMonitorConfig(const YamlReader& r, const MarkovChain& scenari
   if (!(c.stability_margin_warn >= 0.0 && c.stability_margin_warn < 1.0)) {
     throw ConfigError(r.where("stability_margin_warn"), std::to_string(c.stability_margin_warn),
                       "must be in [0, 1)");
+  }
+  const std::string mode = r.getString("actuator_mode", "compensated");
+  if (mode == "compensated") {
+    c.actuator_mode = ActuatorMode::kCompensated;
+  } else if (mode == "consistent") {
+    c.actuator_mode = ActuatorMode::kConsistent;
+  } else {
+    // The uncompensated loop has no extended model in this project (docs/stability.md): a verdict
+    // on it from another loop's model would be wrong, so none is offered.
+    throw ConfigError(r.where("actuator_mode"), "'" + mode + "'",
+                      "must be compensated or consistent (the actuator modes whose loop the "
+                      "mean-square test models; the actuator's own `mode`)");
   }
   validateDelayMonitorOptions(o, r.where(""));
   return c;

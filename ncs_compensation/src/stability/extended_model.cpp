@@ -6,13 +6,25 @@
 namespace ncs {
 
 std::string toString(Formulation formulation) {
-  return formulation == Formulation::kPaper ? "paper" : "derived";
+  switch (formulation) {
+    case Formulation::kPaper:
+      return "paper";
+    case Formulation::kConsistent:
+      return "consistent";
+    case Formulation::kDerived:
+      break;
+  }
+  return "derived";
 }
 
 Formulation parseFormulation(const std::string& text, const std::string& where) {
-  if (text == "derived") return Formulation::kDerived;
-  if (text == "paper") return Formulation::kPaper;
-  throw ConfigError(where, "'" + text + "'", "must be 'derived' or 'paper'");
+  for (Formulation f : {Formulation::kDerived, Formulation::kPaper, Formulation::kConsistent})
+    if (toString(f) == text) return f;
+  throw ConfigError(where, "'" + text + "'", "must be 'derived', 'paper' or 'consistent'");
+}
+
+Formulation simulatedFormulation(Formulation formulation) {
+  return formulation == Formulation::kPaper ? Formulation::kDerived : formulation;
 }
 
 ExtendedModel::ExtendedModel(const PlantMatrices& plant, const Eigen::MatrixXd& K, int m,
@@ -63,7 +75,11 @@ Eigen::MatrixXd ExtendedModel::Gamma(int r) const {
   // The applied U(k) = −K X(k) + K e(k|k−r): its error term sits in block column m+1−r.
   const int applied = r >= 1 ? m_ + 1 - r : -1;
   G.block(0, 0, n_, q_) = -B;
-  const int last_row = formulation_ == Formulation::kPaper ? m_ - 1 : m_;
+  // kPaper drops the e(k+1|k) row; kConsistent's error rows have no nominal feedback at all
+  // (X̃ is integrated with the applied U, so only ΔB U reaches ẽ, through D̂F̂Ê2(r)L).
+  const int last_row = formulation_ == Formulation::kPaper        ? m_ - 1
+                       : formulation_ == Formulation::kConsistent ? 0
+                                                                  : m_;
   for (int b = 0; b <= last_row; ++b) {
     if (b >= 1 && b < m_) G.block(b * n_, (b + 1) * q_, n_, q_) -= B;
     if (applied > 0) G.block(b * n_, applied * q_, n_, q_) += B;

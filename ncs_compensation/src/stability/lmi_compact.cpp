@@ -113,21 +113,13 @@ CompactPoint decodeCompactPoint(const LmiData& d, const Eigen::VectorXd& y) {
   return c;
 }
 
-LmiSolution solveCompactMargin(const LmiData& d, const SdpSettings& settings,
-                               const LmiVerdictOptions& verdict) {
+bool verifyCompactPoint(const LmiData& d, const CompactPoint& point, double tolerance,
+                        LmiSolution* out) {
   const int s = d.modes();
-  const SdpProblem problem = buildCompactMarginSdp(d);
-  const SdpSolution sol = solveSdp(problem, settings);
-  LmiSolution out;
-  out.margin = sol.dual_objective;
-  out.lower_bound = sol.primal_objective;
-  out.solver_code = sol.code;
-  out.variables = problem.variables();
-  out.seconds = sol.seconds;
-  const CompactPoint point = decodeCompactPoint(d, sol.y);
   bool verified = true;
-  out.certificate.states = d.states;
-  out.certificate.epsilon.resize(s);
+  out->certificate = Certificate{};
+  out->certificate.states = d.states;
+  out->certificate.epsilon.resize(s);
   for (int i = 0; i < s; ++i) {
     const Eigen::MatrixXd& S = point.S[static_cast<size_t>(i)];
     const double min_eig =
@@ -137,13 +129,23 @@ LmiSolution solveCompactMargin(const LmiData& d, const SdpSettings& settings,
             compactLmiMatrix(d, i, point.S, point.lambda(i)), Eigen::EigenvaluesOnly)
             .eigenvalues()
             .maxCoeff();
-    verified = verified && min_eig > 0.0 && point.lambda(i) > 0.0 && max_eig < -verdict.tolerance;
+    verified = verified && min_eig > 0.0 && point.lambda(i) > 0.0 && max_eig < -tolerance;
     // (18)'s certificate is the congruent point; meaningful only when S_i > 0 and λ_i > 0.
-    out.certificate.P.push_back(min_eig > 0.0 ? Eigen::MatrixXd(S.inverse())
-                                              : Eigen::MatrixXd::Zero(d.N(), d.N()));
-    out.certificate.epsilon(i) = point.lambda(i) > 0.0 ? 1.0 / point.lambda(i) : 0.0;
+    out->certificate.P.push_back(min_eig > 0.0 ? Eigen::MatrixXd(S.inverse())
+                                               : Eigen::MatrixXd::Zero(d.N(), d.N()));
+    out->certificate.epsilon(i) = point.lambda(i) > 0.0 ? 1.0 / point.lambda(i) : 0.0;
   }
-  out.check = checkCertificate(d, out.certificate, "solver result");
+  out->check = checkCertificate(d, out->certificate, "solver result");
+  return verified;
+}
+
+LmiSolution solveCompactMargin(const LmiData& d, const SdpSettings& settings,
+                               const LmiVerdictOptions& verdict) {
+  const SdpProblem problem = buildCompactMarginSdp(d);
+  const SdpSolution sol = solveSdp(problem, settings);
+  LmiSolution out = solverFacts(problem, sol);
+  const bool verified =
+      verifyCompactPoint(d, decodeCompactPoint(d, sol.y), verdict.tolerance, &out);
   if (verified) {
     out.status = "feasible";
   } else if (sol.code == 0 && out.margin >= -verdict.tolerance &&

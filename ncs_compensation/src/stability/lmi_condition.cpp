@@ -8,6 +8,7 @@
 #include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/common/yaml_reader.h"
 #include "ncs_compensation/stability/lmi_compact.h"
+#include "ncs_compensation/stability/lmi_reduced.h"
 
 namespace ncs {
 namespace {
@@ -267,27 +268,35 @@ Certificate decodeMarginPoint(const LmiData& d, const Eigen::VectorXd& y, double
 }
 
 std::string toString(LmiForm form) {
+  if (form == LmiForm::kReduced) return "reduced";
   return form == LmiForm::kReference ? "reference" : "compact";
 }
 
 LmiForm parseLmiForm(const std::string& text, const std::string& where) {
+  if (text == "reduced") return LmiForm::kReduced;
   if (text == "compact") return LmiForm::kCompact;
   if (text == "reference") return LmiForm::kReference;
-  throw ConfigError(where, "'" + text + "'", "must be 'compact' or 'reference'");
+  throw ConfigError(where, "'" + text + "'", "must be 'reduced', 'compact' or 'reference'");
+}
+
+LmiSolution solverFacts(const SdpProblem& problem, const SdpSolution& solution) {
+  LmiSolution out;
+  out.margin = solution.dual_objective;
+  out.lower_bound = solution.primal_objective;
+  out.solver_code = solution.code;
+  out.variables = problem.variables();
+  out.seconds = solution.seconds;
+  return out;
 }
 
 LmiSolution solveLmiMargin(const LmiData& d, const SdpSettings& settings,
                            const LmiVerdictOptions& verdict) {
+  if (verdict.form == LmiForm::kReduced) return solveReducedMargin(d, settings, verdict);
   if (verdict.form == LmiForm::kCompact) return solveCompactMargin(d, settings, verdict);
   const int s = d.modes();
   const SdpProblem problem = buildMarginSdp(d);
   const SdpSolution sol = solveSdp(problem, settings);
-  LmiSolution out;
-  out.margin = sol.dual_objective;
-  out.lower_bound = sol.primal_objective;
-  out.solver_code = sol.code;
-  out.variables = problem.variables();
-  out.seconds = sol.seconds;
+  LmiSolution out = solverFacts(problem, sol);
   double t = 0.0;
   out.certificate = decodeMarginPoint(d, sol.y, &t);
   const Certificate& c = out.certificate;

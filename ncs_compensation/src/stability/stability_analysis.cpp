@@ -87,19 +87,41 @@ StabilityReport analyseStability(const Scenario& scenario, const MarkovChain& ch
   const LmiData data = makeLmiData(model, chain);
   r.lmi = solveLmiMargin(data, options.sdp, options.verdict);
   r.lmi_form = options.verdict.form;
+  RobustnessOptions robustness = options.robustness_options;
+  robustness.verdict = options.verdict;
   if (options.robustness) {
-    RobustnessOptions robustness = options.robustness_options;
-    robustness.verdict = options.verdict;
     r.robustness = robustnessMargin(scenario.plant, scenario.K, scenario.m, options.formulation,
                                     chain, options.sdp, robustness);
+  }
+  if (options.compare_modes) {
+    for (Formulation f : {Formulation::kDerived, Formulation::kConsistent}) {
+      ModeFigures figures;
+      figures.formulation = f;
+      if (f == options.formulation) {
+        figures.nominal = r.nominal;
+        figures.lmi_status = r.lmi.status;
+        figures.robustness = r.robustness;
+      } else {
+        const ExtendedModel other(scenario.plant, scenario.K, scenario.m, f, r.scenario_file);
+        figures.nominal = meanSquareStability(nominalModes(other, chain), chain, options.ms_method);
+        figures.lmi_status =
+            solveLmiMargin(makeLmiData(other, chain), options.sdp, options.verdict).status;
+        if (options.robustness) {
+          figures.robustness = robustnessMargin(scenario.plant, scenario.K, scenario.m, f, chain,
+                                                options.sdp, robustness);
+        }
+      }
+      r.modes_compared.push_back(std::move(figures));
+    }
   }
   if (!certificate_file.empty()) {
     r.certificate_file = certificate_file;
     r.certificate = checkCertificate(data, readCertificate(YamlReader::fromFile(certificate_file)),
                                      certificate_file, true);
   }
-  const ExtendedModel loop(scenario.plant, scenario.K, scenario.m, Formulation::kDerived,
-                           r.scenario_file);
+  // The evidence propagates the loop that really runs: the derived model for the paper's print.
+  const ExtendedModel loop(scenario.plant, scenario.K, scenario.m,
+                           simulatedFormulation(options.formulation), r.scenario_file);
   const PlantModel plant = scenario.plantModel();
   MonteCarloOptions mc = options.monte_carlo;
   if (chain_source == "scenario delay section") mc.initial_index = scenario.initial_age_index;
@@ -130,6 +152,7 @@ void writeStabilityYaml(const std::string& path, const StabilityReport& r) {
   out << YAML::Key << "formulation" << YAML::Value << toString(r.formulation);
   out << YAML::Key << "form" << YAML::Value << toString(r.lmi_form);
   out << YAML::Key << "status" << YAML::Value << r.lmi.status;
+  out << YAML::Key << "fallback_to_compact" << YAML::Value << r.lmi.fallback;
   out << YAML::Key << "margin" << YAML::Value << formatDouble(r.lmi.margin);
   out << YAML::Key << "margin_lower_bound" << YAML::Value << formatDouble(r.lmi.lower_bound);
   out << YAML::Key << "robustness_gamma" << YAML::Value;
@@ -154,6 +177,21 @@ void writeStabilityYaml(const std::string& path, const StabilityReport& r) {
   out << YAML::Key << "verified_max_eigenvalues" << YAML::Value;
   emitDoubles(out, r.lmi.check.max_eigenvalues);
   out << YAML::EndMap;
+
+  out << YAML::Key << "modes_compared" << YAML::Value << YAML::BeginSeq;
+  for (const ModeFigures& f : r.modes_compared) {
+    out << YAML::BeginMap << YAML::Key << "formulation" << YAML::Value << toString(f.formulation);
+    out << YAML::Key << "ms_radius_nominal" << YAML::Value << formatDouble(f.nominal.radius);
+    out << YAML::Key << "ms_stable_nominal" << YAML::Value << f.nominal.stable();
+    out << YAML::Key << "lmi_status" << YAML::Value << f.lmi_status;
+    out << YAML::Key << "robustness_gamma" << YAML::Value;
+    if (f.robustness)
+      out << formatDouble(f.robustness->gamma);
+    else
+      out << YAML::Null;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
 
   out << YAML::Key << "certificate" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "file" << YAML::Value;
@@ -232,7 +270,8 @@ void printStabilityReport(std::ostream& o, const StabilityReport& r) {
 
   o << "Robust LMI (18), " << toString(r.lmi_form) << " form, CSDP " << csdpVersion() << " ("
     << r.lmi.variables << " variables, " << fixed(r.lmi.seconds, 3) << " s, "
-    << csdpReturnCodeText(r.lmi.solver_code) << ")\n"
+    << csdpReturnCodeText(r.lmi.solver_code) << (r.lmi.fallback ? ", via the compact form" : "")
+    << ")\n"
     << "  margin t* = " << fixed(r.lmi.margin) << " (lower bound " << fixed(r.lmi.lower_bound)
     << ", t* < 0 <=> (18) strictly feasible)  -> " << r.lmi.status << "\n";
   if (r.robustness) {
@@ -250,6 +289,24 @@ void printStabilityReport(std::ostream& o, const StabilityReport& r) {
   }
   o << "\n";
 
+  if (!r.modes_compared.empty()) {
+    o << "Compensation modes compared (the loops that run; (18) at the scenario's D, E1, E2)\n";
+    for (const ModeFigures& f : r.modes_compared) {
+      o << "  " << std::left << std::setw(11) << toString(f.formulation) << std::right
+        << " rho(T) = " << fixed(f.nominal.radius) << " ("
+        << (f.nominal.stable() ? "mean-square stable" : "NOT mean-square stable") << "), (18) "
+        << f.lmi_status << ", gamma = ";
+      if (!f.robustness)
+        o << "not computed (--no-robustness)";
+      else if (!f.robustness->nominal_feasible)
+        o << "none";
+      else
+        o << (f.robustness->capped ? ">= " : "") << fixed(f.robustness->gamma);
+      o << "\n";
+    }
+    o << "\n";
+  }
+
   if (r.certificate) {
     const CertificateCheck& c = *r.certificate;
     o << "Certificate " << r.certificate_file << " (formulation " << toString(r.formulation)
@@ -266,7 +323,8 @@ void printStabilityReport(std::ostream& o, const StabilityReport& r) {
   const MonteCarloResult& mc = r.monte_carlo;
   o << "Monte Carlo E|Z_k|^2 (evidence only: a simulation cannot prove mean-square stability)\n"
     << "  " << mc.paths << " seeded paths (seed " << mc.seed << ") x " << mc.steps
-    << " steps, F(k) = " << r.uncertainty_kind << ", derived model, |Z_0| = 1:";
+    << " steps, F(k) = " << r.uncertainty_kind << ", "
+    << toString(simulatedFormulation(r.formulation)) << " model, |Z_0| = 1:";
   for (const auto& c : mc.checkpoints) o << "  k=" << c.first << ": " << fixed(c.second, 4);
   o << "\n  largest |Z_" << mc.steps << "|^2 over the paths: " << fixed(mc.final_max_sq, 4)
     << "\n\n";

@@ -8,23 +8,29 @@
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/common/resource_bound.h"
+#include "ncs_compensation/stability/lmi_reduced.h"
 #include "ncs_compensation/stability/stability_analysis.h"
 
 namespace ncs {
 namespace {
 
 const char* kUsage =
-    "usage: check_stability --scenario FILE [--chain fit.yaml] [--formulation derived|paper]\n"
+    "usage: check_stability --scenario FILE [--chain fit.yaml]\n"
+    "                       [--formulation derived|paper|consistent]\n"
     "                       [--certificate FILE] [--output stability.yaml] [--require-stable]\n"
+    "                       [--compare-modes]\n"
     "                       [--no-robustness] [--mc-paths N] [--mc-steps N] [--seed N]\n"
     "                       [--solver-timeout S] [--gamma-max G] [--gamma-tol T]\n"
-    "                       [--lmi-form compact|reference] [--ms-method krylov|dense]\n"
+    "                       [--lmi-form reduced|compact|reference] [--ms-method krylov|dense]\n"
     "  --scenario FILE     plant, K, m and delay chain (see config/paper_scenario.yaml)\n"
     "  --chain FILE        delay chain from FILE (top-level states, transition_matrix; e.g. "
     "fit.yaml)\n"
     "                      instead of the scenario's delay section\n"
-    "  --formulation F     derived (default: Pi(r) proven against the loop simulation) or paper\n"
-    "                      (the printed Gamma(r_k) of eq. (14))\n"
+    "  --formulation F     the loop and its Pi(r): derived (default: the paper's compensation,\n"
+    "                      proven against the loop simulation), paper (the printed Gamma(r_k) of\n"
+    "                      eq. (14)) or consistent (the consistent actuator's loop, proven too)\n"
+    "  --compare-modes     also give rho(T), (18) and gamma of both running loops, derived and\n"
+    "                      consistent, side by side\n"
     "  --certificate FILE  check given P_i, eps_i against (18) (see "
     "config/paper_certificate.yaml)\n"
     "  --output FILE       write the results as YAML (e.g. results/latest/stability.yaml)\n"
@@ -36,7 +42,8 @@ const char* kUsage =
     "  --solver-timeout S  seconds per CSDP solve before it is killed (default 300)\n"
     "  --gamma-max G       robustness search limit (default 1024)\n"
     "  --gamma-tol T       relative width of the final gamma bracket (default 1e-3)\n"
-    "  --lmi-form F        compact (default: same verdict and gamma as (18), smaller SDP) or\n"
+    "  --lmi-form F        reduced (default: same verdict and gamma as (18), fewest unknowns),\n"
+    "                      compact (the same on the full extended state; slow for m >= 8) or\n"
     "                      reference ((18) itself in P_i, eps_i; slow for m >= 5)\n"
     "  --ms-method M       krylov (default: matrix-free) or dense (the s N^2 operator, reference)\n"
     "exit codes: 0 analysed, 1 not stable (--require-stable), 2 usage, 3 config, 4 I/O,\n"
@@ -50,7 +57,8 @@ int run(const CliArgs& args, std::ostream& out) {
   StabilityOptions options;
   options.formulation = parseFormulation(args.get("formulation", "derived"), "--formulation");
   options.robustness = !args.has("no-robustness");
-  options.verdict.form = parseLmiForm(args.get("lmi-form", "compact"), "--lmi-form");
+  options.compare_modes = args.has("compare-modes");
+  options.verdict.form = parseLmiForm(args.get("lmi-form", "reduced"), "--lmi-form");
   options.ms_method = parseMsMethod(args.get("ms-method", "krylov"), "--ms-method");
   options.monte_carlo.paths = args.getInt("mc-paths", 1000);
   options.monte_carlo.steps = args.getInt("mc-steps", 200);
@@ -72,7 +80,8 @@ int run(const CliArgs& args, std::ostream& out) {
     chain_source = args.get("chain", "");
     chain = loadChainFile(chain_source);
   }
-  requireStabilitySizes(scenario, chain);
+  requireStabilitySizes(scenario, chain, options.ms_method, options.verdict.form,
+                        options.formulation);
   const StabilityReport report =
       analyseStability(scenario, chain, chain_source, args.get("certificate", ""), options);
   printStabilityReport(out, report);
@@ -86,21 +95,35 @@ int run(const CliArgs& args, std::ostream& out) {
 
 }  // namespace
 
-// The extended state Z has N = n(m+1) entries (eq. 12); the mean-square test builds the operator
-// of the second moments, (modes N^2) x (modes N^2), and CSDP's Schur complement is the square of
-// the number of LMI unknowns, modes N(N+1)/2: refused before either is allocated.
-void requireStabilitySizes(const Scenario& scenario, const MarkovChain& chain) {
+// The extended state Z has N = n(m+1) entries (eq. 12). The dense mean-square test builds the
+// operator of the second moments, (modes N^2) x (modes N^2); the Krylov one keeps 40 basis
+// tuples of modes N^2. CSDP's Schur complement is the square of the number of LMI unknowns:
+// modes N(N+1)/2 for the compact and reference forms, the reduced structure's count for the
+// reduced form (its fallback to the compact form is skipped when that one would not fit).
+// Refused before any of them (or the model, for the structure) is allocated.
+void requireStabilitySizes(const Scenario& scenario, const MarkovChain& chain, MsMethod ms_method,
+                           LmiForm form, Formulation formulation) {
   const double n = scenario.plant.stateSize(), modes = chain.size();
   const double N = n * (scenario.m + 1.0);
-  const double operator_side = modes * N * N, unknowns = modes * N * (N + 1.0) / 2.0;
-  const double bytes =
-      std::max(2.0 * 8.0 * operator_side * operator_side, 8.0 * unknowns * unknowns);
+  const double operator_side = modes * N * N;
+  const double ms_bytes = ms_method == MsMethod::kDense ? 2.0 * 8.0 * operator_side * operator_side
+                                                        : 8.0 * 45.0 * operator_side;
   std::string where = scenario.source;
   if (!where.empty() && where.back() == ':') where.pop_back();
-  requireMemoryWithinBound(where + ": controller.m", std::to_string(scenario.m), bytes,
-                           "extended size N = n(m+1) = " + formatDouble(N) + " with " +
-                               formatDouble(modes) +
-                               " modes: the mean-square operator and the LMI's Schur complement");
+  const std::string what =
+      "extended size N = n(m+1) = " + formatDouble(N) + " with " + formatDouble(modes) + " modes: ";
+  requireMemoryWithinBound(where + ": controller.m", std::to_string(scenario.m), ms_bytes,
+                           what + "the mean-square test (" + toString(ms_method) + ")");
+  double unknowns = modes * N * (N + 1.0) / 2.0;
+  if (form == LmiForm::kReduced) {
+    const LmiData d = makeLmiData(
+        ExtendedModel(scenario.plant, scenario.K, scenario.m, formulation, where), chain);
+    unknowns = reducedStructure(d).variables();
+  }
+  requireMemoryWithinBound(where + ": controller.m", std::to_string(scenario.m),
+                           8.0 * unknowns * unknowns,
+                           what + "the Schur complement of the LMI's " + formatDouble(unknowns) +
+                               " unknowns (" + toString(form) + " form)");
 }
 
 int runCheckStability(int argc, char** argv, std::ostream& out, std::ostream& err) {
@@ -109,7 +132,7 @@ int runCheckStability(int argc, char** argv, std::ostream& out, std::ostream& er
         count, values,
         {"scenario", "chain", "formulation", "certificate", "output", "mc-paths", "mc-steps",
          "seed", "solver-timeout", "gamma-max", "gamma-tol", "lmi-form", "ms-method"},
-        {"require-stable", "no-robustness", "help"});
+        {"require-stable", "no-robustness", "compare-modes", "help"});
     if (args.has("help")) {
       out << kUsage;
       return static_cast<int>(kExitOk);

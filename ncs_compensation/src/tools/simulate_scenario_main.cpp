@@ -57,8 +57,8 @@ int run(int argc, char** argv) {
         runs.push_back({static_cast<uint64_t>(s), r[i].variant, m[i]});
     }
     ncs::writeSeedSummary(out, runs, info);
-    std::cout << "wrote " << out << "/seeds_summary.{csv,md} over " << runs.size() / 3
-              << " seeds\n";
+    std::cout << "wrote " << out << "/seeds_summary.{csv,md} over "
+              << runs.size() / ncs::allVariants().size() << " seeds\n";
   }
   return ncs::kExitOk;
 }

@@ -27,6 +27,13 @@ constexpr double kCompensatedOvershootPoints =
     6.0;  ///< overshoot compensated − delay-free ≤ this, %
 constexpr double kUncompensatedAtLeast = 1.25;  ///< uncompensated / delay-free ≥ this (both)
 constexpr uint64_t kFirstSeed = 1, kLastSeed = 20;
+/// Beyond the paper (docs/consistent.md): the consistent actuator on the same 20 seeds measured
+/// IAE / delay-free median 1.0017, max 1.0439 (compensated: 1.0175, 1.0550). The bounds keep the
+/// measured margin small: median within 1 %, max within 5 %, and its median below the
+/// compensated one's by at least half of the measured gap (0.016).
+constexpr double kConsistentMedianAtMost = 1.01;
+constexpr double kConsistentMaxAtMost = 1.05;
+constexpr double kConsistentMedianGainAtLeast = 0.008;
 
 struct SeedRun {
   uint64_t seed = 0;
@@ -113,6 +120,33 @@ TEST(PaperClaim, OvershootCompensatedNearDelayFreeUncompensatedFarOnEverySeed) {
         << "overshoot uncompensated / delay-free, seed " << r.seed;
   }
   printFigures("overshoot_pct", &RunMetrics::overshoot_pct);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t half = v.size() / 2;
+  return v.size() % 2 == 1 ? v[half] : 0.5 * (v[half - 1] + v[half]);
+}
+
+TEST(PaperClaim, ConsistentActuatorTracksCloserToDelayFreeThanTheCompensatedOne) {
+  std::vector<double> comp, cons;
+  std::printf("seed  iae/df: compensated consistent\n");
+  for (const SeedRun& r : paperRuns()) {
+    EXPECT_EQ(r.metrics.at(Variant::kConsistent).max_age, 3) << "seed " << r.seed;
+    comp.push_back(r.ratio(Variant::kCompensated, &RunMetrics::iae));
+    cons.push_back(r.ratio(Variant::kConsistent, &RunMetrics::iae));
+    std::printf("%4lu  %.4f %.4f\n", static_cast<unsigned long>(r.seed), comp.back(), cons.back());
+  }
+  const double comp_median = median(comp), cons_median = median(cons);
+  const double cons_max = *std::max_element(cons.begin(), cons.end());
+  std::printf(
+      "iae/df over seeds %lu..%lu: compensated median %.4f max %.4f, consistent median "
+      "%.4f max %.4f\n",
+      static_cast<unsigned long>(kFirstSeed), static_cast<unsigned long>(kLastSeed), comp_median,
+      *std::max_element(comp.begin(), comp.end()), cons_median, cons_max);
+  EXPECT_LE(cons_median, kConsistentMedianAtMost);
+  EXPECT_LE(cons_max, kConsistentMaxAtMost);
+  EXPECT_LE(cons_median, comp_median - kConsistentMedianGainAtLeast);
 }
 
 }  // namespace

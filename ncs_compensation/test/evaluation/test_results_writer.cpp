@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -37,6 +38,8 @@ TEST(ResultsWriter, WritesTheContractAndReadsItBackExactly) {
   EXPECT_NE(summary.find("\ndelay_free,"), std::string::npos);
   EXPECT_NE(summary.find("\nuncompensated,"), std::string::npos);
   EXPECT_NE(summary.find("\ncompensated,"), std::string::npos);
+  EXPECT_NE(summary.find("\nconsistent,"), std::string::npos);
+  EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 5);  // header + four variants
   EXPECT_NE(slurp(dir + "/summary.md").find("seed: 3"), std::string::npos);
 
   const std::string traj = dir + "/compensated/trajectory.csv";
@@ -84,6 +87,33 @@ TEST(MatrixFormat, ShortestRoundTripWithIntegersAsIntegers) {
     EXPECT_EQ(std::stod(formatDouble(v)), v) << formatDouble(v);
   }
   EXPECT_EQ(formatDouble(std::nan("")), "nan");
+}
+
+TEST(ResultsWriter, SeedSummaryComparesEveryVariantWithTheDelayFreeRunOfItsSeed) {
+  // IAE 2 delay-free on both seeds; compensated 2.2 and 2.6 (ratios 1.1, 1.3); consistent 2.0 on
+  // seed 1 only: median of an even count is the mean of the middle two, a variant without
+  // runs is left out.
+  auto run = [](uint64_t seed, Variant v, double iae) {
+    SeedMetrics m;
+    m.seed = seed;
+    m.variant = v;
+    m.metrics.iae = iae;
+    return m;
+  };
+  const std::vector<SeedMetrics> runs = {
+      run(1, Variant::kDelayFree, 2.0), run(1, Variant::kCompensated, 2.2),
+      run(1, Variant::kConsistent, 2.0), run(2, Variant::kDelayFree, 2.0),
+      run(2, Variant::kCompensated, 2.6)};
+  const std::string dir = ::testing::TempDir() + "/ncs_seed_summary_test";
+  writeSeedSummary(dir, runs, RunInfo{"t", "t.yaml", 1, 0.5, "test"});
+  const std::string csv = slurp(dir + "/seeds_summary.csv");
+  EXPECT_NE(csv.find("compensated,2,iae_over_delay_free,1.2000000000000002,"), std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find("consistent,1,iae_over_delay_free,1,0,1,1,0\n"), std::string::npos) << csv;
+  EXPECT_EQ(csv.find("uncompensated"), std::string::npos) << csv;
+  const std::string md = slurp(dir + "/seeds_summary.md");
+  EXPECT_NE(md.find("| 1.2000 (1.3000) |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| consistent | 1 |"), std::string::npos) << md;
 }
 
 }  // namespace

@@ -222,5 +222,96 @@ TEST(LoopSimulator, AugmentedPredictionEqualsTheContinuousPlantsStates) {
   }
 }
 
+/// Σ_k ‖X_a(k) − X_b(k)‖_1 over the run: how far a loop's trajectory strays from another's.
+double stateDistance(const LoopResult& a, const LoopResult& b) {
+  double d = 0.0;
+  for (size_t i = 0; i < a.rows.size(); ++i) d += (a.rows[i].x - b.rows[i].x).cwiseAbs().sum();
+  return d;
+}
+
+TEST(LoopSimulator, ConsistentEqualsCompensatedForTheNominalPlantWithItsAgeChain) {
+  // F = 0, warm start, the paper's age chain: every applied input is the delay-free one, so the
+  // correction d is a sum of rounding differences (here exactly 0) and the two loops agree.
+  Scenario s = paper();
+  s.uncertainty.kind = UncertaintyKind::kZero;
+  const PlantModel plant = s.plantModel();
+  const Predictor predictor = s.predictor();
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    const auto ages = s.sampleAges(seed);
+    const LoopResult comp =
+        simulateLoop(Variant::kCompensated, plant, predictor, s.setpoint, ages, s.loopOptions());
+    const LoopResult cons =
+        simulateLoop(Variant::kConsistent, plant, predictor, s.setpoint, ages, s.loopOptions());
+    ASSERT_EQ(cons.rows.size(), comp.rows.size());
+    EXPECT_LE(maxDiff(cons, comp), 1e-12) << "seed " << seed;
+    std::cout << "F = 0, seed " << seed << ": max |consistent - compensated| "
+              << maxDiff(cons, comp) << "\n";
+    for (size_t i = 0; i < cons.rows.size(); ++i) {
+      EXPECT_EQ(cons.rows[i].age, comp.rows[i].age);
+      EXPECT_EQ(cons.rows[i].source_k, comp.rows[i].source_k);
+    }
+    EXPECT_GT(cons.actuator.applied, 0u);
+  }
+}
+
+TEST(LoopSimulator, AfterADisturbanceConsistentDiffersAndStaysCloserToDelayFree) {
+  // A state impulse at k = 50 is unknown to every packet computed before it: the compensated
+  // actuator keeps applying predictions that assumed the packet's own inputs, the consistent one
+  // corrects them for the inputs it really applied, and once every packet in use was computed
+  // after the impulse (s >= 50) it is the delay-free loop again (F = 0).
+  Scenario s = paper();
+  s.uncertainty.kind = UncertaintyKind::kZero;
+  s.disturbances = {Disturbance{50, (Eigen::VectorXd(2) << 0.5, -0.3).finished()}};
+  const PlantModel plant = s.plantModel();
+  const Predictor predictor = s.predictor();
+  const LoopResult free =
+      simulateLoop(Variant::kDelayFree, plant, predictor, s.setpoint, {}, s.loopOptions());
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    const auto ages = s.sampleAges(seed);
+    const LoopResult comp =
+        simulateLoop(Variant::kCompensated, plant, predictor, s.setpoint, ages, s.loopOptions());
+    const LoopResult cons =
+        simulateLoop(Variant::kConsistent, plant, predictor, s.setpoint, ages, s.loopOptions());
+    for (size_t i = 0; i < 50; ++i) {
+      EXPECT_EQ(cons.rows[i].x, comp.rows[i].x) << "k=" << i << " seed=" << seed;
+      EXPECT_EQ(cons.rows[i].u, comp.rows[i].u) << "k=" << i << " seed=" << seed;
+    }
+    EXPECT_GT(maxDiff(cons, comp), 1e-3) << "seed " << seed;
+    // Once the packet in use was computed after the impulse, the consistent actuator applies the
+    // delay-free law on the true state, N h(k) − K X(k); the compensated one does not.
+    double law_cons = 0.0, law_comp = 0.0;
+    for (size_t i = 50; i < cons.rows.size(); ++i) {
+      const StepRecord& c = cons.rows[i];
+      if (c.source_k < 50) continue;
+      law_cons = std::max(law_cons, (c.u - (s.N * c.setpoint - s.K * c.x)).cwiseAbs().maxCoeff());
+      const StepRecord& p = comp.rows[i];
+      law_comp = std::max(law_comp, (p.u - (s.N * p.setpoint - s.K * p.x)).cwiseAbs().maxCoeff());
+    }
+    EXPECT_LE(law_cons, 1e-12) << "seed " << seed;
+    EXPECT_GT(law_comp, 1e-3) << "seed " << seed;
+    const double d_comp = stateDistance(comp, free), d_cons = stateDistance(cons, free);
+    EXPECT_LT(d_cons, d_comp) << "seed " << seed;
+    std::cout << "disturbance at k=50, seed " << seed << ": sum |X - X_delay_free| compensated "
+              << d_comp << ", consistent " << d_cons << "; max |u - (N h - K X)| after s >= 50: "
+              << "compensated " << law_comp << ", consistent " << law_cons << "\n";
+  }
+  // The impulse acts: without it the delay-free loop is another one.
+  EXPECT_NE(free.rows[51].x, simulateLoop(Variant::kDelayFree, plant, predictor, s.setpoint, {},
+                                          LoopOptions{s.steps, s.warmup_steps})
+                                 .rows[51]
+                                 .x);
+}
+
+TEST(LoopSimulator, DisturbancesOutsideTheRunOrOfTheWrongSizeAreRefused) {
+  const Scenario s = paper();
+  LoopOptions o = s.loopOptions();
+  o.disturbances = {Disturbance{200, Eigen::VectorXd::Ones(2)}};
+  EXPECT_THROW(simulateLoop(Variant::kDelayFree, s.plantModel(), s.predictor(), s.setpoint, {}, o),
+               ConfigError);
+  o.disturbances = {Disturbance{10, Eigen::VectorXd::Ones(3)}};
+  EXPECT_THROW(simulateLoop(Variant::kDelayFree, s.plantModel(), s.predictor(), s.setpoint, {}, o),
+               ConfigError);
+}
+
 }  // namespace
 }  // namespace ncs

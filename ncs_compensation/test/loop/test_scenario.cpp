@@ -256,5 +256,36 @@ TEST(Scenario, GainFromAFileRelativeToTheScenario) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Scenario, DisturbancesAreParsedAndCheckedAgainstStepsAndStates) {
+  EXPECT_TRUE(loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml").disturbances.empty());
+  const std::string anchor = "setpoint:\n";
+  const Scenario s = parseScenario(YamlReader::fromString(
+      edited(anchor, "disturbances: [{k: 50, x: [0.5, -0.25]}, {k: 199, x: [0, 1]}]\n" + anchor),
+      "ok.yaml"));
+  ASSERT_EQ(s.disturbances.size(), 2u);
+  EXPECT_EQ(s.disturbances[0].k, 50);
+  EXPECT_DOUBLE_EQ(s.disturbances[0].x(1), -0.25);
+  EXPECT_EQ(s.loopOptions().disturbances.size(), 2u);
+  struct Case {
+    std::string yaml, where, value, rule;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"disturbances: [{k: 200, x: [1, 0]}]", "bad.yaml: disturbances[0].k", "200",
+            "[0, steps - 1 = 199]"},
+           {"disturbances: [{k: -1, x: [1, 0]}]", "bad.yaml: disturbances[0].k", "-1", "[0,"},
+           {"disturbances: [{k: 5, x: [1]}]", "bad.yaml: disturbances[0].x", "1 entries",
+            "one entry per state of the plant (2)"},
+           {"disturbances: [{k: 5, x: [1, .nan]}]", "bad.yaml: disturbances[0].x", ".nan",
+            "finite"},
+           {"disturbances: {k: 5}", "bad.yaml: disturbances", "(not a list)", "list of"},
+           {"disturbances: [{k: 5, x: [1, 0], y: 1}]", "bad.yaml: disturbances[0]", "", "y"}}) {
+    const ConfigError e = errorOf(edited(anchor, c.yaml + "\n" + anchor));
+    EXPECT_EQ(e.where().substr(0, c.where.size()), c.where) << c.yaml << " -> " << e.what();
+    EXPECT_NE(e.value().find(c.value), std::string::npos) << c.yaml << " -> " << e.what();
+    EXPECT_NE(std::string(e.what()).find(c.rule), std::string::npos)
+        << c.yaml << " -> " << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace ncs

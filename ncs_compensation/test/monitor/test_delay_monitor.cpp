@@ -5,9 +5,11 @@
 #include "ncs_compensation/common/chi_square.h"
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/rng.h"
+#include "ncs_compensation/common/yaml_reader.h"
 #include "ncs_compensation/fit/fit_report.h"
 #include "ncs_compensation/fit/markov_fit.h"
 #include "ncs_compensation/monitor/delay_monitor.h"
+#include "ncs_compensation/monitor/monitor_config.h"
 
 namespace ncs {
 namespace {
@@ -193,6 +195,26 @@ TEST(DelayMonitor, RefusesOptionsWithTheKeyAndTheRule) {
   o = paperOptions();
   o.false_alarms_per_hour = 1e6;
   EXPECT_THROW(DelayMonitor{o}, ConfigError);
+}
+
+TEST(MonitorConfig, ActuatorModeChoosesTheModelledLoopAndRefusesUncompensated) {
+  const MarkovChain chain = paperChain();
+  auto parse = [&](const std::string& text) {
+    return parseMonitorConfig(YamlReader::fromString(text, "delay_monitor"), chain, 0.02);
+  };
+  EXPECT_EQ(parse("{}").actuator_mode, ActuatorMode::kCompensated);
+  EXPECT_EQ(parse("actuator_mode: consistent").actuator_mode, ActuatorMode::kConsistent);
+  EXPECT_EQ(parse("actuator_mode: compensated").actuator_mode, ActuatorMode::kCompensated);
+  for (const char* bad : {"actuator_mode: uncompensated", "actuator_mode: derived"}) {
+    try {
+      parse(bad);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("actuator_mode"), std::string::npos) << what;
+      EXPECT_NE(what.find("compensated or consistent"), std::string::npos) << what;
+    }
+  }
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // The diagnostics thresholds of the loop nodes (loop_node_base.h, actuator_node.h): defaults,
-// refusals, and the `diagnostics` blocks of the shipped config YAMLs.
+// refusals, and the `diagnostics` blocks of the shipped config YAMLs; the actuator's mode.
 #include <gtest/gtest.h>
 
 #include "ncs_compensation/common/config_error.h"
@@ -73,6 +73,25 @@ TEST(DiagnosticThresholds, TheShippedConfigsParse) {
   EXPECT_DOUBLE_EQ(parseActuatorDiagnostics(actuator).hold_error_s, 0.2);
   EXPECT_NO_THROW(
       parseDiagnosticThresholds(YamlReader::fromFile(dir + "/../../ncs_plant/config/plant.yaml")));
+}
+
+// The actuator's mode (config/actuator.yaml): the three names, anything else refused naming the
+// rule.
+TEST(ActuatorOptions, ModeNamesTheThreeModes) {
+  EXPECT_EQ(parseActuatorOptions(params("mode: compensated")).mode, ActuatorMode::kCompensated);
+  EXPECT_EQ(parseActuatorOptions(params("mode: uncompensated")).mode, ActuatorMode::kUncompensated);
+  EXPECT_EQ(parseActuatorOptions(params("mode: consistent")).mode, ActuatorMode::kConsistent);
+  EXPECT_EQ(parseActuatorOptions(params("plant_silence_periods: 5")).mode,
+            ActuatorMode::kCompensated)
+      << "default";
+  try {
+    parseActuatorOptions(params("mode: smart"));
+    ADD_FAILURE() << "mode smart accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("must be compensated, uncompensated or consistent"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

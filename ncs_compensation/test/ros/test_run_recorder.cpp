@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <limits>
+#include <map>
 #include <sstream>
 
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/evaluation/replay.h"
 #include "ncs_compensation/ros/bag/run_recorder.h"
 
 namespace ncs {
@@ -18,12 +21,35 @@ std::string readFile(const std::string& path) {
   return ss.str();
 }
 
-TEST(LoopSpec, DefaultLoopsAreThePapersThreeAtTheRoot) {
+// A sample of plant session 7 at rest: n zero states, q zero previous inputs.
+ncs_compensation::Measurement restMeasurement(int64_t k, int n, int q) {
+  ncs_compensation::Measurement m;
+  m.plant_session = 7;
+  m.k = k;
+  m.x.assign(n, 0.0);
+  m.u_prev.assign(q, 0.0);
+  return m;
+}
+
+// The actuator's value @p u for instant k of session 7, from the packet of age @p age.
+ncs_compensation::AppliedControl appliedAt(int64_t k, std::vector<double> u, int64_t age) {
+  ncs_compensation::AppliedControl a;
+  a.plant_session = 7;
+  a.k = k;
+  a.u = std::move(u);
+  a.age = age;
+  a.source_k = k - age;
+  return a;
+}
+
+TEST(LoopSpec, DefaultLoopsAreThePapersThreeAndTheConsistentOneAtTheRoot) {
   const std::vector<LoopSpec> loops = defaultLoops();
-  ASSERT_EQ(loops.size(), 3u);
+  ASSERT_EQ(loops.size(), 4u);
   EXPECT_EQ(loops[0].name, "delay_free");
   EXPECT_EQ(loops[0].ns, "/delay_free");
   EXPECT_EQ(loops[2].role, Variant::kCompensated);
+  EXPECT_EQ(loops[3].ns, "/consistent");
+  EXPECT_EQ(loops[3].role, Variant::kConsistent);
 }
 
 TEST(LoopSpec, ParsesNamespacesOfAnyDepth) {
@@ -61,19 +87,8 @@ TEST(RunRecorder, WritesANamedLoopUnderItsNamespaceWithItsRole) {
   // A run at rest: every instant k = -W..N measured and applied, with zeros.
   const int n = scenario.plant.stateSize(), q = scenario.plant.inputSize();
   for (int64_t k = -scenario.warmup_steps; k <= scenario.steps; ++k) {
-    ncs_compensation::Measurement m;
-    m.plant_session = 7;
-    m.k = k;
-    m.x.assign(n, 0.0);
-    m.u_prev.assign(q, 0.0);
-    recorder.addMeasurement(0, m);
-    ncs_compensation::AppliedControl a;
-    a.plant_session = 7;
-    a.k = k;
-    a.u.assign(q, 0.0);
-    a.source_k = k - 1;
-    a.age = 1;
-    if (k < scenario.steps) recorder.addApplied(0, a);
+    recorder.addMeasurement(0, restMeasurement(k, n, q));
+    if (k < scenario.steps) recorder.addApplied(0, appliedAt(k, std::vector<double>(q, 0.0), 1));
   }
   ASSERT_TRUE(recorder.complete());
   const std::string dir = ::testing::TempDir() + "ncs_named_loop";
@@ -83,6 +98,62 @@ TEST(RunRecorder, WritesANamedLoopUnderItsNamespaceWithItsRole) {
   for (const char* file :
        {"trajectory.csv", "ages.csv", "counters.csv", "proxy_events.csv", "receipts.csv"}) {
     EXPECT_TRUE(std::ifstream(dir + "/lab/robot1/" + file).good()) << file;
+  }
+}
+
+std::map<std::string, std::string> loggerCounters(const std::string& path) {
+  std::map<std::string, std::string> out;
+  std::istringstream in(readFile(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("run_logger,", 0) != 0) continue;
+    const size_t comma = line.find(',', 11);
+    out[line.substr(11, comma - 11)] = line.substr(comma + 1);
+  }
+  return out;
+}
+
+TEST(RunRecorder, RefusesMalformedAndDuplicateMessagesOfTheSessionAndCountsThem) {
+  Scenario scenario = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
+  RunRecorder recorder(scenario, {parseLoopSpec("compensated:compensated", "--loop")});
+  const int n = scenario.plant.stateSize(), q = scenario.plant.inputSize();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int64_t k = -scenario.warmup_steps; k <= scenario.steps; ++k) {
+    const ncs_compensation::Measurement m = restMeasurement(k, n, q);
+    if (k == 3) {  // a malformed one first: the real one that follows still takes the instant
+      ncs_compensation::Measurement bad = m;
+      bad.x[0] = nan;
+      recorder.addMeasurement(0, bad);
+    }
+    recorder.addMeasurement(0, m);
+    if (k == 4) recorder.addMeasurement(0, m);  // the same instant again
+    if (k >= scenario.steps) continue;
+    if (k == 5) {  // the hostile values arrive before the actuator's own value for k
+      std::vector<double> bad(q, 0.0);
+      bad[0] = nan;
+      recorder.addApplied(0, appliedAt(k, bad, 0));
+      recorder.addApplied(0, appliedAt(k, std::vector<double>(q + 1, 0.0), 0));
+    }
+    recorder.addApplied(0, appliedAt(k, std::vector<double>(q, 0.0), 1));
+    if (k == 6) {  // ... and after it: the first valid value stays
+      recorder.addApplied(0, appliedAt(k, {nan}, 0));
+      recorder.addApplied(0, appliedAt(k, std::vector<double>(q, 0.0), 0));
+    }
+  }
+  ASSERT_TRUE(recorder.complete());
+  const std::string dir = ::testing::TempDir() + "ncs_refused_messages";
+  EXPECT_EQ(recorder.writeResults(dir, "test"), 0u);
+  const std::map<std::string, std::string> c = loggerCounters(dir + "/compensated/counters.csv");
+  EXPECT_EQ(c.at("measurement_malformed"), "1");
+  EXPECT_EQ(c.at("measurement_duplicate"), "1");
+  EXPECT_EQ(c.at("applied_malformed"), "3");
+  EXPECT_EQ(c.at("applied_duplicate"), "1");
+  EXPECT_EQ(c.at("other_session_messages"), "0");
+  const std::vector<AgeRecord> ages = readAges(dir + "/compensated/ages.csv");
+  ASSERT_EQ(ages.size(), static_cast<size_t>(scenario.warmup_steps + scenario.steps));
+  for (const AgeRecord& a : ages) {
+    EXPECT_EQ(a.age, 1) << "k = " << a.k << ": the actuator's own record, not a hostile one";
+    EXPECT_EQ(a.source_k, a.k - 1) << "k = " << a.k;
   }
 }
 

@@ -1,14 +1,18 @@
 // Proves Z(k+1) = Π(r_k) Z(k) against a direct simulation of the compensated loop (simulateLoop,
-// Predictor, PlantModel), and shows where the paper's printed matrices fail that simulation.
+// Predictor, PlantModel), and shows where the paper's printed matrices fail that simulation; the
+// same for the consistent actuator's loop (Formulation::kConsistent, Variant::kConsistent).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/common/rng.h"
 #include "ncs_compensation/loop/loop_simulator.h"
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/stability/extended_model.h"
+#include "ncs_compensation/stability/ms_stability.h"
 
 namespace ncs {
 namespace {
@@ -44,18 +48,31 @@ struct Loop {
 
   int64_t age(int64_t k) const { return ages[static_cast<size_t>(k + options.warmup_steps)]; }
   const Eigen::VectorXd& x(int64_t k) const { return result.rows[static_cast<size_t>(k)].x; }
+  const Eigen::VectorXd& u(int64_t k) const { return result.rows[static_cast<size_t>(k)].u; }
 
-  /// Z(k) from the simulation: X(k) and the controller's own X̂(k|k−i) (Predictor::predict).
+  /// The prediction the loop's errors are taken against: the controller's own X̂(k|k−i)
+  /// (Predictor::predict), or for the consistent loop X̃(k|k−i), integrated here from X(k−i) by
+  /// the nominal model with the inputs the simulation really applied (needs k − i ≥ 0).
+  Eigen::VectorXd prediction(int64_t k, int i) const {
+    if (result.variant != Variant::kConsistent)
+      return predictor.predict(k - i, x(k - i), setpoint).x.col(i);
+    const PredictorOptions& o = predictor.options();
+    Eigen::VectorXd xt = x(k - i);
+    for (int64_t t = k - i; t < k; ++t) xt = o.A * xt + o.B * u(t);
+    return xt;
+  }
+
+  /// Z(k) from the simulation: X(k) and the errors against prediction(k, i), i = 1..m.
   Eigen::VectorXd z(int64_t k, int m) const {
     std::vector<Eigen::VectorXd> predictions;
-    for (int i = 1; i <= m; ++i)
-      predictions.push_back(predictor.predict(k - i, x(k - i), setpoint).x.col(i));
+    for (int i = 1; i <= m; ++i) predictions.push_back(prediction(k, i));
     return extendedState(x(k), predictions);
   }
 };
 
 Loop makeLoop(const PlantMatrices& pm, const UncertaintyOptions& uo, const Eigen::MatrixXd& K,
-              int m, std::vector<int64_t> ages, int64_t steps, Rng& rng) {
+              int m, std::vector<int64_t> ages, int64_t steps, Rng& rng,
+              Variant variant = Variant::kCompensated) {
   Loop loop;
   loop.plant = PlantModel(pm, Uncertainty(uo, pm.uncertaintyRows(), pm.uncertaintyCols(), "test"));
   const Eigen::MatrixXd N = randomMatrix(pm.inputSize(), pm.outputSize(), rng);
@@ -66,8 +83,8 @@ Loop makeLoop(const PlantMatrices& pm, const UncertaintyOptions& uo, const Eigen
                                    pm.outputSize(), "test");
   loop.options = LoopOptions{steps, m + 1};
   loop.ages = std::move(ages);
-  loop.result = simulateLoop(Variant::kCompensated, loop.plant, loop.predictor, loop.setpoint,
-                             loop.ages, loop.options);
+  loop.result =
+      simulateLoop(variant, loop.plant, loop.predictor, loop.setpoint, loop.ages, loop.options);
   return loop;
 }
 
@@ -231,6 +248,131 @@ TEST(ExtendedModel, LambdaAndE2hatMatchThePrint) {
   }
 }
 
+// The consistent actuator's loop: ẽ(k|s) = X(k) − X̃(k|s), X̃ integrated with the applied inputs,
+// on a plant that differs from the model (F(k) random or sin(k)), with ages 0..m or 1..m.
+TEST(ExtendedModel, ConsistentModelReproducesTheConsistentLoopForRandomPlants) {
+  Rng rng(20261215);
+  int cases = 0;
+  double paper_model_miss = INFINITY, error_size = INFINITY;
+  for (int n = 1; n <= 3; ++n) {
+    for (int q = 1; q <= 2; ++q) {
+      for (int m = 1; m <= 4; ++m) {
+        for (int repeat = 0; repeat < 2; ++repeat) {
+          const PlantMatrices pm = randomPlant(n, q, rng);
+          const Eigen::MatrixXd K = randomMatrix(q, n, rng, 0.5);
+          UncertaintyOptions uo;
+          uo.kind = repeat == 0 ? UncertaintyKind::kRandom : UncertaintyKind::kSin;
+          uo.seed = static_cast<uint64_t>(cases + 1);
+          const int64_t steps = 40;
+          const int lo = (cases % 2 == 0) ? 1 : 0;
+          const Loop loop =
+              makeLoop(pm, uo, K, m, admissibleAges(static_cast<size_t>(steps + m + 1), lo, m, rng),
+                       steps, rng, Variant::kConsistent);
+          const ExtendedModel model(pm, K, m, Formulation::kConsistent, "test");
+          const int64_t k0 = loop.pulse_end + m;
+          const Residuals r = compare(loop, model, k0, steps - 1);
+          EXPECT_LT(r.one_step, 1e-12) << "n=" << n << " q=" << q << " m=" << m;
+          EXPECT_LT(r.propagated, 1e-12) << "n=" << n << " q=" << q << " m=" << m;
+          // Not trivially so: the errors are non-zero and the compensated loop's model misses.
+          const Eigen::VectorXd z = loop.z(k0 + 5, m);
+          error_size = std::min(error_size, z.tail(m * n).norm() / z.head(n).norm());
+          const ExtendedModel derived(pm, K, m, Formulation::kDerived, "test");
+          paper_model_miss =
+              std::min(paper_model_miss, compare(loop, derived, k0, steps - 1).one_step);
+          ++cases;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(cases, 48);
+  EXPECT_GT(error_size, 1e-6);
+  EXPECT_GT(paper_model_miss, 1e-6);
+}
+
+// On the paper's plant: the consistent model matches the consistent loop; the compensated loop's
+// (derived) model misses it by exactly the nominal feedback it puts into the error rows,
+// −(Γ_derived(r) − Γ_consistent(r)) L Z: B K (ẽ(k|k−(m−b)) − ẽ(k|k−r_k)) in block row b = 1..m−1
+// and −B K ẽ(k|k−r_k) in the last; and the consistent model does not fit the compensated loop.
+TEST(ExtendedModel, PaperScenarioConsistentLoopMatchesOnlyTheConsistentModel) {
+  const Scenario s = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
+  Rng rng(7);
+  const int m = s.m, n = 2;
+  const std::vector<int64_t> ages = admissibleAges(static_cast<size_t>(60 + m + 1), 1, m, rng);
+  Rng rng_a(11), rng_b(11);  // the same N for both loops
+  const Loop loop = makeLoop(s.plant, s.uncertainty, s.K, m, ages, 60, rng_a, Variant::kConsistent);
+  const Loop compensated = makeLoop(s.plant, s.uncertainty, s.K, m, ages, 60, rng_b);
+  const ExtendedModel consistent(s.plant, s.K, m, Formulation::kConsistent, "paper");
+  const ExtendedModel derived(s.plant, s.K, m, Formulation::kDerived, "paper");
+  const int64_t k0 = loop.pulse_end + m;
+  const Residuals r = compare(loop, consistent, k0, 59);
+  EXPECT_LT(r.one_step, 1e-12);
+  EXPECT_LT(r.propagated, 1e-12);
+  const Eigen::VectorXd z20 = loop.z(20, m);
+  EXPECT_GT(z20.tail(m * n).norm(), 1e-4 * z20.head(n).norm());
+  EXPECT_GT(compare(compensated, consistent, k0, 59).one_step, 1e-3);
+  EXPECT_GT(compare(loop, derived, k0, 59).one_step, 1e-3);
+  const Eigen::MatrixXd BK = s.plant.B * s.K;
+  for (int64_t k = k0; k < 59; ++k) {
+    const Eigen::VectorXd zk = loop.z(k, m), znext = loop.z(k + 1, m);
+    const int age = static_cast<int>(loop.age(k));
+    const Eigen::VectorXd residual = znext - derived.Pi(age, loop.plant.uncertainty().at(k)) * zk;
+    const Eigen::VectorXd e_r = zk.segment((m + 1 - age) * n, n);
+    Eigen::VectorXd expected = Eigen::VectorXd::Zero(zk.size());
+    for (int b = 1; b < m; ++b)
+      expected.segment(b * n, n) = BK * (zk.segment((b + 1) * n, n) - e_r);
+    expected.tail(n) = -BK * e_r;
+    EXPECT_LT((residual - expected).norm(), 1e-12 * (1.0 + zk.norm())) << "k=" << k;
+  }
+}
+
+// With F = 0 the consistent loop's errors vanish after m steps whatever the ages (they are a pure
+// shift, ẽ(k+1|s) = A ẽ(k|s), independent of the mode): every product of m nominal modes has zero
+// error rows and (A − BK)^m in the X block, so from then on the loop is the delay-free one.
+TEST(ExtendedModel, ConsistentNominalLoopIsDelayFreeAfterMSteps) {
+  const Scenario s = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
+  const int m = s.m, n = 2;
+  const ExtendedModel model(s.plant, s.K, m, Formulation::kConsistent, "paper");
+  const ExtendedModel derived(s.plant, s.K, m, Formulation::kDerived, "paper");
+  const Eigen::MatrixXd closed = s.plant.A - s.plant.B * s.K;
+  Eigen::MatrixXd power = Eigen::MatrixXd::Identity(n, n);
+  for (int i = 0; i < m; ++i) power = closed * power;
+  Rng rng(13);
+  double derived_error_rows = 0.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const int N = model.extendedSize();
+    Eigen::MatrixXd product = Eigen::MatrixXd::Identity(N, N), other = product;
+    for (int64_t r : admissibleAges(static_cast<size_t>(m), 0, m, rng)) {
+      product = model.nominal(static_cast<int>(r)) * product;
+      other = derived.nominal(static_cast<int>(r)) * other;
+    }
+    EXPECT_LT(product.bottomRows(m * n).norm(), 1e-15) << "trial " << trial;
+    EXPECT_LT((product.topLeftCorner(n, n) - power).norm(), 1e-12) << "trial " << trial;
+    derived_error_rows = std::max(derived_error_rows, other.bottomRows(m * n).norm());
+  }
+  // The compensated loop's errors can feed each other through B K e(k|k−r) (not for all-0 ages).
+  EXPECT_GT(derived_error_rows, 1e-3);
+}
+
+// Hence the mean-square test works on the consistent model unchanged and gives ρ(T) = ρ(A − BK)²
+// for any K and chain (the error block has radius 0), also where the compensated loop's error
+// block dominates (MeanSquare.RadiusIsNotAlwaysTheClosedLoopRadiusSquared: K = [30 10]).
+TEST(ExtendedModel, ConsistentMeanSquareRadiusIsTheClosedLoopRadiusSquared) {
+  const Scenario s = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
+  Eigen::MatrixXd fast(1, 2);
+  fast << 30.0, 10.0;
+  for (const Eigen::MatrixXd& K : {s.K, fast}) {
+    const ExtendedModel model(s.plant, K, s.m, Formulation::kConsistent, "consistent");
+    const double closed = spectralRadius(s.plant.A - s.plant.B * K);
+    for (MsMethod method : {MsMethod::kKrylov, MsMethod::kDense}) {
+      const MeanSquareResult r =
+          meanSquareStability(nominalModes(model, s.age_chain), s.age_chain, method);
+      EXPECT_NEAR(r.radius, closed * closed, 1e-9) << toString(method);
+    }
+  }
+  const ExtendedModel derived(s.plant, fast, s.m, Formulation::kDerived, "derived");
+  EXPECT_GT(meanSquareStability(nominalModes(derived, s.age_chain), s.age_chain).radius, 0.8);
+}
+
 TEST(ExtendedModel, BadInputIsRefusedWithClearErrors) {
   const Scenario s = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
   PlantMatrices bad = s.plant;
@@ -250,6 +392,10 @@ TEST(ExtendedModel, BadInputIsRefusedWithClearErrors) {
   EXPECT_THROW(model.nominal(-1), ConfigError);
   EXPECT_THROW(model.Fhat(Eigen::MatrixXd::Ones(3, 3)), ConfigError);
   EXPECT_THROW(parseFormulation("printed", "--formulation"), ConfigError);
+  for (Formulation f : {Formulation::kDerived, Formulation::kPaper, Formulation::kConsistent})
+    EXPECT_EQ(parseFormulation(toString(f), "--formulation"), f);
+  EXPECT_EQ(simulatedFormulation(Formulation::kPaper), Formulation::kDerived);
+  EXPECT_EQ(simulatedFormulation(Formulation::kConsistent), Formulation::kConsistent);
 }
 
 }  // namespace

@@ -126,12 +126,13 @@ TEST(LmiCondition, NominalLmiIsFeasibleExactlyWhenTheJumpSystemIsMeanSquareStabl
 TEST(LmiCondition, CompactFormGivesTheVerdictOfTheReferenceForm) {
   // Both SDPs decide the same robust decrease (lmi_compact.h): same verdict at every γ, and the
   // compact point, mapped to P_i = S_i⁻¹, ε_i = 1/λ_i, satisfies (18) itself.
-  LmiVerdictOptions reference;
+  LmiVerdictOptions reference, compact_form;
   reference.form = LmiForm::kReference;
-  for (Formulation f : {Formulation::kDerived, Formulation::kPaper}) {
-    for (double gamma : {0.0, 0.3, 0.6, 0.7, 0.73, 1.0}) {
+  compact_form.form = LmiForm::kCompact;
+  for (Formulation f : {Formulation::kDerived, Formulation::kPaper, Formulation::kConsistent}) {
+    for (double gamma : {0.0, 0.3, 0.6, 0.7, 0.718, 0.73, 1.0}) {
       const LmiData d = paperData(gamma, f);
-      const LmiSolution compact = solveLmiMargin(d, SdpSettings{});
+      const LmiSolution compact = solveLmiMargin(d, SdpSettings{}, compact_form);
       const LmiSolution full = solveLmiMargin(d, SdpSettings{}, reference);
       EXPECT_EQ(compact.status, full.status) << toString(f) << " gamma " << gamma;
       if (compact.status == "feasible") {
@@ -158,7 +159,7 @@ TEST(LmiCondition, CompactFormGivesTheVerdictOfTheReferenceForm) {
     d.output.assign(3, 0.1 * randomMatrix(2, 3, rng));
     d.Dhat = Eigen::MatrixXd::Zero(3, 2);
     const std::string expected = trial % 2 ? "infeasible" : "feasible";
-    EXPECT_EQ(solveLmiMargin(d, SdpSettings{}).status, expected) << "trial " << trial;
+    EXPECT_EQ(solveLmiMargin(d, SdpSettings{}, compact_form).status, expected) << "trial " << trial;
     EXPECT_EQ(solveLmiMargin(d, SdpSettings{}, reference).status, expected) << "trial " << trial;
   }
 }
@@ -167,6 +168,7 @@ TEST(LmiCondition, CompactFormRobustnessMarginEqualsTheReference) {
   const Scenario s = paper();
   RobustnessOptions options;
   options.gamma_max = 4.0;
+  options.verdict.form = LmiForm::kCompact;
   const RobustnessResult compact = robustnessMargin(s.plant, s.K, s.m, Formulation::kDerived,
                                                     s.age_chain, SdpSettings{}, options);
   options.verdict.form = LmiForm::kReference;
@@ -177,7 +179,7 @@ TEST(LmiCondition, CompactFormRobustnessMarginEqualsTheReference) {
 }
 
 TEST(LmiCondition, PaperPlantIsFeasibleWithSmallUncertaintyNotWithScaledUpUncertainty) {
-  for (Formulation f : {Formulation::kDerived, Formulation::kPaper}) {
+  for (Formulation f : {Formulation::kDerived, Formulation::kPaper, Formulation::kConsistent}) {
     const LmiSolution nominal = solveLmiMargin(paperData(0.0, f), SdpSettings{});
     EXPECT_EQ(nominal.status, "feasible") << toString(f);
     EXPECT_LT(nominal.margin, -1e-4);

@@ -119,5 +119,61 @@ TEST(StabilityAnalysis, WritesTheStabilityYamlContract) {
   EXPECT_FALSE(y.getBool("stable", true));
 }
 
+TEST(StabilityAnalysis, ComparesBothRunningLoopsWhateverTheSelectedFormulation) {
+  const Scenario s = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
+  StabilityOptions o;
+  o.robustness = false;
+  o.monte_carlo.paths = 5;
+  o.monte_carlo.steps = 10;
+  o.formulation = Formulation::kConsistent;
+  EXPECT_TRUE(
+      analyseStability(s, s.age_chain, "scenario delay section", "", o).modes_compared.empty());
+  o.compare_modes = true;
+  const StabilityReport r = analyseStability(s, s.age_chain, "scenario delay section", "", o);
+  ASSERT_EQ(r.modes_compared.size(), 2u);
+  EXPECT_EQ(r.modes_compared[0].formulation, Formulation::kDerived);
+  EXPECT_EQ(r.modes_compared[1].formulation, Formulation::kConsistent);
+  EXPECT_EQ(r.modes_compared[1].nominal.radius, r.nominal.radius);  // the selected one, reused
+  EXPECT_EQ(r.modes_compared[1].lmi_status, r.lmi.status);
+  const ExtendedModel derived(s.plant, s.K, s.m, Formulation::kDerived, "paper");
+  EXPECT_EQ(r.modes_compared[0].nominal.radius,
+            meanSquareStability(nominalModes(derived, s.age_chain), s.age_chain).radius);
+  EXPECT_FALSE(r.modes_compared[0].robustness.has_value());
+  const std::string path = ::testing::TempDir() + "/ncs_stab_compare.yaml";
+  writeStabilityYaml(path, r);
+  const YAML::Node list = YamlReader::fromFile(path).node()["modes_compared"];
+  ASSERT_TRUE(list.IsSequence());
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[1]["formulation"].as<std::string>(), "consistent");
+  EXPECT_EQ(list[0]["lmi_status"].as<std::string>(), r.modes_compared[0].lmi_status);
+  EXPECT_TRUE(list[0]["robustness_gamma"].IsNull());
+  // With the γ bisection: each mode's γ is robustnessMargin() of its own model.
+  o.robustness = true;
+  o.robustness_options.relative_tol = 1e-2;
+  o.formulation = Formulation::kDerived;
+  const StabilityReport g = analyseStability(s, s.age_chain, "scenario delay section", "", o);
+  ASSERT_TRUE(g.modes_compared[0].robustness && g.modes_compared[1].robustness);
+  EXPECT_EQ(g.modes_compared[0].robustness->gamma, g.robustness->gamma);
+  RobustnessOptions ro = o.robustness_options;
+  ro.verdict = o.verdict;
+  EXPECT_EQ(
+      g.modes_compared[1].robustness->gamma,
+      robustnessMargin(s.plant, s.K, s.m, Formulation::kConsistent, s.age_chain, o.sdp, ro).gamma);
+  EXPECT_GT(g.modes_compared[1].robustness->gamma, 0.5);
+}
+
+// The paper scenario's γ: 0.7144 for the compensated loop, 0.7212 for the consistent one
+// (docs/stability.md); between the two, (18) certifies only the consistent loop.
+TEST(StabilityAnalysis, PaperScenarioLmiCertifiesTheConsistentLoopFurther) {
+  const Scenario s = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
+  const auto status = [&](Formulation f, double gamma) {
+    const ExtendedModel model(scaleUncertainty(s.plant, gamma), s.K, s.m, f, "paper");
+    return solveLmiMargin(makeLmiData(model, s.age_chain), SdpSettings{}).status;
+  };
+  EXPECT_EQ(status(Formulation::kDerived, 0.718), "infeasible");
+  EXPECT_EQ(status(Formulation::kConsistent, 0.718), "feasible");
+  EXPECT_EQ(status(Formulation::kConsistent, 0.725), "infeasible");
+}
+
 }  // namespace
 }  // namespace ncs

@@ -12,7 +12,9 @@
 #include <Eigen/Dense>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
+#include "ncs_compensation/loop/loop_simulator.h"
 #include "ncs_compensation/model/plant_model.h"
 
 namespace ncs {
@@ -48,8 +50,12 @@ struct PlantStep {
 
 class PlantSimulator {
  public:
-  /// Starts at rest (X = 0) at sample index @p first_k (−W for a warm start).
-  PlantSimulator(PlantModel plant, int64_t first_k);
+  /**
+   * @brief Starts at rest (X = 0) at sample index @p first_k (−W for a warm start).
+   * @param disturbances the scenario's state impulses: X(k) += x before X(k) is sampled, as the
+   *        offline simulator does (loop_simulator.h), so a ROS run replays exactly
+   */
+  PlantSimulator(PlantModel plant, int64_t first_k, std::vector<Disturbance> disturbances = {});
 
   /// The sensor sample of the current instant k.
   Sample sample();
@@ -67,7 +73,11 @@ class PlantSimulator {
   const PlantModel& model() const { return plant_; }
 
  private:
+  /// Adds the disturbances of instant k_ to x_.
+  void disturb();
+
   PlantModel plant_;
+  std::vector<Disturbance> disturbances_;
   int64_t k_;
   Eigen::VectorXd x_;
   Eigen::VectorXd last_u_;

@@ -22,12 +22,18 @@ struct AgeRecord {
   int64_t source_k = 0;
   bool held = false;
   bool deadline_miss = false;
+  bool clipped = false;  ///< some entry of u was clipped to the actuator's [u_min, u_max]
+  /// u was the safe command: no packet with age <= H applied for the actuator's hold_timeout_s
+  bool safe_state = false;
 };
 
-/// Writes `<dir>/<variant>/ages.csv` (k,age,source_k,held,deadline_miss), warm-up included.
+/// Writes `<dir>/<variant>/ages.csv` (k,age,source_k,held,deadline_miss,clipped,safe_state),
+/// warm-up included.
 void writeAges(const std::string& dir, Variant variant, const std::vector<AgeRecord>& ages);
 /// Writes `<dir>/<loop>/ages.csv` for a loop by name (its namespace, e.g. "lab/robot1").
 void writeAges(const std::string& dir, const std::string& loop, const std::vector<AgeRecord>& ages);
+/// Reads an ages.csv; also the five-column form (without clipped,safe_state: both false) that
+/// results written before those columns have. Throws ConfigError naming path:line.
 std::vector<AgeRecord> readAges(const std::string& path);
 
 /**

@@ -5,7 +5,9 @@
  * Only the newest packet by source index s is kept ("only the packet with the latest time stamp
  * will be saved"); at sample k the actuator applies U(k|s) with age r_k = k − s. When r_k > H the
  * network has collapsed: the last applied value is held and the step is flagged (§3.3). In the
- * uncompensated variant (eq. 5) the actuator applies U(s|s) whatever the age.
+ * uncompensated variant (eq. 5) the actuator applies U(s|s) whatever the age. The consistent
+ * mode (beyond the paper, input_consistent.h) corrects U(k|s) for the inputs really applied since
+ * s.
  */
 #pragma once
 
@@ -15,6 +17,7 @@
 #include <string>
 
 #include "ncs_compensation/common/stamp_check.h"
+#include "ncs_compensation/loop/input_consistent.h"
 
 namespace ncs {
 
@@ -30,9 +33,12 @@ struct ControlPacket {
 
 /// What the actuator does with the packets.
 enum class ActuatorMode {
-  kCompensated,   ///< apply U(k|s), hold-last when r_k > H (eq. 9, §3.3)
-  kUncompensated  ///< apply U(s|s) whatever the age (eq. 5)
+  kCompensated,    ///< apply U(k|s), hold-last when r_k > H (eq. 9, §3.3)
+  kUncompensated,  ///< apply U(s|s) whatever the age (eq. 5)
+  kConsistent  ///< U(k|s) − K (X̃(k|s) − X̂(k|s)), input_consistent.h; hold-last when r_k > H
 };
+/// "compensated", "uncompensated", "consistent".
+const char* toString(ActuatorMode mode);
 
 /// Why a packet was refused. Every refusal is counted by reason.
 enum class DropReason {
@@ -69,6 +75,9 @@ struct ActuatorCounters {
   std::array<uint64_t, static_cast<size_t>(DropReason::kCount)> dropped{};
   uint64_t applied = 0;
   uint64_t held = 0;
+  /// Consistent mode: instants s..k−1 whose applied input was not in the history (the packet's
+  /// U(t|s) was used instead), e.g. the first packets after a start or a plant restart.
+  uint64_t unknown_inputs = 0;
   uint64_t droppedTotal() const;
 };
 
@@ -79,12 +88,18 @@ class ActuatorBuffer {
    * @param horizon H: packets must hold H+1 columns
    */
   ActuatorBuffer(int inputs, int horizon, ActuatorMode mode);
+  /**
+   * @brief Any mode; kConsistent needs @p model (A, B, K of the controller's nominal model).
+   * @throws std::invalid_argument when the model does not fit q and H (kConsistent only).
+   */
+  ActuatorBuffer(int inputs, int horizon, ActuatorMode mode, ConsistentModel model);
 
   /// Only packets from this plant session are accepted from now on (0 accepts any session).
   void setPlantSession(uint64_t session) { plant_session_ = session; }
   /**
-   * @brief The plant restarted: forget the buffered packet and the held value (the new run starts
-   *        at rest), accept only @p session from now on; the counters keep counting.
+   * @brief The plant restarted: forget the buffered packet, the held value and the applied inputs
+   *        (the new run starts at rest), accept only @p session from now on; the counters keep
+   *        counting.
    */
   void resetForPlantSession(uint64_t session);
 
@@ -98,6 +113,13 @@ class ActuatorBuffer {
   /// The control value for sample @p k (call once per sample, in increasing k).
   AppliedControl apply(int64_t k);
 
+  /**
+   * @brief The plant really received @p u at instant @p k, not apply()'s value: clipped to the
+   *        actuator's limits, the safe command, or (a late tick) the value it held. The consistent
+   *        correction integrates what the plant got; the other modes ignore it.
+   */
+  void recordOutput(int64_t k, const Eigen::VectorXd& u);
+
   bool hasPacket() const { return has_packet_; }
   /// The value applied last (zero before the first apply()).
   const Eigen::VectorXd& lastApplied() const { return last_applied_; }
@@ -107,6 +129,9 @@ class ActuatorBuffer {
   ActuatorMode mode() const { return mode_; }
 
  private:
+  /// The value for instant @p k by the mode; apply() records it.
+  AppliedControl select(int64_t k);
+
   int inputs_;
   int horizon_;
   ActuatorMode mode_;
@@ -115,6 +140,7 @@ class ActuatorBuffer {
   ControlPacket packet_;
   Eigen::VectorXd last_applied_;
   ActuatorCounters counters_;
+  InputConsistentCorrection correction_;  ///< used in kConsistent only
 };
 
 }  // namespace ncs

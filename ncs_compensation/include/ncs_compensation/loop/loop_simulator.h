@@ -19,17 +19,18 @@
 
 namespace ncs {
 
-/// The three loops the paper compares.
+/// The three loops the paper compares, and the input-consistent actuator (beyond the paper).
 enum class Variant {
   kDelayFree,      ///< r_k = 0: U(k) = N h(k) − K X(k)
   kUncompensated,  ///< eq. (5): U(s|s) applied with s = k − r_k
-  kCompensated     ///< eq. (9): U(k|k − r_k) from the actuator buffer
+  kCompensated,    ///< eq. (9): U(k|k − r_k) from the actuator buffer
+  kConsistent      ///< U(k|s) corrected for the inputs really applied (input_consistent.h)
 };
-/// "delay_free", "uncompensated", "compensated".
+/// "delay_free", "uncompensated", "compensated", "consistent".
 std::string toString(Variant variant);
 /// Inverse of toString(); throws ConfigError naming @p where.
 Variant parseVariant(const std::string& text, const std::string& where);
-/// All three, in the order results are written.
+/// All four, in the order results are written.
 std::vector<Variant> allVariants();
 
 struct LoopResult;
@@ -59,10 +60,18 @@ struct LoopResult {
   uint64_t deadline_misses = 0;  ///< always 0 offline; the ROS loop fills it in
 };
 
-/// Run length and start-up.
+/// A state impulse (scenario key `disturbances`): X(k) += x at instant k, before the sensor
+/// measures X(k); beyond the paper, to show what a disturbance does to each variant.
+struct Disturbance {
+  int64_t k = 0;      ///< instant, 0 ≤ k < N
+  Eigen::VectorXd x;  ///< added to the model state X(k), n entries (model units)
+};
+
+/// Run length, start-up and the disturbances.
 struct LoopOptions {
   int64_t steps = 200;       ///< N: logged rows k = 0..N−1
   int64_t warmup_steps = 4;  ///< W ≥ H + 1 steps before k = 0 at rest with h = 0
+  std::vector<Disturbance> disturbances = {};  ///< none by default (the paper's runs)
 };
 
 /**
@@ -75,7 +84,8 @@ void validateAgeSequence(const std::vector<int64_t>& ages, const std::string& wh
 /**
  * @brief Simulates one variant.
  * @param ages r_k for k = −W .. N−1 (size W + N); ignored for kDelayFree
- * @throws ConfigError for a bad age sequence or options (W < H + 1, N ≤ 0)
+ * @throws ConfigError for a bad age sequence or options (W < H + 1, N ≤ 0, a disturbance
+ *         outside 0 ≤ k < N or not of n entries)
  */
 LoopResult simulateLoop(Variant variant, const PlantModel& plant, const Predictor& predictor,
                         const SetpointSchedule& setpoint, const std::vector<int64_t>& ages,

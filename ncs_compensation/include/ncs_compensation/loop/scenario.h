@@ -47,6 +47,10 @@ struct Scenario {
   MarkovChain age_chain;         ///< P^r over ages, eq. (6)
   int initial_age_index = -1;    ///< index into age_chain.states(); −1 = stationary draw
   SetpointSchedule setpoint;
+  /// State impulses (key `disturbances`, default none) on the model state: a measured-state
+  /// impulse is padded with zeros on an augmented model. Applied by the offline simulator and
+  /// ncs_plant's PlantSimulator alike; sensor_node (a real plant) refuses them.
+  std::vector<Disturbance> disturbances;
 
   bool isContinuous() const { return continuous.A.size() > 0; }
   /// True when the model state is the augmented X = [x; U(k−1)] (continuous plant, θ > 0).
@@ -65,7 +69,7 @@ struct Scenario {
 
   PlantModel plantModel() const;
   Predictor predictor() const;
-  LoopOptions loopOptions() const { return LoopOptions{steps, warmup_steps}; }
+  LoopOptions loopOptions() const { return LoopOptions{steps, warmup_steps, disturbances}; }
   /// Seeded age sequence r_k for k = −W..N−1 drawn from the age chain.
   std::vector<int64_t> sampleAges(uint64_t seed) const;
 };

@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "ncs_compensation/loop/actuator_buffer.h"
 #include "ncs_compensation/monitor/delay_monitor.h"
 
 namespace ncs {
@@ -20,6 +21,9 @@ struct MonitorConfig {
   double publish_period_s = 1.0;        ///< ~publish_period_s, seconds between estimates published
   double stability_period_s = 30.0;     ///< ~stability_period_s, seconds between live MS tests
   double stability_margin_warn = 0.05;  ///< WARN when 1 − ρ(T) of the live chain is below this
+  /// ~actuator_mode: the watched loop's actuator (its `mode`), whose loop the live mean-square
+  /// test models: kCompensated (the paper's loop) or kConsistent; kUncompensated is refused.
+  ActuatorMode actuator_mode = ActuatorMode::kCompensated;
 };
 
 /**

@@ -19,6 +19,18 @@
  * block row is 0: it drops the nominal B K e(k|k−r_k) of e(k+1|k) (the first line of eq. (13)
  * has ΔBK where (B + ΔB)K is needed). Λ, L, D̂, F̂, Ê1 (§4 form) and Ê2(r) agree in both.
  * docs/stability.md lists the errata with the tests that back them.
+ *
+ * Formulation::kConsistent is the loop of the consistent actuator (loop/input_consistent.h, beyond
+ * the paper): it applies U(k) = −K X̃(k|k−r_k) (h = 0) with X̃ integrated from X(s) by the nominal
+ * model with the inputs really applied, X̃(t+1|s) = A X̃(t|s) + B U(t). Z holds
+ * ẽ(k|k−i) = X(k) − X̃(k|k−i) in the same places, and from X(k+1) = (A + ΔA) X + (B + ΔB) U,
+ * U = −K X + K ẽ(k|k−r_k):
+ *   ẽ(k+1|k−(m−b)) = (ΔA − ΔBK) X + A ẽ(k|k−(m−b)) + ΔB K ẽ(k|k−r_k)     (b < m)
+ *   ẽ(k+1|k)       = (ΔA − ΔBK) X + ΔB K ẽ(k|k−r_k)                      (ẽ(k|k) = 0)
+ * The nominal error rows carry no feedback (the applied inputs are in X̃ itself), so Γ(r) keeps
+ * block row 0 only: Λ, L, D̂, F̂, Ê1, Ê2(r) and the X row are those of kDerived. With F = 0 the
+ * errors vanish after m steps whatever the ages: the loop is the delay-free one. Proven against
+ * simulateLoop(Variant::kConsistent) in test_extended_model.cpp.
  */
 #pragma once
 
@@ -30,15 +42,18 @@
 
 namespace ncs {
 
-/// Which Γ(r) the extended model uses.
+/// Which loop, and for the paper's compensated loop which Γ(r), the extended model describes.
 enum class Formulation {
-  kDerived,  ///< derived from §4's definitions, proven against the loop simulation
-  kPaper     ///< the printed Γ(r_k) of eq. (14) (last block row 0)
+  kDerived,    ///< compensated loop, derived from §4's definitions, proven against the simulation
+  kPaper,      ///< compensated loop, the printed Γ(r_k) of eq. (14) (last block row 0)
+  kConsistent  ///< the consistent actuator's loop (Γ(r) = block row 0 only), proven likewise
 };
-/// "derived" or "paper".
+/// "derived", "paper" or "consistent".
 std::string toString(Formulation formulation);
 /// Inverse of toString(); throws ConfigError naming @p where.
 Formulation parseFormulation(const std::string& text, const std::string& where);
+/// The formulation of the loop that really runs: kDerived for kPaper, else @p formulation.
+Formulation simulatedFormulation(Formulation formulation);
 
 class ExtendedModel {
  public:

@@ -47,6 +47,14 @@ struct CompactPoint {
 CompactPoint decodeCompactPoint(const LmiData& data, const Eigen::VectorXd& y);
 
 /**
+ * @brief Re-evaluates a compact-form point with Eigen: sets @p out's certificate (P_i = S_i⁻¹,
+ *        ε_i = 1/λ_i, zero where S_i or λ_i is not positive) and its (18) check.
+ * @return true when every S_i ≻ 0, λ_i > 0 and λ_max(F_i) < −@p tolerance
+ */
+bool verifyCompactPoint(const LmiData& data, const CompactPoint& point, double tolerance,
+                        LmiSolution* out);
+
+/**
  * @brief solveLmiMargin() in the compact form: "feasible" only when F_i, S_j and λ_i verify at
  *        the returned point (re-evaluated with Eigen). The certificate and its check are those
  *        of (18) at P_i = S_i⁻¹, ε_i = 1/λ_i; margin and lower_bound are t_c*.

@@ -96,22 +96,31 @@ struct LmiSolution {
   CertificateCheck check;    ///< (18) re-evaluated at that point with Eigen
   int solver_code = -1;      ///< CSDP return code (0 or 3)
   int variables = 0;         ///< SDP variables
-  double seconds = 0.0;      ///< wall time of the isolated solve
+  double seconds = 0.0;      ///< wall time of the isolated solve(s)
+  /// Reduced form only: its point did not verify nor prove infeasibility, so this is the
+  /// compact form's solution (seconds include both solves).
+  bool fallback = false;
 };
 
-/// Which SDP decides (18): both give the same verdict and γ; only t* differs (lmi_compact.h).
+/// The solver's facts about one margin SDP (t*, its bound, code, size, time); status and the
+/// certificate are left for the form that decodes the point.
+LmiSolution solverFacts(const SdpProblem& problem, const SdpSolution& solution);
+
+/// Which SDP decides (18): all give the same verdict and γ; only t* differs (lmi_compact.h,
+/// lmi_reduced.h).
 enum class LmiForm {
-  kCompact,   ///< the compact Lyapunov form of lmi_compact.h (default: far smaller blocks)
+  kReduced,   ///< the compact form on each mode's relevant coordinates (default: fewest unknowns)
+  kCompact,   ///< the compact Lyapunov form of lmi_compact.h (far smaller blocks than (18))
   kReference  ///< (18) itself in P_i, ε_i (buildMarginSdp), kept as the reference
 };
-/// "compact" or "reference".
+/// "reduced", "compact" or "reference".
 std::string toString(LmiForm form);
 /// Inverse of toString(); throws ConfigError naming @p where.
 LmiForm parseLmiForm(const std::string& text, const std::string& where);
 
 /// Tolerance of the verdict, in units of the trace-normalized t (CSDP solves to ~1e-8).
 struct LmiVerdictOptions {
-  LmiForm form = LmiForm::kCompact;
+  LmiForm form = LmiForm::kReduced;
   /// "feasible": every re-evaluated λ_max(M_i) < −tolerance (and P_i > 0, ε_i > 0);
   /// "infeasible": a full-accuracy solve (code 0) with t* and its lower bound ≥ −tolerance.
   double tolerance = 1e-7;

@@ -9,6 +9,7 @@
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/stability/lmi_condition.h"
@@ -39,6 +40,17 @@ struct StabilityOptions {
   SdpSettings sdp;
   MonteCarloOptions monte_carlo;
   LmiVerdictOptions verdict;
+  /// Also give the nominal mean-square test, (18) and γ of both loops that run, derived (the
+  /// paper's compensation) and consistent, side by side (StabilityReport::modes_compared).
+  bool compare_modes = false;
+};
+
+/// One loop's nominal mean-square test and (18) at the scenario's D, E1, E2, and its γ.
+struct ModeFigures {
+  Formulation formulation = Formulation::kDerived;
+  MeanSquareResult nominal;
+  std::string lmi_status;                      ///< LmiSolution::status
+  std::optional<RobustnessResult> robustness;  ///< absent with robustness off
 };
 
 struct StabilityReport {
@@ -50,11 +62,13 @@ struct StabilityReport {
   Formulation formulation = Formulation::kDerived;
   MeanSquareResult nominal;  ///< exact test of the selected formulation's nominal modes
   LmiSolution lmi;
-  LmiForm lmi_form = LmiForm::kCompact;  ///< the SDP that decided lmi
+  LmiForm lmi_form = LmiForm::kReduced;  ///< the SDP that decided lmi
   std::optional<RobustnessResult> robustness;
   std::string certificate_file;  ///< empty when no certificate was checked
   std::optional<CertificateCheck> certificate;
-  MonteCarloResult monte_carlo;  ///< always with the derived model (the loop itself)
+  /// With the model of the loop itself: simulatedFormulation(formulation)
+  MonteCarloResult monte_carlo;
+  std::vector<ModeFigures> modes_compared;  ///< derived, consistent; empty without compare_modes
   std::string uncertainty_kind;
   double seconds = 0.0;  ///< wall time of the whole analysis
 

@@ -12,14 +12,20 @@
 #include <iosfwd>
 
 #include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/stability/lmi_condition.h"
+#include "ncs_compensation/stability/ms_stability.h"
 
 namespace ncs {
 
 /**
- * @brief Refuses (ConfigError naming controller.m) an extended model whose mean-square operator or
- *        LMI Schur complement would exceed the memory bound (common/resource_bound.h).
+ * @brief Refuses (ConfigError naming controller.m) an extended model whose mean-square test
+ *        (the dense operator for @p ms_method dense, the Krylov basis otherwise) or LMI Schur
+ *        complement (the unknowns of @p form; reduced: of its structure at the scenario's D, E1,
+ *        E2) would exceed the memory bound (common/resource_bound.h).
  */
-void requireStabilitySizes(const Scenario& scenario, const MarkovChain& chain);
+void requireStabilitySizes(const Scenario& scenario, const MarkovChain& chain,
+                           MsMethod ms_method = MsMethod::kKrylov, LmiForm form = LmiForm::kReduced,
+                           Formulation formulation = Formulation::kDerived);
 
 /// The tool's main: parses @p argv, runs the analysis, prints to @p out / @p err.
 int runCheckStability(int argc, char** argv, std::ostream& out, std::ostream& err);

@@ -96,12 +96,28 @@ bool RunRecorder::sameSession(VariantLog* log, uint64_t session) {
 
 void RunRecorder::addMeasurement(size_t v, const ncs_compensation::Measurement& msg) {
   VariantLog& log = logs_.at(v);
-  if (sameSession(&log, msg.plant_session)) log.measurements[msg.k] = msg;
+  if (!sameSession(&log, msg.plant_session)) return;
+  // Judged as the controller judges it: a state that is not n finite numbers is not the plant's.
+  if (measurementState(msg, scenario_.measuredStates(), scenario_.plant.inputSize()).size() == 0) {
+    ++log.measurement_malformed;
+    return;
+  }
+  // The plant publishes each instant once: a second message for k is someone else's.
+  if (!log.measurements.emplace(msg.k, msg).second) ++log.measurement_duplicate;
 }
 
 void RunRecorder::addApplied(size_t v, const ncs_compensation::AppliedControl& msg) {
   VariantLog& log = logs_.at(v);
-  if (sameSession(&log, msg.plant_session)) log.applied[msg.k] = msg;
+  if (!sameSession(&log, msg.plant_session)) return;
+  // Refused as the plant refuses it (plant_node): a value that is not q finite numbers was never
+  // applied, so it must not take the instant's row from the actuator's own value, whichever
+  // of the two arrives first.
+  if (appliedInput(msg, scenario_.plant.inputSize()).size() == 0) {
+    ++log.applied_malformed;
+    return;
+  }
+  // The plant applies the first value per instant; so does the log.
+  if (!log.applied.emplace(msg.k, msg).second) ++log.applied_duplicate;
 }
 
 void RunRecorder::addCounters(size_t v, const std::string& node,
@@ -159,7 +175,9 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
       const auto a = log.applied.find(k);
       if (a != log.applied.end()) {
         ages.push_back({k, a->second.age, a->second.source_k, static_cast<bool>(a->second.held),
-                        static_cast<bool>(a->second.deadline_miss)});
+                        static_cast<bool>(a->second.deadline_miss),
+                        static_cast<bool>(a->second.clipped),
+                        static_cast<bool>(a->second.safe_state)});
       }
       if (k < 0) continue;
       if (m == log.measurements.end() || next == log.measurements.end() || a == log.applied.end()) {
@@ -192,7 +210,11 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
         counters << c.first << "," << c.second.names[i] << "," << c.second.values[i] << "\n";
       }
     }
-    counters << "run_logger,other_session_messages," << log.other_session_messages << "\n";
+    counters << "run_logger,other_session_messages," << log.other_session_messages << "\n"
+             << "run_logger,measurement_malformed," << log.measurement_malformed << "\n"
+             << "run_logger,measurement_duplicate," << log.measurement_duplicate << "\n"
+             << "run_logger,applied_malformed," << log.applied_malformed << "\n"
+             << "run_logger,applied_duplicate," << log.applied_duplicate << "\n";
     std::ofstream events(vdir + "/proxy_events.csv", std::ios::trunc);
     events << "stream,session,sequence,source_k,t_in,state,decision,intended_delay_s,t_out\n";
     // Each stream has one publisher, whose order the live topic and the bag both keep; how the two

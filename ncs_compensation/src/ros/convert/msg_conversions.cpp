@@ -23,6 +23,12 @@ Eigen::VectorXd measurementState(const ncs_compensation::Measurement& msg, int s
   return x;
 }
 
+Eigen::VectorXd appliedInput(const ncs_compensation::AppliedControl& msg, int inputs) {
+  const Eigen::VectorXd u = toVector(msg.u, inputs);
+  if (u.size() != inputs || !u.allFinite()) return Eigen::VectorXd();
+  return u;
+}
+
 StampVerdict checkSampleStamp(const ros::Time& stamp) {
   return checkStamp(stamp.toSec(), ros::Time::now().toSec());
 }

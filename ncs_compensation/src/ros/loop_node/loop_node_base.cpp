@@ -9,7 +9,7 @@
 #include "ncs_compensation/common/yaml_reader.h"
 #include "ncs_compensation/ros/convert/msg_conversions.h"
 #include "ncs_compensation/ros/runtime/node_runner.h"
-#include "ncs_compensation/ros/transport/loop_subscribe.h"
+#include "ncs_compensation/ros/transport/loop_queue_group.h"
 
 namespace ncs {
 namespace {
@@ -84,6 +84,11 @@ LoopNodeBase::LoopNodeBase(ros::NodeHandle nh, ros::NodeHandle private_nh,
       thresholds_(thresholds),
       name_(private_nh.getNamespace()),
       updater_(nh, private_nh, name_) {
+  if (traits_.loop_queue) {
+    // One thread per loop namespace and process: in a nodelet manager the loop's nodes share it.
+    queue_group_ = LoopQueueGroup::of(nh_.getNamespace());
+    loop_queue_ = queue_group_->makeQueue();
+  }
   if (traits_.counters)
     counters_pub_ = private_nh_.advertise<ncs_compensation::Counters>("counters", 1, true);
   updater_.setHardwareID("none");  // a software node: no device to name
@@ -92,6 +97,10 @@ LoopNodeBase::LoopNodeBase(ros::NodeHandle nh, ros::NodeHandle private_nh,
 
 LoopNodeBase::~LoopNodeBase() {
   stop();
+}
+
+ros::CallbackQueue* LoopNodeBase::loopQueue() {
+  return loop_queue_.get();
 }
 
 bool LoopNodeBase::stopping() const {
@@ -117,9 +126,7 @@ void LoopNodeBase::startThread(std::function<void()> body) {
 
 void LoopNodeBase::start(bool own_spinner) {
   if (started_.exchange(true)) return;
-  if (traits_.loop_queue) {
-    loop_thread_ = std::make_unique<LoopQueueThread>(&loop_queue_, [this] { return stopping(); });
-  }
+  if (queue_group_) queue_group_->serve(loop_queue_);
   own_spinner_ = own_spinner;
   if (own_spinner) {
     spinner_ = std::make_unique<ros::AsyncSpinner>(traits_.spinner_threads);
@@ -136,7 +143,7 @@ void LoopNodeBase::start(bool own_spinner) {
 
 void LoopNodeBase::spin() {
   start(true);
-  while (!stopping() && !finished_) ros::WallDuration(0.02).sleep();
+  while (!stopping() && !finished_) ros::WallDuration(kStopPollS).sleep();
   stop();
   std::lock_guard<std::mutex> lock(error_mutex_);
   if (error_) std::rethrow_exception(error_);
@@ -148,7 +155,7 @@ void LoopNodeBase::stop() {
   wakeThreads();
   for (std::thread& t : threads_)
     if (t.joinable()) t.join();
-  if (loop_thread_) loop_thread_->join();
+  if (queue_group_) queue_group_->leave(loop_queue_.get());
   counters_timer_.stop();
   {
     std::lock_guard<std::mutex> diag_lock(diag_mutex_);

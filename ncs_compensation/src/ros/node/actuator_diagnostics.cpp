@@ -54,6 +54,11 @@ void ActuatorNode::assess(diagnostic_updater::DiagnosticStatusWrapper& status) {
   status.add("hold_error_s", diagnostics_.hold_error_s);
   status.add("window instants", window_instants_);
   status.add("window held", window_held_);
+  status.add("mode", toString(options_.mode));
+  // Consistent mode: instants whose applied input the correction did not know (taken as U(t|s));
+  // they grow after a start or a plant restart only, so a steady rise means skipped instants.
+  if (options_.mode == ActuatorMode::kConsistent)
+    status.add("unknown inputs", buffer_.counters().unknown_inputs);
   if (window_ages_ > 0) {
     status.add("age min", window_age_min_);
     status.add("age mean",

@@ -11,6 +11,14 @@
 
 namespace ncs {
 
+namespace {
+ConsistentModel consistentModel(const Scenario& scenario) {
+  const Predictor predictor = scenario.predictor();  // by value: keep it while reading
+  const PredictorOptions& p = predictor.options();
+  return ConsistentModel{p.A, p.B, p.K};
+}
+}  // namespace
+
 ActuatorNodeOptions parseActuatorOptions(const YamlReader& r, int inputs, double actuator_phase,
                                          bool model_has_input_delay) {
   r.rejectUnknownKeys(
@@ -22,8 +30,11 @@ ActuatorNodeOptions parseActuatorOptions(const YamlReader& r, int inputs, double
     o.mode = ActuatorMode::kCompensated;
   } else if (mode == "uncompensated") {
     o.mode = ActuatorMode::kUncompensated;
+  } else if (mode == "consistent") {
+    o.mode = ActuatorMode::kConsistent;
   } else {
-    throw ConfigError(r.where("mode"), "'" + mode + "'", "must be compensated or uncompensated");
+    throw ConfigError(r.where("mode"), "'" + mode + "'",
+                      "must be compensated, uncompensated or consistent");
   }
   o.plant_silence_periods = r.getDouble("plant_silence_periods", o.plant_silence_periods);
   if (!(o.plant_silence_periods >= 1.0)) {
@@ -47,6 +58,11 @@ ActuatorNodeOptions parseActuatorOptions(const YamlReader& r, int inputs, double
         "contains the θT input delay (plant.continuous: the augmented [x; u(k-1)] model)");
   }
   o.apply_on_arrival = r.getBool("apply_on_arrival", false);
+  if (o.apply_on_arrival && o.mode == ActuatorMode::kConsistent) {
+    throw ConfigError(r.where("apply_on_arrival"), "true with mode consistent",
+                      "apply_on_arrival outputs U(s|s) on arrival (the delay-free reference); the "
+                      "consistent correction needs the instant grid: set mode compensated");
+  }
   o.output = parseActuatorOutputOptions(r, inputs);
   return o;
 }
@@ -64,7 +80,10 @@ ActuatorNode::ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       options_(parseActuatorOptions(privateParams(private_nh), scenario_.plant.inputSize(),
                                     scenario_.actuator_phase, scenario_.isAugmented())),
       period_s_(scenario_.sampling_period_s),
-      buffer_(scenario_.plant.inputSize(), scenario_.horizon, options_.mode),
+      // The consistent mode integrates the controller's own nominal model (A, B, K of the
+      // scenario's predictor): the correction is zero while both agree on the inputs.
+      buffer_(scenario_.plant.inputSize(), scenario_.horizon, options_.mode,
+              consistentModel(scenario_)),
       output_(options_.output),
       diagnostics_(parseActuatorDiagnostics(privateParams(private_nh))) {
   applied_pub_ = nh_.advertise<ncs_compensation::AppliedControl>("applied", 100);
@@ -125,6 +144,7 @@ void ActuatorNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr& 
   have_grid_ = true;
   ++plant_sessions_;
   buffer_.resetForPlantSession(plant_session_);
+  last_output_.resize(0);  // the restarted plant starts at rest, without our last command
   output_.reset(last_measurement_receipt_.toSec());
   ROS_INFO("%s: plant session %lu, grid anchored at k = %ld", ros::this_node::getName().c_str(),
            static_cast<unsigned long>(plant_session_), static_cast<long>(msg->k));
@@ -175,6 +195,8 @@ void ActuatorNode::output(AppliedControl applied, bool deadline_miss, const ros:
              static_cast<long>(applied.k));
   }
   applied.u = d.u;
+  buffer_.recordOutput(applied.k, d.u);
+  last_output_ = d.u;
   noteApplied(applied);
   // By pointer: in one nodelet manager the plant gets it without serialization.
   auto msg = boost::make_shared<ncs_compensation::AppliedControl>(
@@ -238,6 +260,7 @@ void ActuatorNode::tickLoop() {
       missed.k = k;
       missed.u = buffer_.lastApplied();
       missed.held = true;
+      if (last_output_.size() > 0) buffer_.recordOutput(k, last_output_);
       applied_pub_.publish(boost::make_shared<const ncs_compensation::AppliedControl>(
           toMsg(missed, plant_session_, controller_session_, true, now)));
       continue;
@@ -267,6 +290,7 @@ CounterSnapshot ActuatorNode::snapshot() {
   }
   out.emplace_back("applied", c.applied);
   out.emplace_back("held", c.held);
+  out.emplace_back("unknown_inputs", c.unknown_inputs);
   out.emplace_back("ticks_late", ticks_late_);
   out.emplace_back("plant_sessions", plant_sessions_);
   out.emplace_back("dds_samples_lost", control_in_->samplesLost());

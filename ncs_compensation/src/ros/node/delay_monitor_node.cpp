@@ -37,7 +37,10 @@ DelayMonitorNode::DelayMonitorNode(ros::NodeHandle nh, ros::NodeHandle private_n
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       config_(parseMonitorConfig(privateParams(private_nh_), scenario_.age_chain,
                                  scenario_.sampling_period_s)),
-      model_(scenario_.plant, scenario_.K, scenario_.m, Formulation::kDerived, "scenario"),
+      model_(scenario_.plant, scenario_.K, scenario_.m,
+             config_.actuator_mode == ActuatorMode::kConsistent ? Formulation::kConsistent
+                                                                : Formulation::kDerived,
+             "scenario"),
       monitor_(std::make_unique<DelayMonitor>(config_.monitor)) {
   estimate_pub_ = private_nh_.advertise<ncs_compensation::DelayChainEstimate>("estimate", 10, true);
   applied_sub_ = nh_.subscribe("actuator/applied", 1000, &DelayMonitorNode::onApplied, this);
@@ -47,10 +50,10 @@ DelayMonitorNode::DelayMonitorNode(ros::NodeHandle nh, ros::NodeHandle private_n
   const DelayMonitorOptions& o = config_.monitor;
   ROS_INFO(
       "%s: window %lld samples, test every %lld, alpha %.3g per test (%.3g false alarms/h), %d "
-      "ages",
+      "ages, stability of the %s loop",
       ros::this_node::getName().c_str(), static_cast<long long>(o.window_samples),
       static_cast<long long>(o.test_every_samples), alphaPerTest(o), o.false_alarms_per_hour,
-      o.reference.size());
+      o.reference.size(), toString(config_.actuator_mode));
 }
 
 DelayMonitorNode::~DelayMonitorNode() {

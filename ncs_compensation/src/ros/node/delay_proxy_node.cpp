@@ -147,45 +147,63 @@ void DelayProxyNode::onMessage(const boost::shared_ptr<const Msg>& msg) {
   packet.source_k = sourceOf(*msg);
   packet.t_in_s = ros::Time::now().toSec();
   packet.sample_stamp_s = msg->sample_stamp.toSec();
-  std::lock_guard<std::mutex> lock(mutex_);
-  for (const EmulatorEvent& e : emulator_->onArrival(packet)) {
-    if (e.handle == 0) {
-      publishEvent(e, ros::Time());  // dropped: its ground truth is published at once
-    } else {
-      stored_[e.handle] = msg;
+  bool due_now = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const EmulatorEvent& e : emulator_->onArrival(packet)) {
+      if (e.handle == 0) {
+        publishEvent(e, ros::Time());  // dropped: its ground truth is published at once
+      } else {
+        stored_[e.handle] = msg;
+      }
     }
+    const std::optional<double> next = emulator_->nextDue();
+    due_now = next && *next <= packet.t_in_s;
+    if (!due_now) wake_.notify_one();  // it may have scheduled an earlier release
   }
-  wake_.notify_one();
+  // A packet due at once (a channel without delay, a pass-through proxy) goes out from this
+  // callback: waking the release thread for it would cost a thread switch per packet.
+  if (due_now) releaseDue();
+}
+
+bool DelayProxyNode::releaseDue() {
+  // The release thread and an arrival callback may both find packets due: one at a time, so
+  // that they go out in the emulator's order.
+  std::lock_guard<std::mutex> order(release_mutex_);
+  std::vector<EmulatorEvent> due;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    due = emulator_->popDue(ros::Time::now().toSec());
+  }
+  for (const EmulatorEvent& e : due) {
+    boost::shared_ptr<const void> msg;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = stored_.find(e.handle);
+      if (it == stored_.end()) continue;
+      msg = it->second;  // each copy (original, duplicate) has its own handle
+      stored_.erase(it);
+    }
+    publish_out_(msg);
+    publishEvent(e, ros::Time::now());
+  }
+  return !due.empty();
 }
 
 void DelayProxyNode::releaseLoop() {
   promoteToRealtime("proxy release");
   while (!stopping()) {
-    std::vector<EmulatorEvent> due;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      due = emulator_->popDue(ros::Time::now().toSec());
-      if (due.empty()) {
-        // Sleep to the next planned release, and wake at once when an arrival schedules an
-        // earlier one (a zero-delay packet must not wait for a polling period).
-        const std::optional<double> next = emulator_->nextDue();
-        const double wait_s = next ? wallSlice(*next - ros::Time::now().toSec(), 0.05) : 0.05;
-        wake_.wait_for(lock, std::chrono::duration<double>(wait_s));
-        continue;
-      }
-    }
-    for (const EmulatorEvent& e : due) {
-      boost::shared_ptr<const void> msg;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        auto it = stored_.find(e.handle);
-        if (it == stored_.end()) continue;
-        msg = it->second;  // each copy (original, duplicate) has its own handle
-        stored_.erase(it);
-      }
-      publish_out_(msg);
-      publishEvent(e, ros::Time::now());
-    }
+    if (releaseDue()) continue;
+    std::unique_lock<std::mutex> lock(mutex_);
+    // Sleep to the next planned release, and wake at once when an arrival schedules an earlier
+    // one (a packet due at once is released by the arrival itself). Under this lock no arrival
+    // can slip in between the look at nextDue and the wait.
+    const std::optional<double> next = emulator_->nextDue();
+    const double now_s = ros::Time::now().toSec();
+    if (next && *next <= now_s) continue;
+    // Nothing planned: only an arrival (which notifies) or stop() (wakeThreads) can end the wait.
+    const double wait_s = next ? wallSlice(*next - now_s, 0.05) : 0.5;
+    wake_.wait_for(lock, std::chrono::duration<double>(wait_s));
   }
 }
 

@@ -35,6 +35,12 @@ SensorNode::SensorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       sampler_(sensorOptions(privateParams(private_nh), scenario_.measuredStates()),
                scenario_.measuredStates(), scenario_.plant.inputSize()),
       current_k_(-scenario_.warmup_steps - 1) {
+  if (!scenario_.disturbances.empty()) {
+    throw ConfigError("scenario/disturbances",
+                      std::to_string(scenario_.disturbances.size()) + " entries",
+                      "must be empty with a real plant's sensor: only the simulators (the offline "
+                      "one and ncs_plant's plant_node) can add them to the state");
+  }
   measurement_out_ = std::make_unique<ChannelSender<ncs_compensation::Measurement>>(
       nh_, "measurement", parseChannelOptions(privateParams(private_nh)));
   if (sampler_.options().input_type == SensorInputType::kJointState) {

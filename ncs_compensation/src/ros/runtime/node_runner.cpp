@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include "ncs_compensation/cli/cli_args.h"
 #include "ncs_compensation/common/config_error.h"
@@ -53,6 +54,15 @@ void promoteProcess() {
     g_realtime_warned = true;
     g_realtime_note = std::string("no real-time priority for this node's threads (") +
                       std::strerror(errno) + "); running at normal priority";
+    return;
+  }
+  // Cyclone's receive and delivery threads carry the channel's samples over DDS: at the loop
+  // threads' priority, not below them (launch_scripts/cyclonedds/unicast.xml reads these when the
+  // first participant is made). A class or priority the user set is kept, and then the other
+  // is not invented (Cyclone refuses a priority with the default class).
+  if (!std::getenv("NCS_DDS_THREAD_CLASS") && !std::getenv("NCS_DDS_THREAD_PRIORITY")) {
+    setenv("NCS_DDS_THREAD_CLASS", "realtime", 1);
+    setenv("NCS_DDS_THREAD_PRIORITY", std::to_string(priority).c_str(), 1);
   }
 }
 
@@ -84,7 +94,9 @@ bool stopRequested() {
 }
 
 void waitForStop() {
-  while (!stopRequested()) ros::WallDuration(0.02).sleep();
+  // A signal handler can only set a flag: it is looked at every kStopPollS (a wake-up of the
+  // main thread; at 20 ms polls five node processes per loop cost 2.5 a 100 Hz sample).
+  while (!stopRequested()) ros::WallDuration(kStopPollS).sleep();
 }
 
 bool promoteToRealtime(const char* what) {

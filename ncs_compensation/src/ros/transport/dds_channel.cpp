@@ -197,9 +197,17 @@ DdsReader<Msg>::DdsReader(const std::string& topic, const DdsOptions& options, C
   participant_ = acquireParticipant(options.domain_id, topic_);
   const dds_entity_t t = makeTopic(participant_, DdsType<Msg>::descriptor(), topic_);
   dds_qos_t* qos = loopQos(options);
-  reader_ = dds_create_reader(participant_, t, qos, nullptr);
+  listener_ = options.delivery == DdsDelivery::kListener;
+  dds_listener_t* listener = nullptr;
+  if (listener_) {
+    listener = dds_create_listener(this);
+    dds_lset_data_available(listener, &DdsReader<Msg>::onDataAvailable);
+  }
+  reader_ = dds_create_reader(participant_, t, qos, listener);
   dds_delete_qos(qos);
+  if (listener) dds_delete_listener(listener);  // the reader keeps its own copy
   check(reader_, "dds_create_reader", topic_);
+  if (listener_) return;  // the listener is part of the reader from its creation
   waitset_ = check(dds_create_waitset(participant_), "dds_create_waitset", topic_);
   const dds_entity_t cond =
       check(dds_create_readcondition(reader_, DDS_ANY_STATE), "dds_create_readcondition", topic_);
@@ -212,6 +220,12 @@ DdsReader<Msg>::DdsReader(const std::string& topic, const DdsOptions& options, C
 template <class Msg>
 DdsReader<Msg>::~DdsReader() {
   stop_ = true;
+  if (listener_) {
+    // dds_delete waits for a listener call in progress; none starts after it.
+    dds_delete(reader_);
+    releaseParticipant(participant_);
+    return;
+  }
   dds_set_guardcondition(guard_, true);
   if (thread_.joinable()) thread_.join();
   dds_delete(waitset_);
@@ -221,23 +235,34 @@ DdsReader<Msg>::~DdsReader() {
 }
 
 template <class Msg>
+void DdsReader<Msg>::onDataAvailable(int32_t /*reader*/, void* self) {
+  auto* r = static_cast<DdsReader<Msg>*>(self);
+  if (!r->stop_) r->takeAll();
+}
+
+template <class Msg>
 void DdsReader<Msg>::run() {
   while (!stop_) {
     dds_waitset_wait(waitset_, nullptr, 0, DDS_MSECS(200));
-    for (;;) {
-      void* samples[1] = {nullptr};  // null: Cyclone lends its own sample
-      dds_sample_info_t info;
-      const dds_return_t n = dds_take(reader_, samples, &info, 1, 1);
-      if (n <= 0) break;
-      if (info.valid_data) {
-        auto msg = boost::make_shared<Msg>();
-        DdsType<Msg>::fromSample(*static_cast<const typename DdsType<Msg>::Sample*>(samples[0]),
-                                 msg.get());
-        dds_return_loan(reader_, samples, n);
-        callback_(msg);
-      } else {
-        dds_return_loan(reader_, samples, n);
-      }
+    takeAll();
+  }
+}
+
+template <class Msg>
+void DdsReader<Msg>::takeAll() {
+  for (;;) {
+    void* samples[1] = {nullptr};  // null: Cyclone lends its own sample
+    dds_sample_info_t info;
+    const dds_return_t n = dds_take(reader_, samples, &info, 1, 1);
+    if (n <= 0) break;
+    if (info.valid_data) {
+      auto msg = boost::make_shared<Msg>();
+      DdsType<Msg>::fromSample(*static_cast<const typename DdsType<Msg>::Sample*>(samples[0]),
+                               msg.get());
+      dds_return_loan(reader_, samples, n);
+      callback_(msg);
+    } else {
+      dds_return_loan(reader_, samples, n);
     }
   }
 }

@@ -24,7 +24,7 @@ ChannelOptions parseChannelOptions(const YamlReader& params) {
   }
   if (!params.has("dds")) return o;
   const YamlReader d = params.child("dds");
-  d.rejectUnknownKeys({"domain_id", "history_depth"});
+  d.rejectUnknownKeys({"domain_id", "history_depth", "delivery"});
   const int64_t domain = d.getInt("domain_id", o.dds.domain_id);
   if (domain < 0 || domain > 230)
     throw ConfigError(d.where("domain_id"), std::to_string(domain), "must be in 0..230");
@@ -32,6 +32,12 @@ ChannelOptions parseChannelOptions(const YamlReader& params) {
   if (depth < 1 || depth > 1000) {
     throw ConfigError(d.where("history_depth"), std::to_string(depth),
                       "must be in 1..1000 samples");
+  }
+  const std::string delivery = d.getString("delivery", "waitset");
+  if (delivery == "listener") {
+    o.dds.delivery = DdsDelivery::kListener;
+  } else if (delivery != "waitset") {
+    throw ConfigError(d.where("delivery"), delivery, "must be waitset or listener");
   }
   o.dds.domain_id = static_cast<int>(domain);
   o.dds.history_depth = static_cast<int>(depth);

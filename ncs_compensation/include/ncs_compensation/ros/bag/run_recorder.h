@@ -5,7 +5,11 @@
  * Used by run_logger_node (live topics, or `rosbag play`) and by the bag_to_results tool (rosbag
  * API), so a run and its bag give the same files. Per variant it keeps the measurements and
  * applied controls by k (first plant session seen; messages of other sessions are counted in
- * counters.csv as run_logger/other_session_messages, not mixed in), the latest Counters per node
+ * counters.csv as run_logger/other_session_messages, not mixed in; of that session, a
+ * measurement or applied value that is not n resp. q finite numbers is refused and counted as
+ * run_logger/{measurement,applied}_malformed, and a second one for the same k as
+ * run_logger/{measurement,applied}_duplicate: the first valid one is kept, as the plant applies
+ * the first valid value per instant), the latest Counters per node
  * and every ProxyEvent (proxy_events.csv lists them stream by stream, each stream in its
  * publication order, so a live run and its bag give the same file), and every PacketReceipt of
  * the receivers (receipts.csv, likewise). writeResults() writes summary.csv, summary.md and
@@ -96,6 +100,8 @@ class RunRecorder {
     std::vector<ncs_compensation::PacketReceipt> receipts;
     std::map<int64_t, std::vector<double>> setpoint_changes;  // from_k -> value
     uint64_t other_session_messages = 0;
+    uint64_t measurement_malformed = 0, measurement_duplicate = 0;  // of the logged session
+    uint64_t applied_malformed = 0, applied_duplicate = 0;
   };
   /// False (and counted) for a message of another plant session than the first one seen.
   static bool sameSession(VariantLog* log, uint64_t session);

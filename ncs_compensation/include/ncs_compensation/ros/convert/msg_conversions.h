@@ -34,6 +34,9 @@ std::vector<double> toStd(const Eigen::VectorXd& v);
  *        entries, or u_prev neither empty (first sample) nor q finite entries.
  */
 Eigen::VectorXd measurementState(const ncs_compensation::Measurement& msg, int states, int inputs);
+/// The applied value u of @p msg when it is @p inputs finite numbers, else an empty vector (the
+/// plant and the run logger refuse it alike).
+Eigen::VectorXd appliedInput(const ncs_compensation::AppliedControl& msg, int inputs);
 
 /// checkStamp of @p stamp against the receiver's ros::Time::now().
 StampVerdict checkSampleStamp(const ros::Time& stamp);

@@ -6,8 +6,10 @@
  * A node derives from LoopNodeBase and takes its NodeHandles from the caller, so that the same
  * class runs in a node process (spin(): start(), wait for SIGINT/SIGTERM, stop()) and in a
  * nodelet (start() in onInit, stop() in the destructor; the nodelet manager spins the global
- * queue). The node's time-critical callbacks go to loopQueue(), served by the base's own
- * LoopQueueThread (real-time priority, loop_subscribe.h); the node's own threads are started with
+ * queue). The node's time-critical callbacks go to loopQueue(), served from start() to stop() by
+ * the real-time thread its loop namespace has in this process (LoopQueueGroup,
+ * loop_queue_group.h: in a nodelet manager the loop's nodes share it); the node's own threads are
+ * started with
  * startThread() and must end when stopping() is true. A derived destructor calls stop() first, so
  * that no thread outlives what it uses.
  *
@@ -39,7 +41,8 @@
 
 namespace ncs {
 
-class LoopQueueThread;
+class GroupedCallbackQueue;
+class LoopQueueGroup;
 class YamlReader;
 
 /// A node's counters at one instant: its session and (name, value) pairs, in publication order.
@@ -86,7 +89,7 @@ YamlReader diagnosticsBlock(const YamlReader& params);
 /// How a node uses the base.
 struct LoopNodeTraits {
   int spinner_threads = 1;  ///< threads of the global-queue spinner in a node process
-  bool loop_queue = true;   ///< serve loopQueue() with a real-time LoopQueueThread
+  bool loop_queue = true;   ///< serve loopQueue() by the loop's real-time LoopQueueGroup
   bool counters = true;     ///< publish `~counters` (latched) every second and at stop()
 };
 
@@ -131,7 +134,8 @@ class LoopNodeBase {
   void requestDiagnostics();
   /// The node's work is done: spin() returns (the run logger with exit_when_done).
   void finish() { finished_ = true; }
-  ros::CallbackQueue* loopQueue() { return &loop_queue_; }
+  /// The node's loop callback queue (null without LoopNodeTraits::loop_queue).
+  ros::CallbackQueue* loopQueue();
   /// The node's name (its private namespace), as in Counters.node and the diagnostic status.
   const std::string& name() const { return name_; }
   const DiagnosticThresholds& thresholds() const { return thresholds_; }
@@ -152,10 +156,10 @@ class LoopNodeBase {
   std::atomic<bool> started_{false};
   bool own_spinner_ = false;
   std::mutex error_mutex_;
-  std::exception_ptr error_;  // the first exception of a node thread
-  std::mutex stop_mutex_;     // serialises stop()
-  ros::CallbackQueue loop_queue_;
-  std::unique_ptr<LoopQueueThread> loop_thread_;
+  std::exception_ptr error_;                          // the first exception of a node thread
+  std::mutex stop_mutex_;                             // serialises stop()
+  std::shared_ptr<LoopQueueGroup> queue_group_;       // before the queue: it outlives it
+  std::shared_ptr<GroupedCallbackQueue> loop_queue_;  // outlives the subscriptions using it
   std::unique_ptr<ros::AsyncSpinner> spinner_;
   std::vector<std::thread> threads_;
   ros::Publisher counters_pub_;

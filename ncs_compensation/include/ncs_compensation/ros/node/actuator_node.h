@@ -91,7 +91,8 @@ class ActuatorNode : public LoopNodeBase {
   uint64_t arrivals_applied_ = 0;
   bool silence_safe_sent_ = false;  // the safe command was output when the plant went silent
   uint64_t silence_safe_commands_ = 0;
-  bool safe_state_ = false;  // the last output was the safe command
+  bool safe_state_ = false;      // the last output was the safe command
+  Eigen::VectorXd last_output_;  // the value output last (after clipping / safe command)
   ActuatorDiagnostics diagnostics_;
   int64_t held_since_k_ = -1;  // first instant of the current hold stretch; -1 when applying
   int64_t held_for_k_ = 0;     // instants held in the current stretch

@@ -50,12 +50,15 @@ class DelayProxyNode : public LoopNodeBase {
   template <class Msg>
   void onMessage(const boost::shared_ptr<const Msg>& msg);
   void releaseLoop();
+  /// Publishes every packet due now, in the emulator's order; false when none was due.
+  bool releaseDue();
   void publishEvent(const EmulatorEvent& event, const ros::Time& t_out);
   void startThreads() override;
   void wakeThreads() override;
   CounterSnapshot snapshot() override;
 
   Scenario scenario_;
+  std::mutex release_mutex_;      // one releaser at a time (taken before mutex_, never after)
   std::mutex mutex_;              // guards the emulator and the stored messages
   std::condition_variable wake_;  // an arrival may have scheduled an earlier release
   std::unique_ptr<NetworkEmulator> emulator_;

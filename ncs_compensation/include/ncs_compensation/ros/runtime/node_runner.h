@@ -29,7 +29,11 @@ int runNode(int argc, char** argv, const std::string& name, const std::function<
 /// True once SIGINT or SIGTERM arrived or ROS is shutting down.
 bool stopRequested();
 
-/// Blocks until stopRequested(); the caller then publishes what it must and returns.
+/// Wall seconds between looks at stopRequested() while a node's main thread waits for a stop.
+constexpr double kStopPollS = 0.1;
+
+/// Blocks until stopRequested() (seen within kStopPollS); the caller then publishes what it must
+/// and returns.
 void waitForStop();
 
 /**

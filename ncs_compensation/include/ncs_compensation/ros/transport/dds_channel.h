@@ -20,9 +20,16 @@
 
 namespace ncs {
 
+/// How a DdsReader hands its samples to the callback.
+enum class DdsDelivery {
+  kWaitset,  ///< the reader's own thread waits on a waitset and takes them (default)
+  kListener  ///< Cyclone's data-available listener, in the Cyclone thread that delivers the sample
+};
+
 struct DdsOptions {
   int domain_id = 0;       ///< DDS domain, 0..230
   int history_depth = 16;  ///< keep-last depth of writer and reader, samples, 1..1000
+  DdsDelivery delivery = DdsDelivery::kWaitset;  ///< reader side only
 };
 
 template <class Msg>
@@ -48,8 +55,9 @@ template <class Msg>
 class DdsReader {
  public:
   using Callback = std::function<void(const boost::shared_ptr<const Msg>&)>;
-  /// Starts the reader thread, which calls @p callback once per sample received, in order of
-  /// receipt.
+  /// Calls @p callback once per sample received, in order of receipt: from the reader thread it
+  /// starts (DdsDelivery::kWaitset) or from Cyclone's delivering thread (kListener; Cyclone's
+  /// threads take their scheduling from its XML, launch_scripts/cyclonedds/).
   DdsReader(const std::string& topic, const DdsOptions& options, Callback callback);
   ~DdsReader();
   DdsReader(const DdsReader&) = delete;
@@ -60,10 +68,14 @@ class DdsReader {
 
  private:
   void run();
+  /// Takes every available sample and hands it to the callback.
+  void takeAll();
+  static void onDataAvailable(int32_t reader, void* self);
 
   std::string topic_;
   Callback callback_;
   int32_t participant_ = 0, reader_ = 0, waitset_ = 0, guard_ = 0;
+  bool listener_ = false;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };

@@ -11,7 +11,7 @@
  * and hands them to the same callback: from its own callback queue (TCPROS) or from the DDS reader
  * thread (DDS). Parameters (private, documented in each node's config yaml): `transport` (ros |
  * dds, default ros), `dds/domain_id` (0..230, default 0), `dds/history_depth` (1..1000 samples,
- * default 16).
+ * default 16), `dds/delivery` (waitset | listener, default waitset: DdsDelivery).
  */
 #pragma once
 
@@ -39,7 +39,8 @@ struct ChannelOptions {
 /// The private parameter keys read by parseChannelOptions (for the nodes' rejectUnknownKeys).
 std::vector<std::string> withChannelKeys(std::vector<std::string> keys);
 /**
- * @brief Reads `transport` and `dds` {domain_id, history_depth} from a node's private parameters.
+ * @brief Reads `transport` and `dds` {domain_id, history_depth, delivery} from a node's private
+ *        parameters.
  * @throws ConfigError naming the parameter, the value and the rule
  */
 ChannelOptions parseChannelOptions(const YamlReader& params);

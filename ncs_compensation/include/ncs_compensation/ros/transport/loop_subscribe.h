@@ -1,7 +1,8 @@
 /**
  * @file loop_subscribe.h
  * @brief The one way the loop subscribes: tcpNoDelay (Nagle adds ~40 ms otherwise) and a callback
- *        queue of the caller's, served by its own spinner (docs/design.md §3).
+ *        queue of the caller's (a node's loopQueue(), served by its loop's real-time thread,
+ *        loop_queue_group.h; docs/design.md §3).
  *
  * Only for the benchmark (tests/bench/bench_loop.sh): a `tcp_nodelay: false` parameter found by
  * searching upwards from @p nh's namespace (loop.launch arg `tcp_nodelay`) subscribes without
@@ -20,7 +21,6 @@
 #include <atomic>
 #include <functional>
 #include <string>
-#include <thread>
 
 #include "ncs_compensation/ros/runtime/node_runner.h"
 #include "ncs_compensation/ros/transport/serialized_layout.h"
@@ -88,24 +88,5 @@ ros::Subscriber subscribeLoop(ros::NodeHandle& nh, const std::string& topic,
   return subscribeBounded<Msg>(nh, topic, queue_size, callback, queue,
                                ros::TransportHints().tcpNoDelay(no_delay));
 }
-
-/// Serves a loop callback queue on a thread of its own (real-time priority when permitted) until
-/// @p stop is true (default: the process is asked to stop, stopRequested()).
-class LoopQueueThread {
- public:
-  explicit LoopQueueThread(
-      ros::CallbackQueue* queue, std::function<bool()> stop = [] { return stopRequested(); })
-      : thread_([queue, stop] {
-          promoteToRealtime("loop queue");
-          while (!stop()) queue->callAvailable(ros::WallDuration(0.005));
-        }) {}
-  ~LoopQueueThread() { join(); }
-  void join() {
-    if (thread_.joinable()) thread_.join();
-  }
-
- private:
-  std::thread thread_;
-};
 
 }  // namespace ncs
