@@ -76,26 +76,22 @@ std::vector<AgeRecord> readAges(const std::string& path) {
   return out;
 }
 
-std::vector<int64_t> agesForReplay(const std::vector<AgeRecord>& ages, int64_t warmup_steps,
-                                   int64_t steps, const std::string& where) {
-  std::map<int64_t, int64_t> by_k;
-  for (const auto& a : ages) {
-    // A miss means the plant held its input without the actuator applying one, which the loop
-    // simulator has no input for: say so instead of failing later on the age rule.
-    if (a.deadline_miss && a.k >= -warmup_steps && a.k < steps) {
-      throw ConfigError(
-          where, "k = " + std::to_string(a.k),
-          "it was a deadline miss (the plant held its previous input); an exact replay "
-          "needs a run without deadline misses (see the plant's deadline_misses counter)");
-    }
-    by_k[a.k] = a.age;
-  }
-  std::vector<int64_t> out;
+ReplayAges agesForReplay(const std::vector<AgeRecord>& ages, int64_t warmup_steps, int64_t steps,
+                         const std::string& where) {
+  std::map<int64_t, const AgeRecord*> by_k;
+  for (const auto& a : ages) by_k[a.k] = &a;
+  ReplayAges out;
   for (int64_t k = -warmup_steps; k < steps; ++k) {
     const auto it = by_k.find(k);
     if (it == by_k.end())
       throw ConfigError(where, "k = " + std::to_string(k), "instant missing from the log");
-    out.push_back(it->second < 0 ? k + warmup_steps + 1 : it->second);
+    // From a miss on, the plant's input is one the simulator has no packet for.
+    if (it->second->deadline_miss) {
+      out.first_deadline_miss_k = k;
+      break;
+    }
+    const int64_t age = it->second->age;
+    out.ages.push_back(age < 0 ? k + warmup_steps + 1 : age);
   }
   return out;
 }
@@ -107,24 +103,37 @@ ReplayReport replayVariant(const Scenario& scenario, const std::string& dir, Var
             q = scenario.plant.inputSize();
   const LoopResult logged = readTrajectory(vdir + "/trajectory.csv", variant, n, p, q);
   const std::vector<AgeRecord> records = readAges(vdir + "/ages.csv");
-  const std::vector<int64_t> ages =
+  const ReplayAges replay_ages =
       agesForReplay(records, scenario.warmup_steps, scenario.steps, vdir + "/ages.csv");
+  ReplayReport report;
+  report.variant = variant;
+  report.rows = logged.rows.size();
+  report.first_deadline_miss_k = replay_ages.first_deadline_miss_k;
+  const int64_t compared =
+      static_cast<int64_t>(replay_ages.ages.size()) - scenario.warmup_steps;  // rows k = 0..
+  if (compared <= 0) return report;  // a miss in the warm-up: nothing to compare
+  LoopOptions options = scenario.loopOptions();
+  options.steps = compared;
+  options.disturbances.erase(
+      std::remove_if(options.disturbances.begin(), options.disturbances.end(),
+                     [&](const Disturbance& d) { return d.k >= compared; }),
+      options.disturbances.end());
   // A ROS "delay-free" loop is the compensated actuator without a proxy: replaying it as such
   // with its logged ages (0 when the network kept up) checks both the physics and the ages. The
   // consistent loop replays through its own actuator mode, with the same ages.
   const Variant simulated = variant == Variant::kDelayFree ? Variant::kCompensated : variant;
   LoopResult sim = simulateLoop(simulated, scenario.plantModel(), scenario.predictor(),
-                                scenario.setpoint, ages, scenario.loopOptions());
+                                scenario.setpoint, replay_ages.ages, options);
   sim.variant = variant;
-  ReplayReport report;
-  report.variant = variant;
-  report.rows = logged.rows.size();
-  if (logged.rows.size() != sim.rows.size()) {
+  // Without a miss the log must hold the whole run; with one, at least its compared part.
+  if (logged.rows.size() < sim.rows.size() ||
+      (!report.first_deadline_miss_k && logged.rows.size() != sim.rows.size())) {
     report.ages_equal = false;
     report.first_difference = "logged " + std::to_string(logged.rows.size()) + " rows, simulated " +
                               std::to_string(sim.rows.size());
     return report;
   }
+  report.rows_compared = sim.rows.size();
   double scale_x = 0.0, scale_u = 0.0, err_x = 0.0, err_u = 0.0;
   for (size_t i = 0; i < sim.rows.size(); ++i) {
     const StepRecord& a = logged.rows[i];

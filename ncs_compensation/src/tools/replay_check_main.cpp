@@ -31,16 +31,21 @@ int run(int argc, char** argv) {
     }
   }
   bool ok = true;
-  std::printf("%-14s %6s %14s %14s %s\n", "variant", "rows", "max_rel_err_x", "max_rel_err_u",
-              "ages");
+  std::printf("%-14s %6s %8s %14s %14s %s\n", "variant", "rows", "compared", "max_rel_err_x",
+              "max_rel_err_u", "ages");
   for (ncs::Variant v : variants) {
     const ncs::ReplayReport r = ncs::replayVariant(scenario, dir, v);
     const bool pass =
         r.ages_equal && r.max_rel_error_x <= tolerance && r.max_rel_error_u <= tolerance;
     ok = ok && pass;
-    std::printf("%-14s %6zu %14.3e %14.3e %s\n", ncs::toString(v).c_str(), r.rows,
-                r.max_rel_error_x, r.max_rel_error_u,
+    std::printf("%-14s %6zu %8zu %14.3e %14.3e %s", ncs::toString(v).c_str(), r.rows,
+                r.rows_compared, r.max_rel_error_x, r.max_rel_error_u,
                 r.ages_equal ? "equal" : r.first_difference.c_str());
+    // From a deadline miss on, the plant used an input the simulator has no packet for.
+    if (r.first_deadline_miss_k)
+      std::printf(" (compared up to the deadline miss at k = %ld)",
+                  static_cast<long>(*r.first_deadline_miss_k));
+    std::printf("\n");
   }
   std::printf("replay %s (tolerance %.1e)\n", ok ? "matches" : "DIFFERS", tolerance);
   return ok ? ncs::kExitOk : ncs::kExitFailure;

@@ -124,26 +124,40 @@ TEST(Replay, AgesKeepTheActuatorsFlagsAndOlderFilesStillRead) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(Replay, DeadlineMissIsRefusedNamingTheInstant) {
+// What the run logger writes for a late actuator tick at k = 51: the replay compares k = 0..50
+// and says it stopped there; a difference before the miss is still found.
+TEST(Replay, ComparesUpToTheFirstDeadlineMissAndSaysWhere) {
   const Scenario s = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
   const std::string dir = scratchDir();
   std::vector<AgeRecord> records = writeRun(s, dir, s.sampleAges(3));
-  // What the run logger writes for a late actuator tick at k = 51.
   AgeRecord& miss = records[static_cast<size_t>(51 + s.warmup_steps)];
   miss.age = -1;
   miss.source_k = 0;
   miss.held = true;
   miss.deadline_miss = true;
+  records[static_cast<size_t>(60 + s.warmup_steps)].deadline_miss = true;
   writeAges(dir, Variant::kCompensated, records);
-  try {
-    replayVariant(s, dir, Variant::kCompensated);
-    FAIL() << "a run with a deadline miss was replayed";
-  } catch (const ConfigError& e) {
-    const std::string text = e.what();
-    EXPECT_NE(text.find("ages.csv"), std::string::npos) << text;
-    EXPECT_NE(text.find("k = 51"), std::string::npos) << text;
-    EXPECT_NE(text.find("deadline miss"), std::string::npos) << text;
-  }
+  ReplayReport report = replayVariant(s, dir, Variant::kCompensated);
+  ASSERT_TRUE(report.first_deadline_miss_k.has_value());
+  EXPECT_EQ(*report.first_deadline_miss_k, 51);
+  EXPECT_EQ(report.rows, static_cast<size_t>(s.steps));
+  EXPECT_EQ(report.rows_compared, 51u);
+  EXPECT_TRUE(report.ages_equal) << report.first_difference;
+  EXPECT_EQ(report.max_rel_error_x, 0.0);
+
+  // The trajectory of other ages with these ages: a difference before the miss is found.
+  writeRun(s, dir, s.sampleAges(4));
+  writeAges(dir, Variant::kCompensated, records);
+  report = replayVariant(s, dir, Variant::kCompensated);
+  EXPECT_FALSE(report.ages_equal && report.max_rel_error_x == 0.0)
+      << "a trajectory of other ages matched the replay";
+
+  // A miss in the warm-up leaves nothing to compare, and the report says so.
+  records[0].deadline_miss = true;
+  writeAges(dir, Variant::kCompensated, records);
+  report = replayVariant(s, dir, Variant::kCompensated);
+  EXPECT_EQ(*report.first_deadline_miss_k, -s.warmup_steps);
+  EXPECT_EQ(report.rows_compared, 0u);
   std::filesystem::remove_all(dir);
 }
 

@@ -101,6 +101,31 @@ TEST(RunRecorder, WritesANamedLoopUnderItsNamespaceWithItsRole) {
   }
 }
 
+// The plant held u(k-1) over [t_k, t_k+1) in two ways, and ages.csv marks both as a deadline
+// miss of k (the replay stops there): the actuator's late tick (its flag on the applied value),
+// and a value that reached the plant after t_k+1 (the plant's flag in sample k + 1).
+TEST(RunRecorder, AgesMarkTheActuatorsLateTickAndThePlantsHeldStepAsDeadlineMisses) {
+  Scenario scenario = loadScenario(NCS_CONFIG_DIR "/paper_scenario.yaml");
+  RunRecorder recorder(scenario, {parseLoopSpec("compensated:compensated", "--loop")});
+  const int n = scenario.plant.stateSize(), q = scenario.plant.inputSize();
+  for (int64_t k = -scenario.warmup_steps; k <= scenario.steps; ++k) {
+    ncs_compensation::Measurement m = restMeasurement(k, n, q);
+    m.prev_deadline_miss = k == 11;  // the value for k = 10 came late
+    recorder.addMeasurement(0, m);
+    if (k >= scenario.steps) continue;
+    ncs_compensation::AppliedControl a = appliedAt(k, std::vector<double>(q, 0.0), 1);
+    a.deadline_miss = k == 20;  // the actuator's tick for k = 20 was late
+    recorder.addApplied(0, a);
+  }
+  ASSERT_TRUE(recorder.complete());
+  const std::string dir = ::testing::TempDir() + "ncs_recorder_misses";
+  recorder.writeResults(dir, "test");
+  std::vector<int64_t> missed;
+  for (const AgeRecord& a : readAges(dir + "/compensated/ages.csv"))
+    if (a.deadline_miss) missed.push_back(a.k);
+  EXPECT_EQ(missed, (std::vector<int64_t>{10, 20}));
+}
+
 std::map<std::string, std::string> loggerCounters(const std::string& path) {
   std::map<std::string, std::string> out;
   std::istringstream in(readFile(path));

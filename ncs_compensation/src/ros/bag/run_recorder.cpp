@@ -174,8 +174,11 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
       const auto m = log.measurements.find(k), next = log.measurements.find(k + 1);
       const auto a = log.applied.find(k);
       if (a != log.applied.end()) {
+        // The plant held u(k-1) when the actuator's tick was late (its flag) or when the value
+        // reached the plant after t_(k+1) (the plant's flag in sample k+1).
+        const bool plant_held = next != log.measurements.end() && next->second.prev_deadline_miss;
         ages.push_back({k, a->second.age, a->second.source_k, static_cast<bool>(a->second.held),
-                        static_cast<bool>(a->second.deadline_miss),
+                        static_cast<bool>(a->second.deadline_miss) || plant_held,
                         static_cast<bool>(a->second.clipped),
                         static_cast<bool>(a->second.safe_state)});
       }
