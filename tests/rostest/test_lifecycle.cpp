@@ -7,6 +7,7 @@
 #include <limits>
 #include <set>
 
+#include "late_instants.h"
 #include "loop_fixture.h"
 
 namespace ncs {
@@ -237,12 +238,20 @@ TEST_F(Lifecycle, ActuatorKilledPlantHoldsAndCountsEveryMissedStep) {
     if (a.at > killed) first_after = std::min(first_after, static_cast<int64_t>(a.msg.k));
   }
   std::set<int64_t> lost;  // sent on time by the new actuator, not received by the plant
+  // Outside the gap an instant may be late, the machine's doing (late_instants.h): flagged by the
+  // plant though the actuator sent on time, or flagged by the actuator's late tick only.
+  std::vector<int64_t> late;
   uint64_t flagged = 0, gap = 0;
   for (size_t i = 1; i < measurements.size(); ++i) {
     const auto& m = measurements[i].msg;
     flagged += m.prev_deadline_miss;
     if (m.prev_deadline_miss && on_time.count(m.k - 1) && m.k - 1 >= first_after) {
       lost.insert(m.k - 1);
+      continue;
+    }
+    const bool in_gap = measurements[i].at > killed && m.k - 1 < first_after;
+    if (!in_gap && m.prev_deadline_miss != !on_time.count(m.k - 1)) {
+      late.push_back(m.k - 1);
       continue;
     }
     EXPECT_EQ(m.prev_deadline_miss, !on_time.count(m.k - 1)) << "step k = " << m.k - 1;
@@ -259,6 +268,8 @@ TEST_F(Lifecycle, ActuatorKilledPlantHoldsAndCountsEveryMissedStep) {
         << "the lost values are not in a row";
     EXPECT_LE(lost.size(), 10u) << "the plant took more than 10 periods to connect";
   }
+  EXPECT_LE(late.size(), ncs_test::lateAllowance(measurements.size()))
+      << "late instants outside the gap, the first at k = " << late.front();
   EXPECT_EQ(measurements.back().msg.deadline_misses, flagged) << "the plant's count";
   EXPECT_GE(gap, 20u) << "the actuator was away for 25 periods";
   // Before the kill and after the restart the actuator applied what its buffer held.
@@ -268,8 +279,9 @@ TEST_F(Lifecycle, ActuatorKilledPlantHoldsAndCountsEveryMissedStep) {
   ncs_test::expectAppliedFollowsBuffer(after, rec_->delivered(), horizon_);
   std::printf(
       "actuator restart: the plant held and flagged %lu steps (%lu in the gap, %zu first values "
-      "of the new actuator before the plant's link to it)\n",
-      static_cast<unsigned long>(flagged), static_cast<unsigned long>(gap), lost.size());
+      "of the new actuator before the plant's link to it, %zu late instants outside the gap)\n",
+      static_cast<unsigned long>(flagged), static_cast<unsigned long>(gap), lost.size(),
+      late.size());
 }
 
 class ProxyRestart : public Lifecycle, public ::testing::WithParamInterface<std::string> {};

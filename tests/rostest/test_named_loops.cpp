@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "late_instants.h"
 #include "ncs_compensation/evaluation/replay.h"
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/ros/convert/param_yaml.h"
@@ -55,11 +56,8 @@ TEST_F(NamedLoops, EachLoopEqualsTheSimulatorReplayedWithItsAges) {
       {"lab/robot1/compensated", Variant::kCompensated},
       {"lab/robot2/uncompensated", Variant::kUncompensated}};
   for (const auto& loop : loops) {
-    const ReplayReport r = replayVariant(scenario_, g_results_dir, loop.second, loop.first);
-    EXPECT_EQ(r.rows, static_cast<size_t>(scenario_.steps)) << loop.first;
-    EXPECT_TRUE(r.ages_equal) << loop.first << ": " << r.first_difference;
-    EXPECT_LE(r.max_rel_error_x, 1e-9) << loop.first;
-    EXPECT_LE(r.max_rel_error_u, 1e-9) << loop.first;
+    ncs_test::expectReplayExact(replayVariant(scenario_, g_results_dir, loop.second, loop.first),
+                                scenario_.steps, loop.first);
     // The per-loop files of the contract, under the loop's namespace.
     for (const char* file : {"steps.csv", "counters.csv", "proxy_events.csv", "receipts.csv"}) {
       EXPECT_GT(lines(g_results_dir + "/" + loop.first + "/" + file).size(), 1u)
