@@ -52,7 +52,7 @@ def main():
     else:
         paths = args[:1]
         log = args[1] if len(args) > 1 else None
-        # `catkin_make run_tests` stops early when a test target cannot run: the results on disk
+        # The test run stops early when a test target cannot run: the results on disk
         # are then incomplete, and that must not read as green.
         run_status = int(args[2]) if len(args) > 2 else 0
     passed = failed = skipped = 0
@@ -85,7 +85,7 @@ def main():
                 passed += 1
     if run_status != 0:
         failed += 1
-        failures.append("catkin_make run_tests exited with status %d (see %s)" % (run_status, log))
+        failures.append("the test run exited with status %d (see %s)" % (run_status, log))
     for line in failures:
         print("FAILED: " + line)
     if failures_only:
