@@ -16,6 +16,10 @@
 //               (PacketReceipt.t_received − t_s, ms: the four channel hops whatever the transport)
 //   cpu_us_per_sample  utime+stime of every child of ~launch_pid over the window / samples
 //   rss_mb      VmRSS summed over those children at the end of the window; procs: their number
+//   thr{...}    cpu_us_per_sample by thread name (name=µs;...), largest first: the loop's named
+//               threads (loop queue, plant step, actuator tick, proxy release) and roscpp's,
+//               which carry their process's name; threads that started or ended in the window
+//               are not in it
 // Its own subscriptions (measurement and applied of every loop, ~receipts) are what a rosbag
 // recording those topics would cost the loops: in one nodelet manager they make the publishers
 // serialize for this process.
@@ -24,6 +28,7 @@
 #include <ncs_compensation/PacketReceipt.h>
 #include <ros/ros.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <mutex>
@@ -128,16 +133,37 @@ class ScaleProbe {
       if (it != cpu_start_.end()) cpu_s += p.second.cpu_s - it->second.cpu_s;
     }
     const double n = static_cast<double>(samples);
+    std::map<std::string, double> by_thread;
+    for (const auto& p : cpu_end_) {
+      const auto it = cpu_start_.find(p.first);
+      if (it == cpu_start_.end()) continue;
+      for (const auto& t : p.second.threads) {
+        const auto was = it->second.threads.find(t.first);
+        if (was != it->second.threads.end())
+          by_thread[t.second.first] += t.second.second - was->second.second;
+      }
+    }
+    std::vector<std::pair<double, std::string>> ranked;
+    for (const auto& t : by_thread) ranked.emplace_back(t.second, t.first);
+    std::sort(ranked.rbegin(), ranked.rend());
+    std::string thr;
+    for (const auto& t : ranked) {
+      char item[96];
+      std::snprintf(item, sizeof item, "%s%s=%.1f", thr.empty() ? "" : ";", t.second.c_str(),
+                    n > 0 ? 1e6 * t.first / n : 0.0);
+      thr += item;
+    }
     const std::string lat = ncs_bench::summaryMs(latency_s_);
     const std::string rcv = ncs_bench::summaryMs(receipt_s_);
     std::printf(
         "ROW scale %s loops=%d started=%d loops_ran=%d window_s=%.2f samples=%lu plant_misses=%lu "
         "late_ticks=%lu per1e4=%.2f cpu_us_per_sample=%.1f rss_mb=%.0f procs=%zu lat{%s} "
-        "rcv{%s}\n",
+        "rcv{%s} thr{%s}\n",
         label_.c_str(), loops_, started, ran, open_ ? (end_ - start_).toSec() : 0.0,
         static_cast<unsigned long>(samples), static_cast<unsigned long>(misses),
         static_cast<unsigned long>(late), n > 0 ? 1e4 * static_cast<double>(misses + late) / n : 0,
-        n > 0 ? 1e6 * cpu_s / n : 0.0, rss_kb / 1024.0, cpu_end_.size(), lat.c_str(), rcv.c_str());
+        n > 0 ? 1e6 * cpu_s / n : 0.0, rss_kb / 1024.0, cpu_end_.size(), lat.c_str(), rcv.c_str(),
+        thr.c_str());
     std::fflush(stdout);
   }
 

@@ -28,6 +28,9 @@ def parse(path):
         d = {}
         for k, v in re.findall(r"(\w+)=([^\s{}]+)", re.sub(r"\w+\{[^}]*\}", "", line)):
             d[k] = v
+        m = re.search(r"thr\{([^}]*)\}", line)
+        if m and m.group(1):
+            d["thr"] = [(k, float(v)) for k, v in (t.rsplit("=", 1) for t in m.group(1).split(";"))]
         for name in ("lat", "rcv"):
             m = re.search(name + r"\{([^}]*)\}", line)
             if m:
@@ -112,6 +115,24 @@ def scale(rows, capped, png, duration, max_proc):
         mode, rate, n = split_label(c)
         print("| %s | %s | %d | not run: process mode capped at %d loops | | | | | | | | | |"
               % (mode, rate, n, max_proc))
+    print()
+    print(textwrap.fill(
+        "Where the CPU of a loop sample goes: the same points, CPU µs per loop sample by thread "
+        "name (largest first). The loop's threads are named (plant step, actuator tick, loop "
+        "queue: the callbacks of a loop's nodes in a process, proxy release); roscpp's threads "
+        "(its poll thread writing to TCP subscribers, the global-queue spinner, the master "
+        "connection) carry their process's name: loop_manager and nodelet (the load clients) "
+        "when composed, each node's binary otherwise.", 100))
+    print()
+    print("| mode | rate | N | CPU µs / loop sample | by thread, µs / loop sample |")
+    print("|---|---|---|---|---|")
+    for key in order:
+        for n, s, _ in sorted(points.get(key, []), key=lambda p: p[0]):
+            if float(s["window_s"]) == 0 or "thr" not in s:
+                continue
+            print("| %s | %s | %d | %s | %s |" % (
+                key[0], key[1], n, s["cpu_us_per_sample"],
+                ", ".join("%s %.1f" % t for t in s["thr"] if t[1] >= 0.05)))
     print()
     print("Largest N with 0 misses (all loops ran):")
     print()

@@ -100,6 +100,11 @@ void waitForStop() {
 }
 
 bool promoteToRealtime(const char* what) {
+  // Named for ps -L and top -H: in a nodelet manager hundreds of threads are otherwise one name.
+  // The kernel keeps 15 characters; a longer name is cut, not refused.
+  char name[16];
+  std::snprintf(name, sizeof name, "%s", what);
+  pthread_setname_np(pthread_self(), name);
   const int priority = realtimePriority();
   if (priority == 0) return false;
   sched_param param{};

@@ -1,11 +1,16 @@
 // LoopQueueGroup without a roscore: one thread runs every served queue's callbacks, each queue in
 // its order, a callback that queues another node's runs without a second wake-up, nothing runs
-// before serve() or after leave(), and a group lives while a node holds it.
+// before serve() or after leave(), a group lives while a node holds it, and the loop's threads
+// carry their names (promoteToRealtime).
 #include <gtest/gtest.h>
 
 #include <ros/callback_queue_interface.h>
 
 #include <boost/make_shared.hpp>
+
+#include <pthread.h>
+#include <cstdlib>
+#include <string>
 
 #include <atomic>
 #include <chrono>
@@ -14,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "ncs_compensation/ros/runtime/node_runner.h"
 #include "ncs_compensation/ros/transport/loop_queue_group.h"
 
 namespace ncs {
@@ -123,6 +129,44 @@ TEST(LoopQueueGroup, OneGroupPerKeyWhileSomeoneHoldsIt) {
   b.reset();
   EXPECT_TRUE(weak.expired()) << "the group outlived its last holder";
   EXPECT_NE(LoopQueueGroup::of("/loop_0"), nullptr);
+}
+
+std::string threadName() {
+  char name[16] = {};
+  pthread_getname_np(pthread_self(), name, sizeof name);
+  return name;
+}
+
+TEST(LoopQueueGroup, ItsThreadIsNamedLoopQueue) {
+  LoopQueueGroup group("named");
+  auto q = group.makeQueue();
+  group.serve(q);
+  std::mutex m;
+  std::string seen;
+  add(q, [&] {
+    std::lock_guard<std::mutex> lock(m);
+    seen = threadName();
+  });
+  ASSERT_TRUE(waitFor([&] {
+    std::lock_guard<std::mutex> lock(m);
+    return !seen.empty();
+  }));
+  EXPECT_EQ(seen, "loop queue");
+  group.leave(q.get());
+}
+
+TEST(PromoteToRealtime, NamesTheThreadWithTheFirstFifteenCharactersEvenWithoutPriority) {
+  setenv("NCS_REALTIME_PRIORITY", "0", 1);  // no priority: the name is given all the same
+  std::string name;
+  bool promoted = true;
+  std::thread t([&] {
+    promoted = promoteToRealtime("sensor sampling of loop 7");
+    name = threadName();
+  });
+  t.join();
+  unsetenv("NCS_REALTIME_PRIORITY");
+  EXPECT_FALSE(promoted);
+  EXPECT_EQ(name, "sensor sampling");
 }
 
 }  // namespace

@@ -40,7 +40,8 @@ void waitForStop();
  * @brief Gives the calling thread SCHED_FIFO priority NCS_REALTIME_PRIORITY (environment, default
  *        50; 0 turns it off) so that a loaded machine does not delay plant steps, actuator ticks,
  *        proxy releases and the loop's callbacks. Without the privilege (not root, no
- *        RLIMIT_RTPRIO) it says so once and the thread keeps its normal priority.
+ *        RLIMIT_RTPRIO) it says so once and the thread keeps its normal priority. The thread is
+ *        named @p what (its first 15 characters, as `ps -L` and `top -H` show it).
  * @return true when the thread now runs with real-time priority
  * @throws ConfigError when NCS_REALTIME_PRIORITY is not an integer in 0..99
  */
