@@ -170,11 +170,16 @@ target_link_libraries(bench_scale_probe ${catkin_LIBRARIES})
 add_dependencies(bench_scale_probe ncs_compensation_generate_messages_cpp)
 add_executable(bench_timer_probe bench/timer_probe.cpp)
 target_link_libraries(bench_timer_probe pthread)
+add_executable(bench_hop_probe bench/hop_probe.cpp)
+target_include_directories(bench_hop_probe PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(bench_hop_probe ${catkin_LIBRARIES})
+add_dependencies(bench_hop_probe ncs_compensation_generate_messages_cpp)
 if(CATKIN_ENABLE_TESTING)
   # The benchmark binaries start and print their header (measures nothing).
   catkin_run_tests_target("bench" "smoke" "bench-smoke.xml"
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bench_smoke.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/bench-smoke.xml ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}"
-    DEPENDENCIES bench_compute bench_bare_pair bench_loop_probe bench_scale_probe bench_timer_probe)
+    DEPENDENCIES bench_compute bench_bare_pair bench_loop_probe bench_scale_probe bench_timer_probe
+                 bench_hop_probe)
 endif()
 
 if(CATKIN_ENABLE_TESTING)

@@ -161,7 +161,11 @@ void PlantNode::run() {
     msg.sample_stamp = t_k;
     msg.header.stamp = t_k;
     msg.send_stamp = ros::Time::now();
-    measurement_out_->send(boost::shared_ptr<const ncs_compensation::Measurement>(out));
+    {
+      // In a nodelet manager the sample's path to the actuator runs on this thread: no wake-up.
+      LoopQueueGroup::InlineScope inline_callbacks(loopGroup());
+      measurement_out_->send(boost::shared_ptr<const ncs_compensation::Measurement>(out));
+    }
     std::lock_guard<std::mutex> lock(mutex_);
     ++samples_published_;
   }

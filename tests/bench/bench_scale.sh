@@ -10,7 +10,9 @@
 #   did not run); process mode at most --max-process-loops loops (default 20: five processes a
 #   loop). Each point: a window of --duration S (default 3; --quick: N = 1 only, 1 s) measured by
 #   tests/bench/scale_probe.cpp, and at 1 kHz a bare SCHED_FIFO timer thread
-#   (tests/bench/timer_probe.cpp) over the same window. Tables and the PNG: scale_table.py.
+#   (tests/bench/timer_probe.cpp) over the same window. Then the floor under a composed loop's CPU:
+#   tests/bench/hop_probe.cpp at 100 Hz and 1 kHz with 1 and 7 hops. Tables and the PNG:
+#   scale_table.py.
 # --part dds: one loop at 1 kHz over Cyclone DDS (transport:=dds), Cyclone's own threads inherited
 #   from the node (SCHED_FIFO priority − 10) or realtime at the loop threads' priority
 #   (launch_scripts/cyclonedds/unicast.xml, NCS_DDS_THREAD_CLASS), waitset or listener delivery
@@ -36,7 +38,7 @@ while [ $# -gt 0 ]; do
     --part)
       case "${2:-}" in scale|dds) PART="$2" ;; *) echo "bench_scale: --part must be scale or dds" >&2; exit 2 ;; esac
       shift 2 ;;
-    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "bench_scale: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -169,6 +171,13 @@ if [ "$PART" = scale ]; then
       [ "$mode" = process ] && [ "$n" -gt "$MAX_PROC" ] && { echo "ROW capped ${mode}_1kHz_$n" >>"$RAW"; break; }
       point "${mode}_1kHz_$n" "$n" 0.001 "$composed"
       failed "${mode}_1kHz_$n" && break
+    done
+  done
+  # The floor: roscpp's intra-process delivery and two wake-ups, no loop code (hop_probe.cpp).
+  for rate in 100Hz:100 1kHz:1000; do
+    for hops in 1 7; do
+      "$BIN/bench_hop_probe" "hop_${rate%%:*}_$hops" "${rate#*:}" "$DURATION" "$hops" 2>>"$WORK/probe.err" |
+        grep '^ROW' >>"$RAW" || echo "bench_scale: hop_probe $rate Hz $hops hops failed" >&2
     done
   done
   "$PY" "$HERE/scale_table.py" --part scale --raw "$RAW" --png "$PNG" --duration "$DURATION" \

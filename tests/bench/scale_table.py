@@ -23,7 +23,7 @@ def parse(path):
         if f[1] == "capped":
             capped.append(f[2])
             continue
-        if f[1] not in ("scale", "timer"):
+        if f[1] not in ("scale", "timer", "hop"):
             continue
         d = {}
         for k, v in re.findall(r"(\w+)=([^\s{}]+)", re.sub(r"\w+\{[^}]*\}", "", line)):
@@ -60,6 +60,41 @@ def bare_per1e4(t):
 
 def fails(s):
     return int(s["loops_ran"]) != int(s["loops"]) or float(s["per1e4"]) > 0
+
+
+def hop_floor(rows):
+    """The floor under a composed loop's CPU per sample, from hop_probe's 1- and 7-hop runs."""
+    runs = {}
+    for label, r in rows.items():
+        if "hop" in r and label.startswith("hop_"):
+            _, rate, hops = label.split("_")
+            runs.setdefault(rate, {})[int(hops)] = float(r["hop"]["cpu_us_per_sample"])
+    if not runs:
+        return
+    print()
+    print(textwrap.fill(
+        "The floor (tests/bench/hop_probe.cpp): roscpp's intra-process delivery alone, no loop "
+        "code, in one process. A real-time thread wakes at absolute instants and publishes a "
+        "Measurement by pointer; relays subscribed as the loop subscribes (one LoopQueueGroup) "
+        "pass it on. CPU of the process per sample with 1 and 7 deliveries: one delivery = the "
+        "difference / 6; the rest is the timer's and the queue thread's wake-ups and the "
+        "process's own idle threads. A composed loop sample has 6 deliveries and 2 wake-ups "
+        "(plant step, actuator tick: the callbacks run on them, LoopQueueGroup::InlineScope), "
+        "so its floor is 6 deliveries + the rest; on top of it come the loop's own work and, "
+        "here, the probe's subscriptions (2 messages a sample serialized and written to TCP by "
+        "roscpp's threads: loop_manager in the table above).", 100))
+    print()
+    print("| rate | 1 delivery, CPU µs / sample | 7 deliveries | one delivery | the rest "
+          "(2 wake-ups, idle threads) | floor of a composed loop sample: 6 deliveries + the rest |")
+    print("|---|---|---|---|---|---|")
+    for rate in [r for r in ("100Hz", "1kHz") if r in runs]:
+        h = runs[rate]
+        if 1 not in h or 7 not in h:
+            continue
+        one = (h[7] - h[1]) / 6.0
+        rest = h[1] - one
+        print("| %s | %.1f | %.1f | %.1f | %.1f | %.1f |" % (
+            rate, h[1], h[7], one, rest, 6 * one + rest))
 
 
 def scale(rows, capped, png, duration, max_proc):
@@ -133,6 +168,7 @@ def scale(rows, capped, png, duration, max_proc):
             print("| %s | %s | %d | %s | %s |" % (
                 key[0], key[1], n, s["cpu_us_per_sample"],
                 ", ".join("%s %.1f" % t for t in s["thr"] if t[1] >= 0.05)))
+    hop_floor(rows)
     print()
     print("Largest N with 0 misses (all loops ran):")
     print()

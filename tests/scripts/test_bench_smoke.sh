@@ -28,6 +28,10 @@ check scale_probe_prints_header bash -c "ROS_MASTER_URI=http://localhost:1 timeo
 # With a threshold (θT) the late wake-ups beyond it are counted too; a bad one is refused.
 check timer_probe_counts_over_threshold bash -c "'$bin/bench_timer_probe' smoke 1000 0.1 0.0005 | grep -q ' over_thr=[0-9]*\$'"
 check timer_probe_refuses_bad_threshold bash -c "'$bin/bench_timer_probe' smoke 1000 0.1 0; test \$? -eq 2"
+# The floor probe without a master prints its header; bad arguments are refused (exit 2).
+check hop_probe_prints_header bash -c "ROS_MASTER_URI=http://localhost:1 timeout 3 '$bin/bench_hop_probe' smoke 100 1 2 | grep -q 'hop_probe: ready'"
+check hop_probe_refuses_bad_hops bash -c "'$bin/bench_hop_probe' smoke 100 1 0; test \$? -eq 2"
+check hop_probe_refuses_fractional_hops bash -c "'$bin/bench_hop_probe' smoke 100 1 2.5; test \$? -eq 2"
 check bench_scale_help bash -c "'$here/bench/bench_scale.sh' --help | grep -q 'bench_scale.sh'"
 check bench_scale_refuses_bad_duration bash -c "'$here/bench/bench_scale.sh' --duration 0; test \$? -eq 2"
 # The tables and goals from known ROW lines (scale_table.py): the largest N, the verdicts, the ratio.
@@ -39,6 +43,9 @@ ROW scale composed_100Hz_50 loops=50 loops_ran=50 window_s=3.00 samples=15000 pl
 ROW scale composed_100Hz_100 loops=100 loops_ran=99 window_s=3.00 samples=29000 plant_misses=3 late_ticks=0 per1e4=1.03 cpu_us_per_sample=90.0 rss_mb=1800 procs=600 lat{n=28000 p50=5.010 p99=9.000 max=20.000} rcv{n=0}
 ROW scale process_100Hz_20 loops=20 loops_ran=20 window_s=3.00 samples=6000 plant_misses=0 late_ticks=0 per1e4=0.00 cpu_us_per_sample=300.0 rss_mb=1000 procs=100 lat{n=5900 p50=5.010 p99=5.300 max=6.000} rcv{n=0}
 ROW capped process_100Hz_50
+ROW scale composed_100Hz_20 loops=20 loops_ran=20 window_s=3.00 samples=6000 plant_misses=0 late_ticks=0 per1e4=0.00 cpu_us_per_sample=70.0 rss_mb=400 procs=120 lat{n=5900 p50=5.010 p99=5.100 max=6.000} rcv{n=0} thr{plant step=40.0;actuator tick=20.0;loop_manager=10.0}
+ROW hop hop_100Hz_1 hops=1 samples=300 delivered=300 cpu_us_per_sample=70.0 rt=1
+ROW hop hop_100Hz_7 hops=7 samples=300 delivered=300 cpu_us_per_sample=100.0 rt=1
 ROW timer composed_1kHz_5 n=3000 p50=0.060 p99=0.200 max=1.000 over1ms=0 over5ms=0 steal_ms=0 rt=1 over_thr=3
 ROW scale composed_1kHz_5 loops=5 loops_ran=5 window_s=3.00 samples=15000 plant_misses=2 late_ticks=0 per1e4=1.33 cpu_us_per_sample=50.0 rss_mb=100 procs=30 lat{n=14000 p50=0.510 p99=0.900 max=2.000} rcv{n=0}
 ROWS
@@ -50,7 +57,9 @@ ROWS
     grep -q '^- 100 Hz, process: .*: not met$' <<<"$out" &&
     grep -q '| composed | 1kHz | 5 | .* | 10.00 | 0.13 |$' <<<"$out" &&
     grep -q 'N = 5 met' <<<"$out" &&
-    grep -q 'not run: process mode capped at 20 loops' <<<"$out" || { echo "$out"; return 1; }
+    grep -q 'not run: process mode capped at 20 loops' <<<"$out" &&
+    grep -q '^| composed | 100Hz | 20 | 70.0 | plant step 40.0, actuator tick 20.0, loop_manager 10.0 |$' <<<"$out" &&
+    grep -q '^| 100Hz | 70.0 | 100.0 | 5.0 | 65.0 | 95.0 |$' <<<"$out" || { echo "$out"; return 1; }
 }
 check scale_table_from_rows scale_table_from_rows
 # One loop per mode and rate for a second (bench_scale.sh --quick): every point reports a row.

@@ -247,6 +247,9 @@ void ActuatorNode::tickLoop() {
       continue;
     }
     if (!sleepUntil(target, [this] { return stopping(); })) break;
+    // Before the lock, so that it ends after it: the plant's callback for the applied value runs
+    // on this thread once the actuator's lock is released (in a nodelet manager: no wake-up).
+    LoopQueueGroup::InlineScope inline_callbacks(loopGroup());
     std::lock_guard<std::mutex> lock(mutex_);
     if (k != next_k_) continue;  // the grid was re-anchored meanwhile (plant restart)
     const ros::Time now = ros::Time::now();

@@ -193,7 +193,13 @@ bool DelayProxyNode::releaseDue() {
 void DelayProxyNode::releaseLoop() {
   promoteToRealtime("proxy release");
   while (!stopping()) {
-    if (releaseDue()) continue;
+    bool released = false;
+    {
+      // The next node's callbacks for what is released run on this thread (no wake-up).
+      LoopQueueGroup::InlineScope inline_callbacks(loopGroup());
+      released = releaseDue();
+    }
+    if (released) continue;
     std::unique_lock<std::mutex> lock(mutex_);
     // Sleep to the next planned release, and wake at once when an arrival schedules an earlier
     // one (a packet due at once is released by the arrival itself). Under this lock no arrival

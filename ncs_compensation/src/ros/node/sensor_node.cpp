@@ -190,6 +190,8 @@ void SensorNode::run() {
     msg.sample_stamp = t_k;
     msg.header.stamp = t_k;
     msg.send_stamp = ros::Time::now();
+    // In a nodelet manager the sample's path to the actuator runs on this thread: no wake-up.
+    LoopQueueGroup::InlineScope inline_callbacks(loopGroup());
     measurement_out_->send(msg);
   }
   ROS_INFO("%s: run complete (k = %ld), %lu stale inputs", ros::this_node::getName().c_str(),

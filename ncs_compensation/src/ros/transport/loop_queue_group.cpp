@@ -74,13 +74,51 @@ void LoopQueueGroup::leave(ros::CallbackQueue* queue) {
   member->queue->disable();
 }
 
+namespace {
+// The group whose InlineScope the calling thread is in (null: none).
+thread_local LoopQueueGroup* t_inline_group = nullptr;
+}  // namespace
+
+LoopQueueGroup::InlineScope::InlineScope(LoopQueueGroup* group) {
+  if (!group || t_inline_group) return;
+  group_ = group;
+  t_inline_group = group;
+}
+
+LoopQueueGroup::InlineScope::~InlineScope() {
+  if (!group_) return;
+  // Still inside the scope while draining: what the callbacks publish to the loop is run by this
+  // loop as well, without a wake-up.
+  while (group_->runPending()) {
+  }
+  t_inline_group = nullptr;
+}
+
 void LoopQueueGroup::notify() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (pending_) return;  // the thread will look again before it sleeps
+    if (pending_) return;  // the thread (or a scope) will look again before it sleeps (or ends)
     pending_ = true;
   }
+  if (t_inline_group == this) return;  // the scope's thread runs it when the scope ends
   wake_.notify_one();
+}
+
+bool LoopQueueGroup::runPending() {
+  std::vector<std::shared_ptr<Member>> members;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!pending_) return false;
+    // Cleared before the pass: a callback added during it (a node publishing to another node of
+    // the loop) sets it again, and the next pass runs it.
+    pending_ = false;
+    members = members_;
+  }
+  for (const auto& m : members) {
+    std::lock_guard<std::mutex> busy(m->busy);
+    if (!m->left) m->queue->callAvailable(ros::WallDuration(0));
+  }
+  return true;
 }
 
 size_t LoopQueueGroup::members() const {
@@ -90,22 +128,14 @@ size_t LoopQueueGroup::members() const {
 
 void LoopQueueGroup::run() {
   promoteToRealtime("loop queue");
-  std::vector<std::shared_ptr<Member>> members;
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stop_) {
     wake_.wait_for(lock, std::chrono::duration<double>(kIdleWaitS),
                    [this] { return pending_ || stop_; });
     if (stop_) break;
-    // Cleared before the pass: a callback added during it (a node publishing to another node of
-    // the loop) sets it again, and the next pass runs it without sleeping.
-    pending_ = false;
-    members = members_;
     lock.unlock();
-    for (const auto& m : members) {
-      std::lock_guard<std::mutex> busy(m->busy);
-      if (!m->left) m->queue->callAvailable(ros::WallDuration(0));
+    while (runPending()) {  // a pass that added callbacks is followed by one without sleeping
     }
-    members.clear();
     lock.lock();
   }
 }

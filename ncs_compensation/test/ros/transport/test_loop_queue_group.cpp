@@ -1,7 +1,8 @@
 // LoopQueueGroup without a roscore: one thread runs every served queue's callbacks, each queue in
 // its order, a callback that queues another node's runs without a second wake-up, nothing runs
-// before serve() or after leave(), a group lives while a node holds it, and the loop's threads
-// carry their names (promoteToRealtime).
+// before serve() or after leave(), a group lives while a node holds it, what a thread adds inside
+// an InlineScope runs on that thread when the scope ends, and the loop's threads carry their
+// names (promoteToRealtime).
 #include <gtest/gtest.h>
 
 #include <ros/callback_queue_interface.h>
@@ -129,6 +130,71 @@ TEST(LoopQueueGroup, OneGroupPerKeyWhileSomeoneHoldsIt) {
   b.reset();
   EXPECT_TRUE(weak.expired()) << "the group outlived its last holder";
   EXPECT_NE(LoopQueueGroup::of("/loop_0"), nullptr);
+}
+
+TEST(LoopQueueGroup, InlineScopeRunsWhatItsThreadAddsOnItAtItsEndChainsIncluded) {
+  LoopQueueGroup group("inline"), other("other");
+  auto a = group.makeQueue(), b = group.makeQueue(), c = other.makeQueue();
+  group.serve(a);
+  group.serve(b);
+  other.serve(c);
+  std::mutex m;
+  std::vector<std::pair<int, std::thread::id>> ran;
+  auto record = [&](int v) {
+    std::lock_guard<std::mutex> lock(m);
+    ran.emplace_back(v, std::this_thread::get_id());
+  };
+  std::atomic<bool> other_ran{false}, idle{false};
+  add(a, [&] { idle = true; });  // the wake-ups of serve() are over once this has run
+  ASSERT_TRUE(waitFor([&] { return idle.load(); }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  {
+    LoopQueueGroup::InlineScope scope(&group);
+    LoopQueueGroup::InlineScope nested(&group);  // does nothing: the outer one drains
+    for (int i = 0; i < 10; ++i) {
+      // As the plant's sample: the proxy's callback (a) publishes to the controller (b).
+      add(a, [&, i] {
+        record(i);
+        add(b, [&, i] { record(100 + i); });
+      });
+    }
+    add(c, [&] { other_ran = true; });  // another loop's queue: its own thread, at once
+    ASSERT_TRUE(waitFor([&] { return other_ran.load(); })) << "another group was not woken";
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::lock_guard<std::mutex> lock(m);
+    EXPECT_TRUE(ran.empty()) << "the group's thread ran what the scope's thread added";
+  }
+  std::lock_guard<std::mutex> lock(m);
+  ASSERT_EQ(ran.size(), 20u) << "the scope's end did not run every callback and their chains";
+  int last_a = -1, last_b = 99;
+  for (const auto& r : ran) {
+    EXPECT_EQ(r.second, std::this_thread::get_id()) << "callback " << r.first << " elsewhere";
+    int& last = r.first < 100 ? last_a : last_b;
+    EXPECT_EQ(r.first, last + 1) << "out of order";
+    last = r.first;
+  }
+  group.leave(a.get());
+  group.leave(b.get());
+  other.leave(c.get());
+}
+
+TEST(LoopQueueGroup, OutsideAScopeTheGroupsThreadRunsItAgainAndANullScopeDoesNothing) {
+  LoopQueueGroup group("after");
+  auto q = group.makeQueue();
+  group.serve(q);
+  { LoopQueueGroup::InlineScope scope(&group); }  // nothing added: nothing to run
+  std::atomic<bool> ran{false};
+  std::thread::id where;
+  {
+    LoopQueueGroup::InlineScope none(nullptr);
+    add(q, [&] {
+      where = std::this_thread::get_id();
+      ran = true;
+    });
+    ASSERT_TRUE(waitFor([&] { return ran.load(); })) << "a null scope held the callback back";
+  }
+  EXPECT_NE(where, std::this_thread::get_id());
+  group.leave(q.get());
 }
 
 std::string threadName() {

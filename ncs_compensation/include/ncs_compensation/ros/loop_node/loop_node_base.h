@@ -9,8 +9,10 @@
  * queue). The node's time-critical callbacks go to loopQueue(), served from start() to stop() by
  * the real-time thread its loop namespace has in this process (LoopQueueGroup,
  * loop_queue_group.h: in a nodelet manager the loop's nodes share it); the node's own threads are
- * started with
- * startThread() and must end when stopping() is true. A derived destructor calls stop() first, so
+ * started with startThread() and must end when stopping() is true. A timed thread (plant step,
+ * actuator tick, proxy release, sensor sampling) publishes inside a
+ * LoopQueueGroup::InlineScope(loopGroup()): the callbacks that its message starts in this process
+ * run on it, without waking the loop queue thread. A derived destructor calls stop() first, so
  * that no thread outlives what it uses.
  *
  * Diagnostics (docs/ros_loop.md): one status per node, named after the node, updated every
@@ -38,11 +40,10 @@
 #include <vector>
 
 #include "ncs_compensation/Counters.h"
+#include "ncs_compensation/ros/transport/loop_queue_group.h"
 
 namespace ncs {
 
-class GroupedCallbackQueue;
-class LoopQueueGroup;
 class YamlReader;
 
 /// A node's counters at one instant: its session and (name, value) pairs, in publication order.
@@ -136,6 +137,9 @@ class LoopNodeBase {
   void finish() { finished_ = true; }
   /// The node's loop callback queue (null without LoopNodeTraits::loop_queue).
   ros::CallbackQueue* loopQueue();
+  /// The loop's queue group in this process (null without LoopNodeTraits::loop_queue): a node's
+  /// timed thread publishes inside a LoopQueueGroup::InlineScope of it (loop_queue_group.h).
+  LoopQueueGroup* loopGroup() { return queue_group_.get(); }
   /// The node's name (its private namespace), as in Counters.node and the diagnostic status.
   const std::string& name() const { return name_; }
   const DiagnosticThresholds& thresholds() const { return thresholds_; }

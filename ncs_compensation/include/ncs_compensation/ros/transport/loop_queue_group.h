@@ -11,9 +11,16 @@
  * and message. Context switches were most of a composed loop's CPU per sample
  * (docs/benchmarks.md §6).
  *
- * Order: each queue's callbacks run in the order they were added; the callbacks of different
- * queues interleave (they ran on different threads before). A callback must not block for long:
- * it holds up the other nodes of its loop.
+ * A loop's timed threads (plant step, actuator tick, proxy release) publish inside an
+ * InlineScope: what they add to the group's queues is run by the publishing thread itself when
+ * the scope ends, not by waking the group's thread. A composed loop then wakes two threads a
+ * sample (the plant step at t_k, the actuator tick at t_k + θT) instead of four; at 100 Hz a
+ * wake-up of a sleeping thread costs more CPU on this machine's vCPUs than a delivery
+ * (docs/benchmarks.md §6, hop_probe).
+ *
+ * Order: each queue's callbacks run in the order they were added, by one thread at a time (the
+ * group's or a scope's); the callbacks of different queues interleave. A callback must not block
+ * for long: it holds up the other nodes of its loop.
  */
 #pragma once
 
@@ -73,7 +80,26 @@ class LoopQueueGroup {
    *        Not from a callback of the group.
    */
   void leave(ros::CallbackQueue* queue);
-  /// Wakes the thread: a member queue has a callback. Cheap when it is awake already.
+  /**
+   * @brief While it lives, the callbacks that the calling thread adds to @p group's queues do
+   *        not wake the group's thread; when it ends, the calling thread runs them, and what they
+   *        add in turn, until none is left. Open it outside the node's lock (the callbacks take
+   *        their nodes' locks) and around publishing only, never around a sleep. A scope opened
+   *        inside another, or with a null group, does nothing.
+   */
+  class InlineScope {
+   public:
+    explicit InlineScope(LoopQueueGroup* group);
+    ~InlineScope();
+    InlineScope(const InlineScope&) = delete;
+    InlineScope& operator=(const InlineScope&) = delete;
+
+   private:
+    LoopQueueGroup* group_ = nullptr;  // null: a nested or empty scope
+  };
+
+  /// Wakes the thread: a member queue has a callback. Cheap when it is awake already; inside an
+  /// InlineScope of this group it only marks the callback for the scope's thread.
   void notify();
   /// Queues served and not left.
   size_t members() const;
@@ -86,6 +112,8 @@ class LoopQueueGroup {
     bool left = false;  // under busy
   };
   void run();
+  /// One pass over the members' queues; false when nothing was pending (then none was made).
+  bool runPending();
 
   std::string name_;
   mutable std::mutex mutex_;  // guards members_, pending_, stop_
