@@ -76,15 +76,15 @@ int main(int argc, char** argv) {
   std::atomic<uint64_t> delivered{0};
   std::vector<ros::Subscriber> subs;
   for (int i = 0; i < hops; ++i) {
-    subs.push_back(ncs::subscribeLoop<Measurement>(
-        nh, "t" + std::to_string(i), queue.get(),
-        [&, i](const boost::shared_ptr<const Measurement>& m) {
-          if (i + 1 < hops) {
-            pubs[static_cast<size_t>(i + 1)].publish(m);
-          } else {
-            ++delivered;
-          }
-        }));
+    subs.push_back(
+        ncs::subscribeLoop<Measurement>(nh, "t" + std::to_string(i), queue.get(),
+                                        [&, i](const boost::shared_ptr<const Measurement>& m) {
+                                          if (i + 1 < hops) {
+                                            pubs[static_cast<size_t>(i + 1)].publish(m);
+                                          } else {
+                                            ++delivered;
+                                          }
+                                        }));
   }
   group->serve(queue);
   ros::AsyncSpinner spinner(1);  // the global queue (master connection), as a manager has
@@ -128,8 +128,8 @@ int main(int argc, char** argv) {
   });
   timer.join();
   group->leave(queue.get());
-  std::printf("ROW hop %s hops=%d samples=%lu delivered=%lu cpu_us_per_sample=%.1f rt=%d\n", argv[1],
-              hops, static_cast<unsigned long>(samples),
+  std::printf("ROW hop %s hops=%d samples=%lu delivered=%lu cpu_us_per_sample=%.1f rt=%d\n",
+              argv[1], hops, static_cast<unsigned long>(samples),
               static_cast<unsigned long>(delivered.load()),
               samples ? 1e6 * cpu / static_cast<double>(samples) : 0.0, rt ? 1 : 0);
   return 0;
