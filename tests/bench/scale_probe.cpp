@@ -127,22 +127,19 @@ class ScaleProbe {
       ran += s.samples > 0 && s.applied > 0;
     }
     double cpu_s = 0.0, rss_kb = 0.0;
+    std::map<std::string, double> by_thread;
     for (const auto& p : cpu_end_) {
       rss_kb += p.second.rss_kb;
       const auto it = cpu_start_.find(p.first);
-      if (it != cpu_start_.end()) cpu_s += p.second.cpu_s - it->second.cpu_s;
-    }
-    const double n = static_cast<double>(samples);
-    std::map<std::string, double> by_thread;
-    for (const auto& p : cpu_end_) {
-      const auto it = cpu_start_.find(p.first);
       if (it == cpu_start_.end()) continue;
+      cpu_s += p.second.cpu_s - it->second.cpu_s;
       for (const auto& t : p.second.threads) {
         const auto was = it->second.threads.find(t.first);
         if (was != it->second.threads.end())
           by_thread[t.second.first] += t.second.second - was->second.second;
       }
     }
+    const double n = static_cast<double>(samples);
     std::vector<std::pair<double, std::string>> ranked;
     for (const auto& t : by_thread) ranked.emplace_back(t.second, t.first);
     std::sort(ranked.rbegin(), ranked.rend());

@@ -89,8 +89,7 @@ LoopQueueGroup::InlineScope::~InlineScope() {
   if (!group_) return;
   // Still inside the scope while draining: what the callbacks publish to the loop is run by this
   // loop as well, without a wake-up.
-  while (group_->runPending()) {
-  }
+  group_->drain();
   t_inline_group = nullptr;
 }
 
@@ -104,21 +103,22 @@ void LoopQueueGroup::notify() {
   wake_.notify_one();
 }
 
-bool LoopQueueGroup::runPending() {
+void LoopQueueGroup::drain() {
   std::vector<std::shared_ptr<Member>> members;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!pending_) return false;
-    // Cleared before the pass: a callback added during it (a node publishing to another node of
-    // the loop) sets it again, and the next pass runs it.
-    pending_ = false;
-    members = members_;
+  while (true) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!pending_) return;
+      // Cleared before the pass: a callback added during it sets it again, and the next pass
+      // runs it.
+      pending_ = false;
+      members = members_;
+    }
+    for (const auto& m : members) {
+      std::lock_guard<std::mutex> busy(m->busy);
+      if (!m->left) m->queue->callAvailable(ros::WallDuration(0));
+    }
   }
-  for (const auto& m : members) {
-    std::lock_guard<std::mutex> busy(m->busy);
-    if (!m->left) m->queue->callAvailable(ros::WallDuration(0));
-  }
-  return true;
 }
 
 size_t LoopQueueGroup::members() const {
@@ -134,8 +134,7 @@ void LoopQueueGroup::run() {
                    [this] { return pending_ || stop_; });
     if (stop_) break;
     lock.unlock();
-    while (runPending()) {  // a pass that added callbacks is followed by one without sleeping
-    }
+    drain();
     lock.lock();
   }
 }

@@ -112,8 +112,9 @@ class LoopQueueGroup {
     bool left = false;  // under busy
   };
   void run();
-  /// One pass over the members' queues; false when nothing was pending (then none was made).
-  bool runPending();
+  /// Passes over the members' queues until one finds nothing pending: a pass whose callbacks
+  /// added others (a node publishing to another node of the loop) is followed by another.
+  void drain();
 
   std::string name_;
   mutable std::mutex mutex_;  // guards members_, pending_, stop_
