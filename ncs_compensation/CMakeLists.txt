@@ -70,6 +70,7 @@ endforeach()
 install(DIRECTORY include/ncs_compensation/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY config/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY migration_rules/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/migration_rules)
 
 if(CATKIN_ENABLE_TESTING)
   add_subdirectory(test)

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <package format="3">
   <name>ncs_compensation</name>
-  <version>0.1.0</version>
+  <version>0.2.0</version>
   <description>
     Random-delay compensation for networked state-feedback control: m-step prediction in the
     controller, a buffer of future control actions in the actuator, Markov delay models, the
@@ -34,5 +34,6 @@
   <test_depend>gtest</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+    <rosbag migration_rule_file="migration_rules/AppliedControl.bmr"/>
   </export>
 </package>

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <package format="3">
   <name>ncs_plant</name>
-  <version>0.1.0</version>
+  <version>0.2.0</version>
   <description>Plant simulator with sensor timestamping for the ncs networked control loop.</description>
   <maintainer email="ncs@example.org">ncs developers</maintainer>
   <license>BSD-3-Clause</license>

@@ -15,207 +15,166 @@ find_package(catkin REQUIRED COMPONENTS diagnostic_msgs ncs_compensation ncs_pla
              std_msgs)
 catkin_package(CATKIN_DEPENDS diagnostic_msgs ncs_compensation ncs_plant rosbag roscpp std_msgs)
 
+# Every C++ test and benchmark here is a ROS program.
+include_directories(${catkin_INCLUDE_DIRS})
+
+# ncs_test_executable(TARGET [LIBRARY...]): what every C++ test and benchmark here needs: the ROS
+# libraries, and where the built tools, nodes and shipped configs are.
+function(ncs_test_executable target)
+  target_link_libraries(${target} ${catkin_LIBRARIES} ${ARGN})
+  target_compile_definitions(${target} PRIVATE
+    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
+    NCS_PLANT_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_plant"
+    NCS_CONFIG_DIR="${PROJECT_SOURCE_DIR}/../ncs_compensation/config"
+    NCS_SOURCE_ROOT="${PROJECT_SOURCE_DIR}/..")
+endfunction()
+
+# ncs_tool_test(NAME [LIBRARIES lib...] [DEPENDS target...]): integration/NAME.cpp, a gtest that
+# runs the built tools (DEPENDS) as a user would; target run_tests_ncs_tests_gtest_NAME (also run
+# by the sanitize pass).
+function(ncs_tool_test name)
+  cmake_parse_arguments(ARG "" "" "LIBRARIES;DEPENDS" ${ARGN})
+  catkin_add_gtest(${name} integration/${name}.cpp)
+  ncs_test_executable(${name} ${ARG_LIBRARIES} gtest_main)
+  if(ARG_DEPENDS)
+    add_dependencies(${name} ${ARG_DEPENDS})
+  endif()
+endfunction()
+
+# ncs_rostest(TEST_FILE [EXECUTABLE NAME] [SOURCES file...] [LIBRARIES lib...]
+#             [DEPENDS target...]): the whole-loop rostest rostest/TEST_FILE; with EXECUTABLE its
+# test node rostest/NAME.cpp (and rostest/SOURCES) is built here, without it the launch file
+# reuses a test node built for another (DEPENDS). Target
+# run_tests_ncs_tests_rostest_rostest_TEST_FILE.
+function(ncs_rostest test_file)
+  cmake_parse_arguments(ARG "" "EXECUTABLE" "SOURCES;LIBRARIES;DEPENDS" ${ARGN})
+  if(ARG_EXECUTABLE)
+    list(TRANSFORM ARG_SOURCES PREPEND rostest/)
+    add_rostest_gtest(${ARG_EXECUTABLE} rostest/${test_file} rostest/${ARG_EXECUTABLE}.cpp
+                      ${ARG_SOURCES})
+    ncs_test_executable(${ARG_EXECUTABLE} ${ARG_LIBRARIES})
+    if(ARG_DEPENDS)
+      add_dependencies(${ARG_EXECUTABLE} ${ARG_DEPENDS})
+    endif()
+  else()
+    add_rostest(rostest/${test_file} DEPENDENCIES ${ARG_DEPENDS})
+  endif()
+endfunction()
+
+# ncs_script_test(TYPE NAME SCRIPT [PARALLEL] [ARGS arg...] [DEPENDS target...]): the
+# shell-driven test scripts/SCRIPT, called with its JUnit file TYPE-NAME.xml and ARGS; target
+# run_tests_ncs_tests_TYPE_NAME. PARALLEL: it runs nothing in real time, so `ncs test` may run it
+# beside another such target (the list: ncs_parallel_tests.txt in the build tree).
+function(ncs_script_test type name script)
+  cmake_parse_arguments(ARG "PARALLEL" "" "ARGS;DEPENDS" ${ARGN})
+  if(ARG_PARALLEL)
+    set_property(GLOBAL APPEND PROPERTY NCS_PARALLEL_TESTS run_tests_${PROJECT_NAME}_${type}_${name})
+  endif()
+  set(xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/${type}-${name}.xml)
+  string(REPLACE ";" " " args "${ARG_ARGS}")
+  set(dependencies)
+  if(ARG_DEPENDS)
+    set(dependencies DEPENDENCIES ${ARG_DEPENDS})
+  endif()
+  catkin_run_tests_target(${type} ${name} ${type}-${name}.xml
+    COMMAND "${PROJECT_SOURCE_DIR}/scripts/${script} ${xml} ${args}" ${dependencies})
+endfunction()
+
+# The nodes of a loop around the simulated plant, which most script tests launch.
+set(loop_nodes run_logger_node plant_node controller_node actuator_node delay_proxy_node)
+
 if(CATKIN_ENABLE_TESTING)
-  # Runs the installed tools as a user would, checking files written and exit codes.
-  catkin_add_gtest(test_simulate_tool integration/test_simulate_tool.cpp)
-  target_include_directories(test_simulate_tool PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_simulate_tool ${catkin_LIBRARIES} gtest_main)
-  add_dependencies(test_simulate_tool simulate_scenario)
-  target_compile_definitions(test_simulate_tool PRIVATE
-    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
-    NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
+  # --- Tools, run as a user would: files written, exit codes, refusals (tests/integration).
+  ncs_tool_test(test_simulate_tool DEPENDS simulate_scenario)
+  # Every shipped config/*.yaml through the reader of the component that loads it.
+  ncs_tool_test(test_shipped_configs LIBRARIES ncs_plant_ros)
+  ncs_tool_test(test_stability_tool DEPENDS check_stability)
+  ncs_tool_test(test_design_gain_tool DEPENDS design_gain check_stability)
+  # fit_delay_chain on CSVs and bags written by the test (rosbag C++ API), every bad input class.
+  ncs_tool_test(test_fit_tool DEPENDS fit_delay_chain simulate_scenario)
+  # Every tool's exit codes and resource bounds (docs/testing.md "Exit codes").
+  ncs_tool_test(test_tool_exit_codes
+    DEPENDS simulate_scenario replay_check check_stability fit_delay_chain bag_to_results)
 
-  # Whole-loop rostests: the nodes, launched as a user would, checked against the core.
-  add_rostest_gtest(test_paper_loop rostest/paper_loop.test rostest/test_paper_loop.cpp)
-  add_rostest(rostest/paper_loop_composed.test DEPENDENCIES test_paper_loop)
-  target_include_directories(test_paper_loop PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_paper_loop ${catkin_LIBRARIES})
-  add_rostest_gtest(test_proxy_models rostest/proxy_models.test rostest/test_proxy_models.cpp)
-  target_include_directories(test_proxy_models PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_proxy_models ${catkin_LIBRARIES})
-  # The delay monitor on a loop whose network switches chain (docs/monitor.md).
-  add_rostest_gtest(test_delay_monitor_node rostest/delay_monitor.test rostest/test_delay_monitor_node.cpp)
-  target_include_directories(test_delay_monitor_node PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_delay_monitor_node ${catkin_LIBRARIES} yaml-cpp)
-  target_compile_definitions(test_delay_monitor_node PRIVATE
-    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation")
-  add_dependencies(test_delay_monitor_node delay_monitor_node fit_delay_chain)
-  # Hostile messages and crafted raw bytes against the running nodes (docs/testing.md "Reliability").
-  add_rostest_gtest(test_hostile_input rostest/hostile_input.test rostest/test_hostile_input.cpp)
-  target_include_directories(test_hostile_input PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_hostile_input ${catkin_LIBRARIES})
-  # The controller's set-point topic (docs/lab_model.md).
-  add_rostest_gtest(test_setpoint_topic rostest/setpoint_topic.test rostest/test_setpoint_topic.cpp)
-  target_include_directories(test_setpoint_topic PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_setpoint_topic ${catkin_LIBRARIES})
-
-  # Lifecycle faults (docs/testing.md "Reliability"): the test starts, kills (by pid) and restarts the
-  # nodes itself (rostest/loop_harness.h).
-  add_rostest_gtest(test_lifecycle rostest/lifecycle.test rostest/test_lifecycle.cpp)
-  target_include_directories(test_lifecycle PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_lifecycle ${catkin_LIBRARIES})
-  target_compile_definitions(test_lifecycle PRIVATE
-    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
-    NCS_PLANT_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_plant")
-  add_dependencies(test_lifecycle plant_node controller_node actuator_node delay_proxy_node)
-  # Network collapse (trace replay), loss bursts, duplication, reordering on the control channel.
-  add_rostest_gtest(test_network_faults rostest/network_faults.test rostest/test_network_faults.cpp)
-  target_include_directories(test_network_faults PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_network_faults ${catkin_LIBRARIES})
-  target_compile_definitions(test_network_faults PRIVATE
-    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
-    NCS_PLANT_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_plant")
-  add_dependencies(test_network_faults plant_node controller_node actuator_node delay_proxy_node)
-
-  # Loops by name: two loops inside <group ns="lab/robot1"> / "lab/robot2", one run logger.
-  add_rostest_gtest(test_named_loops rostest/named_loops.test rostest/test_named_loops.cpp)
-  target_include_directories(test_named_loops PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_named_loops ${catkin_LIBRARIES})
+  # --- Whole-loop rostests: the nodes, launched as a user would, checked against the core.
+  ncs_rostest(paper_loop.test EXECUTABLE test_paper_loop)
+  ncs_rostest(paper_loop_composed.test DEPENDS test_paper_loop)
   # The paper loop on a simulated clock at 10 x real time, checked by the paper loop's test node.
-  add_rostest(rostest/sim_time_loop.test DEPENDENCIES test_paper_loop sim_clock)
-  # The lab loop around the example cart-pole (docs/lab.md "Your own plant").
-  add_rostest_gtest(test_lab_loop rostest/lab_loop.test rostest/test_lab_loop.cpp)
-  target_include_directories(test_lab_loop PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_lab_loop ${catkin_LIBRARIES})
-  target_compile_definitions(test_lab_loop PRIVATE
-    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
-    NCS_PLANT_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_plant")
-  add_dependencies(test_lab_loop sensor_node cartpole_node controller_node actuator_node delay_proxy_node)
+  ncs_rostest(sim_time_loop.test DEPENDS test_paper_loop sim_clock)
+  ncs_rostest(proxy_models.test EXECUTABLE test_proxy_models)
+  # The delay monitor on a loop whose network switches chain (docs/monitor.md).
+  ncs_rostest(delay_monitor.test EXECUTABLE test_delay_monitor_node LIBRARIES yaml-cpp
+    DEPENDS delay_monitor_node fit_delay_chain)
+  # Hostile messages and crafted raw bytes against the running nodes (docs/testing.md "Reliability").
+  ncs_rostest(hostile_input.test EXECUTABLE test_hostile_input)
+  # The controller's set-point topic (docs/lab_model.md).
+  ncs_rostest(setpoint_topic.test EXECUTABLE test_setpoint_topic)
+  # Lifecycle faults (docs/testing.md "Reliability"): the test starts, kills (by pid) and restarts
+  # the nodes itself (rostest/loop_harness.h).
+  ncs_rostest(lifecycle.test EXECUTABLE test_lifecycle
+    DEPENDS plant_node controller_node actuator_node delay_proxy_node)
+  # Network collapse (trace replay), loss bursts, duplication, reordering on the control channel.
+  ncs_rostest(network_faults.test EXECUTABLE test_network_faults
+    DEPENDS plant_node controller_node actuator_node delay_proxy_node)
+  # Loops by name: two loops inside <group ns="lab/robot1"> / "lab/robot2", one run logger.
+  ncs_rostest(named_loops.test EXECUTABLE test_named_loops)
+  # The lab loop around the example cart-pole (docs/lab.md "Your own plant"), and the actuator's
+  # fallbacks in the same launch (docs/lab.md "When things fail").
+  ncs_rostest(lab_loop.test EXECUTABLE test_lab_loop SOURCES test_lab_fallback.cpp
+    DEPENDS sensor_node cartpole_node controller_node actuator_node delay_proxy_node)
 
-  # rosbag round trip of a whole run (shell-driven: two launches in sequence).
-  catkin_run_tests_target("bag" "replay" "bag-replay.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bag_replay.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/bag-replay.xml"
-    DEPENDENCIES run_logger_node plant_node controller_node actuator_node)
+  # --- Shell-driven tests (tests/scripts).
+  # rosbag round trip of a whole run (two launches in sequence).
+  ncs_script_test(bag replay test_bag_replay.sh DEPENDS ${loop_nodes})
   # A recorded run's measurements into a fresh controller on the bag's clock: every control
   # packet again, bit for bit, none lost (replay_controller.launch).
-  catkin_run_tests_target("replay" "controller" "replay-controller.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_replay_controller.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/replay-controller.xml"
-    DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node)
+  ncs_script_test(replay controller test_replay_controller.sh DEPENDS ${loop_nodes})
   # ncs report (bag -> byte-identical CSVs, summary.md, PNGs) and ncs watch on a played bag.
-  catkin_run_tests_target("report" "bag" "report.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_report.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/report.xml"
-    DEPENDENCIES run_logger_node plant_node controller_node actuator_node bag_to_results fit_delay_chain)
-
-  # Two hosts over Cyclone DDS in network namespaces (docs/multihost_dds.md); as
-  # root only, otherwise reported as skipped.
-  catkin_run_tests_target("multihost" "dds" "multihost-dds.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_multihost_dds.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/multihost-dds.xml"
-    DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node replay_check)
-
-  # Every shipped config/*.yaml through the reader of the component that loads it.
-  catkin_add_gtest(test_shipped_configs integration/test_shipped_configs.cpp)
-  target_include_directories(test_shipped_configs PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_shipped_configs ncs_plant_ros ${catkin_LIBRARIES} gtest_main)
-  target_compile_definitions(test_shipped_configs PRIVATE NCS_SOURCE_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/..")
-
-  # check_stability (docs/stability.md).
-  catkin_add_gtest(test_stability_tool integration/test_stability_tool.cpp)
-  target_include_directories(test_stability_tool PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_stability_tool ${catkin_LIBRARIES} gtest_main)
-  add_dependencies(test_stability_tool check_stability)
-  target_compile_definitions(test_stability_tool PRIVATE
-    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
-    NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
-  # design_gain (docs/stability.md "Designing a gain").
-  catkin_add_gtest(test_design_gain_tool integration/test_design_gain_tool.cpp)
-  target_include_directories(test_design_gain_tool PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_design_gain_tool ${catkin_LIBRARIES} gtest_main)
-  add_dependencies(test_design_gain_tool design_gain check_stability)
-  target_compile_definitions(test_design_gain_tool PRIVATE
-    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
-    NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
-endif()
-
-if(CATKIN_ENABLE_TESTING)
-  # fit_delay_chain on CSVs and bags written by the test (rosbag C++ API), every bad input class.
-  catkin_add_gtest(test_fit_tool integration/test_fit_tool.cpp)
-  target_include_directories(test_fit_tool PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_fit_tool ${catkin_LIBRARIES} gtest_main)
-  add_dependencies(test_fit_tool fit_delay_chain simulate_scenario)
-  target_compile_definitions(test_fit_tool PRIVATE
-    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
-    NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
-  # Every tool's exit codes and resource bounds (docs/testing.md "Exit codes").
-  catkin_add_gtest(test_tool_exit_codes integration/test_tool_exit_codes.cpp)
-  target_include_directories(test_tool_exit_codes PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_tool_exit_codes ${catkin_LIBRARIES} gtest_main)
-  add_dependencies(test_tool_exit_codes simulate_scenario replay_check check_stability fit_delay_chain
-                   bag_to_results)
-  target_compile_definitions(test_tool_exit_codes PRIVATE
-    NCS_BIN_DIR="${CATKIN_DEVEL_PREFIX}/lib/ncs_compensation"
-    NCS_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../ncs_compensation/config")
-endif()
-
-# Benchmark input generator for tests/bench/bench_fit.sh (not a test).
-add_executable(generate_ages bench/generate_ages.cpp)
-target_include_directories(generate_ages PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(generate_ages ${catkin_LIBRARIES})
-
-# Benchmarks (tests/bench, docs/benchmarks.md; run by `ncs bench`, not by `ncs test`).
-find_package(benchmark REQUIRED)
-add_executable(bench_compute bench/bench_compute.cpp)
-target_include_directories(bench_compute PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(bench_compute ${catkin_LIBRARIES} benchmark::benchmark)
-add_executable(bench_bare_pair bench/bare_pair.cpp)
-target_include_directories(bench_bare_pair PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(bench_bare_pair ${catkin_LIBRARIES})
-add_dependencies(bench_bare_pair ncs_compensation_generate_messages_cpp)
-add_executable(bench_loop_probe bench/loop_probe.cpp)
-target_include_directories(bench_loop_probe PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(bench_loop_probe ${catkin_LIBRARIES})
-add_dependencies(bench_loop_probe ncs_compensation_generate_messages_cpp)
-add_executable(bench_scale_probe bench/scale_probe.cpp)
-target_include_directories(bench_scale_probe PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(bench_scale_probe ${catkin_LIBRARIES})
-add_dependencies(bench_scale_probe ncs_compensation_generate_messages_cpp)
-add_executable(bench_timer_probe bench/timer_probe.cpp)
-target_link_libraries(bench_timer_probe pthread)
-add_executable(bench_hop_probe bench/hop_probe.cpp)
-target_include_directories(bench_hop_probe PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(bench_hop_probe ${catkin_LIBRARIES})
-add_dependencies(bench_hop_probe ncs_compensation_generate_messages_cpp)
-if(CATKIN_ENABLE_TESTING)
-  # The benchmark binaries start and print their header (measures nothing).
-  catkin_run_tests_target("bench" "smoke" "bench-smoke.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_bench_smoke.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/bench-smoke.xml ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}"
-    DEPENDENCIES bench_compute bench_bare_pair bench_loop_probe bench_scale_probe bench_timer_probe
-                 bench_hop_probe)
-endif()
-
-if(CATKIN_ENABLE_TESTING)
-  # docs/testing.md "Reliability": every node and tool refuses bad configuration (exit 3, parameter, value,
-  # rule); nodes wait for /clock under /use_sim_time.
-  catkin_run_tests_target("param" "refusal" "param-refusal.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_param_refusal.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/param-refusal.xml"
-    DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node
-                 simulate_scenario check_stability replay_check)
+  ncs_script_test(report bag test_report.sh DEPENDS ${loop_nodes} bag_to_results fit_delay_chain)
+  # Two hosts over Cyclone DDS in network namespaces (docs/multihost_dds.md); as root only,
+  # otherwise reported as skipped.
+  ncs_script_test(multihost dds test_multihost_dds.sh DEPENDS ${loop_nodes} replay_check)
+  # docs/testing.md "Reliability": every node and tool refuses bad configuration (exit 3,
+  # parameter, value, rule); nodes wait for /clock under /use_sim_time.
+  ncs_script_test(param refusal test_param_refusal.sh PARALLEL
+    DEPENDS ${loop_nodes} simulate_scenario check_stability replay_check)
   # The install space alone: installed to a temporary prefix, paper.launch and fit_delay_chain
   # run from its setup.bash in a clean environment (docs/testing.md "Install space").
-  catkin_run_tests_target("install" "space" "install-space.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_install_space.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/install-space.xml ${CMAKE_BINARY_DIR}"
-    DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node fit_delay_chain)
+  ncs_script_test(install space test_install_space.sh PARALLEL ARGS ${CMAKE_BINARY_DIR}
+    DEPENDS ${loop_nodes} fit_delay_chain)
+  # Every launch and rostest file: `roslaunch --nodes` resolves it, roslaunch-check validates it.
+  ncs_script_test(launch files test_launch_files.sh PARALLEL ARGS ${CMAKE_CURRENT_SOURCE_DIR}/..
+    DEPENDS ${loop_nodes} test_paper_loop test_proxy_models test_hostile_input test_lifecycle
+            test_network_faults)
+  # Every YAML file of the tree loads with PyYAML (rosparam load, roslaunch, the Python tools).
+  ncs_script_test(yaml files test_yaml_files.sh PARALLEL ARGS ${CMAKE_CURRENT_SOURCE_DIR}/..)
   # ncs format --check: every C++ file as clang-format writes it, no line over 100 columns.
-  catkin_run_tests_target("format" "check" "format-check.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_format.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/format-check.xml")
+  ncs_script_test(format check test_format.sh PARALLEL)
   # catkin_lint over the four packages (docs/testing.md "Lint").
-  catkin_run_tests_target("lint" "catkin_lint" "catkin-lint.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_catkin_lint.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/catkin-lint.xml")
+  ncs_script_test(lint catkin_lint test_catkin_lint.sh PARALLEL)
+  # count_results.py (the last line of `ncs test`) on hand-made result trees: rostest wrappers
+  # add no passes, their failures count.
+  ncs_script_test(count results test_count_results.sh PARALLEL)
+  # CI stops only the processes it started: a roscore started beforehand survives (.ci/run).
+  ncs_script_test(ci processes test_ci_processes.sh PARALLEL)
+  # Docs that cannot drift: no commit hash in docs/, CHANGELOG's hashes exist, every test target
+  # in docs/testing_claims.md, every ncs command shown exists, versions agree.
+  ncs_script_test(docs check test_docs.sh PARALLEL ARGS ${CMAKE_BINARY_DIR})
   # libFuzzer harnesses (tests/fuzz/CMakeLists.txt, clang), each run for a fixed number of inputs.
   add_subdirectory(fuzz)
   set(fuzz_dependencies ncs_compensation_generate_messages_cpp)
   if(TARGET ncs_fuzzers)
     list(APPEND fuzz_dependencies ncs_fuzzers)
   endif()
-  # Every launch and rostest file: `roslaunch --nodes` resolves it, roslaunch-check validates it.
-  catkin_run_tests_target("launch" "files" "launch-files.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_launch_files.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/launch-files.xml ${CMAKE_CURRENT_SOURCE_DIR}/.."
-    DEPENDENCIES run_logger_node plant_node controller_node actuator_node delay_proxy_node
-                 test_paper_loop test_proxy_models test_hostile_input test_lifecycle test_network_faults)
-  # count_results.py (the last line of `ncs test`) on hand-made result trees: rostest wrappers
-  # add no passes, their failures count.
-  catkin_run_tests_target("count" "results" "count-results.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_count_results.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/count-results.xml")
-  catkin_run_tests_target("fuzz" "harnesses" "fuzz.xml"
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fuzz.sh ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/fuzz.xml ${CMAKE_CURRENT_BINARY_DIR}/fuzz 20000"
-    DEPENDENCIES ${fuzz_dependencies})
+  ncs_script_test(fuzz harnesses test_fuzz.sh PARALLEL ARGS ${CMAKE_CURRENT_BINARY_DIR}/fuzz 20000
+    DEPENDS ${fuzz_dependencies})
 endif()
+
+# Benchmarks (tests/bench, docs/benchmarks.md; run by `ncs bench`, not by `ncs test`) and their
+# smoke test.
+add_subdirectory(bench)
+
+# The targets `ncs test` may run side by side (launch_scripts/lib/test.sh).
+get_property(parallel_tests GLOBAL PROPERTY NCS_PARALLEL_TESTS)
+string(REPLACE ";" "\n" parallel_tests "${parallel_tests}")
+file(WRITE ${CMAKE_BINARY_DIR}/ncs_parallel_tests.txt "${parallel_tests}\n")

@@ -12,6 +12,7 @@
     <node pkg="ncs_compensation" type="controller_node" name="controller" output="screen" required="true">
       <remap from="measurement" to="controller/measurement"/>
       <remap from="control" to="controller/control"/>
+      <remap from="setpoint" to="controller/setpoint"/>  <!-- std_msgs/Float64MultiArray, docs/lab_model.md -->
     </node>
   </group>
 </launch>

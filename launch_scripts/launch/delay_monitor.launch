@@ -5,6 +5,8 @@
        roslaunch ncs_launch single_loop.launch &
        roslaunch ncs_launch delay_monitor.launch variant:=compensated window_s:=60 -->
 <launch>
+  <arg name="use_sim_time" default="false"/>     <!-- true: the monitor runs on /clock (a replayed bag) -->
+  <param name="/use_sim_time" value="$(arg use_sim_time)" type="bool"/>
   <arg name="variant" default="compensated"/>     <!-- namespace of the loop to watch -->
   <arg name="config" default="$(find ncs_compensation)/config/delay_monitor.yaml"/>  <!-- parameter manual -->
   <arg name="window_s" default="600.0"/>          <!-- sliding window, seconds -->

@@ -9,6 +9,8 @@
      (plant side) the run logger writes the results contract to output_dir. Example:
        roslaunch ncs_launch lab_loop.launch state_topic:=/joint_states command_topic:=/command -->
 <launch>
+  <arg name="use_sim_time" default="false"/>                 <!-- true: the nodes run on /clock (a replayed bag, a simulator) -->
+  <param name="/use_sim_time" value="$(arg use_sim_time)" type="bool"/>
   <arg name="state_topic" default="/joint_states"/>          <!-- the plant's state -->
   <arg name="input_type" default="joint_state"/>             <!-- joint_state | float64_multi_array -->
   <arg name="state" default="[slider/position, hinge/position, slider/velocity, hinge/velocity]"/>  <!-- joint_state: x as joint/field, model order -->
@@ -18,9 +20,13 @@
   <arg name="output_type" default="float64_multi_array"/>    <!-- float64_multi_array | none -->
   <arg name="scenario" default="$(find ncs_compensation)/config/cartpole_scenario.yaml"/>
   <arg name="mode" default="compensated"/>                   <!-- compensated | uncompensated | consistent (U(k|s) corrected for the inputs really applied; docs/consistent.md) -->
-  <arg name="variant" default="$(arg mode)"/>                <!-- namespace and results name -->
+  <arg name="variant" default="$(arg mode)"/>                <!-- namespace and results name: any ROS name, e.g. lab/arm1 -->
   <arg name="apply_on_arrival" default="false"/>             <!-- true: the delay-free reference -->
-  <arg name="hold_timeout_s" default="0.5"/>                 <!-- actuator: safe command after this long without a fresh packet; 0 = never -->
+  <arg name="hold_timeout_s" default="0.5"/>                 <!-- actuator: the fallback after this long without a fresh packet; 0 = never -->
+  <arg name="fallback" default="safe_command"/>              <!-- safe_command | hold_last | local_feedback (u = -K_fb x(k) on the plant host; docs/lab.md "When things fail") -->
+  <arg name="safe_command" default=""/>                      <!-- a YAML list, one entry per input, e.g. "[0.0]"; empty = zeros -->
+  <arg name="plant_silence_periods" default="5"/>            <!-- actuator: the plant's samples missing this many periods: safe command once, ticks stop -->
+  <arg name="command_on_shutdown" default="safe_command"/>   <!-- safe_command | none: the last command when the actuator stops -->
   <arg name="u_min" default=""/>                             <!-- actuator limits, e.g. [-20], empty = none -->
   <arg name="u_max" default=""/>
   <arg name="proxy_measurement_config" default=""/>          <!-- delay proxy yaml; empty = passthrough -->
@@ -64,6 +70,10 @@
         <param name="output_type" value="$(arg output_type)"/>
         <param name="apply_on_arrival" value="$(arg apply_on_arrival)" type="bool"/>
         <param name="hold_timeout_s" value="$(arg hold_timeout_s)" type="double"/>
+        <param name="fallback" value="$(arg fallback)"/>
+        <rosparam param="safe_command" subst_value="true" if="$(eval safe_command != '')">$(arg safe_command)</rosparam>
+        <param name="plant_silence_periods" value="$(arg plant_silence_periods)" type="double"/>
+        <param name="command_on_shutdown" value="$(arg command_on_shutdown)"/>
         <rosparam param="u_min" subst_value="true" if="$(eval u_min != '')">$(arg u_min)</rosparam>
         <rosparam param="u_max" subst_value="true" if="$(eval u_max != '')">$(arg u_max)</rosparam>
         <remap from="control" to="actuator/control"/>
@@ -94,13 +104,17 @@
       <param name="dds/domain_id" value="$(arg dds_domain_id)" type="int"/>
       <remap from="measurement" to="controller/measurement"/>
       <remap from="control" to="controller/control"/>
+      <remap from="setpoint" to="controller/setpoint"/>  <!-- std_msgs/Float64MultiArray, docs/lab_model.md -->
     </node>
   </group>
+  <arg name="logger_role" value="$(eval 'delay_free' if apply_on_arrival else mode)"/>
+  <!-- required: the logger exits when it has written the results, and the launch ends with it -->
   <node if="$(eval record and plant_side)" pkg="ncs_compensation" type="run_logger_node" name="run_logger"
-        output="screen">
+        output="screen" required="true">
     <param name="output_dir" value="$(arg output_dir)"/>
     <param name="exit_when_done" value="true"/>
     <param name="timeout_s" value="$(arg logger_timeout_s)" type="double"/>
-    <rosparam param="variants" subst_value="true">[$(arg variant)]</rosparam>
+    <!-- the loop at /$(arg variant), any ROS name, in the role its actuator runs -->
+    <rosparam param="loops" subst_value="true">[{namespace: /$(arg variant), role: $(arg logger_role)}]</rosparam>
   </node>
 </launch>

@@ -27,6 +27,7 @@
     <node pkg="ncs_compensation" type="controller_node" name="controller" output="$(arg output_screen)">
       <remap from="measurement" to="$(arg measurement_topic)"/>
       <remap from="control" to="controller/control"/>
+      <remap from="setpoint" to="controller/setpoint"/>  <!-- std_msgs/Float64MultiArray, docs/lab_model.md -->
     </node>
   </group>
   <node pkg="ncs_launch" type="replay_controller.py" name="replay_controller" output="screen" required="true">

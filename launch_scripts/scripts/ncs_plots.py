@@ -249,6 +249,13 @@ def stability_section(label, data, path):
     modes = [f"  - {m.get('formulation')} loop: mean-square radius {m.get('ms_radius_nominal')} "
              f"({'stable' if m.get('ms_stable_nominal') else 'NOT stable'}), (18) {m.get('lmi_status')}"
              for m in data.get("modes_compared") or []]
+    # check_stability --cost: J per sample of each loop (inf: not mean-square stable).
+    cost = data.get("cost") or {}
+    weights = data.get("cost_weights") or {}
+    if cost:
+        modes.append("  - expected cost E[x'Qx + u'Ru] per sample (nominal plant, process noise W = "
+                     f"{weights.get('W')}, Q = {weights.get('Q')}, R = {weights.get('R')}): " +
+                     ", ".join(f"{k} {float(v):.6g}" for k, v in cost.items()))
     return [f"- {label} (`{os.path.basename(path)}`, chain: {data.get('chain')}): nominal mean-square "
             f"**{'stable' if data.get('ms_stable_nominal') else 'NOT stable'}** (radius "
             f"{data.get('ms_radius_nominal')}); robust stability by LMI (18) "

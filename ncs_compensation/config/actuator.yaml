@@ -21,7 +21,10 @@
 mode: compensated
 
 # Stop ticking when no plant sample arrived for this many periods (>= 1, default 5): the plant
-# stopped; ticking resumes, re-anchored, when a plant (session) publishes again.
+# stopped; ticking resumes, re-anchored, when a plant (session) publishes again. Also the
+# local_feedback fallback's bound (below): it holds the last value for at most this many
+# instants (rounded up) without the plant's measurement of the instant, then outputs the safe
+# command.
 plant_silence_periods: 5
 
 # The loop channel (docs/multihost_dds.md; set by loop.launch's arg `transport`):
@@ -62,14 +65,50 @@ apply_on_arrival: false
 
 # Safe state: when no packet with age <= H has been applied for this long (seconds, [0, 3600);
 # 0 = default: hold the last value without limit, the paper's Sec. 3.3), the actuator outputs
-# safe_command, flags it (AppliedControl.safe_state), counts it (safe_state_entries,
-# safe_state_instants) and leaves it on the next fresh packet. With output_type
+# its fallback (below; default safe_command), flags it, counts it and leaves it on the next fresh
+# packet. Also in mode uncompensated, whose buffer applies U(s|s) at any age: a packet older than
+# H is not fresh. The safe command is flagged in AppliedControl.safe_state and counted
+# (safe_state_entries: runs of safe commands, safe_state_instants). With output_type
 # float64_multi_array it is also output once when the plant's samples stop (plant_silence_periods;
-# counted as safe_state_plant_silent), since no tick follows then.
+# counted as safe_state_plant_silent), since no tick follows then, whatever the fallback.
 hold_timeout_s: 0
 
 # The safe command, q entries within [u_min, u_max]; default zeros.
 # safe_command: [0.0]
+
+# What replaces the buffer's value after hold_timeout_s without a fresh packet (age <= H), until
+# the next fresh packet (docs/lab.md "When things fail"): safe_command | hold_last |
+# local_feedback, default safe_command (the safe state above). Each is flagged in
+# AppliedControl.fallback (1 safe_command, 2 hold_last, 3 local_feedback; 0 while the buffer's
+# value is output), counted in ~counters (fallback_entries: episodes, fallback_instants) and
+# makes the diagnostics ERROR from the tick that enters it to the first fresh packet.
+#   safe_command: the constant safe_command (AppliedControl.safe_state; right for a plant that is
+#     stable with it, wrong for an inverted pendulum or an arm under gravity).
+#   hold_last: the value output last, kept (safe_command when nothing was output yet).
+#   local_feedback: u = -K_fb X(k), clipped to [u_min, u_max], at each tick, from the local
+#     plant's measurement of the same instant k (the `measurement` topic, on the plant host: no
+#     network). K_fb is the scenario's controller.fallback_K (default controller.K, so the
+#     actuator and check_stability read the same gain; X = [x; u(k-1)] on an augmented model).
+#     The tick waits for that measurement up to a quarter of the rest of the period, (1 - θ)T/4
+#     of ROS time (composed: the sensor's thread hands it over in the process, no wait). Without
+#     it in time the instant holds the last value (counted: fallback_states_missing); after
+#     plant_silence_periods such instants in a row the safe command, until a measurement of its
+#     instant arrives in time again.
+# hold_last and local_feedback need hold_timeout_s > 0 (refused at start otherwise: the fallback
+# could never engage).
+fallback: safe_command
+
+# The command topic watched (output_type float64_multi_array): when `command` has had no
+# subscriber for this long after it had one (the plant's driver went away), the diagnostics are
+# ERROR and ~counters command_subscriber_lost counts it; OK again at the next subscriber. Seconds,
+# (0, 3600), default 1.0; looked at every 0.1 s.
+command_subscriber_timeout_s: 1.0
+
+# What the actuator outputs on `command` when it stops (SIGINT/SIGTERM, rosnode kill, nodelet
+# unload or the loop_manager's shutdown): safe_command (default: safe_command once, the last
+# message on the topic; the node gives roscpp 0.1 s to write it) | none (nothing: the plant keeps
+# the last command).
+command_on_shutdown: safe_command
 
 # Diagnostics (docs/ros_loop.md): one status on /diagnostics named after the node, every
 # diagnostics/period_s and at once on a level change the node detects. Over each window:
@@ -85,8 +124,9 @@ hold_timeout_s: 0
 #     applied) for longer than this (s, > 0, default 0.2 = 10 T at T = 20 ms); OK again at the
 #     first instant that applies a packet. The status also gives the hold state, the held
 #     stretch (since k, for s) and the ages r_k of the window's applied instants (min/mean/max).
-#     Independently of it, the status is ERROR while the safe command is output (hold_timeout_s
-#     above), from the tick that enters the safe state to the first fresh packet.
+#     Independently of it, the status is ERROR while a fallback is output (hold_timeout_s and
+#     fallback above), from the tick that enters it to the first fresh packet, and while the
+#     command topic has no subscriber (command_subscriber_timeout_s).
 #   diagnostics/hold_warn_fraction: WARN when more than this fraction of the window's instants
 #     were held (0..1, default 0.2).
 diagnostics:

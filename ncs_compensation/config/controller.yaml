@@ -30,7 +30,6 @@
 #     launch_scripts/cyclonedds/unicast.xml). Compared by `ncs bench --dds`.
 # transport: ros
 # dds: {domain_id: 0, history_depth: 16, delivery: waitset}
-{}
 
 # Diagnostics (docs/ros_loop.md): one status on /diagnostics named after the node, every
 # diagnostics/period_s and at once on a level change the node detects. Over each window:

@@ -56,6 +56,15 @@ controller:
   # q x n state feedback, U = N h - K X, designed without the network. With plant.continuous
   # and actuator_phase > 0 also q x (n+q) on [x; U(k-1)]; a q x n gain is used as [K 0].
   K: [[10.3, 3.38]]
+  # K_fb of the actuator's local_feedback fallback (config/actuator.yaml `fallback`): after
+  # hold_timeout_s without a fresh packet the actuator outputs u = -K_fb X(k) from the plant's own
+  # measurement of instant k, on the plant host, without the network. q x n like K, on the same
+  # state (with plant.continuous and actuator_phase > 0 also q x (n+q) on [x; U(k-1)]; a q x n
+  # gain is used as [K_fb 0]); no set-point term: it regulates to X = 0, the operating point the
+  # model was linearized at. {file: gain.yaml} reads the top-level K of that file, as for K.
+  # check_stability prints the spectral radius of the fallback loop A - B K_fb (no network).
+  # Default: controller.K.
+  # fallback_K: [[10.3, 3.38]]
   # Set-point feed-forward N (q x p): "auto" (default) = unit DC gain from h to y of the nominal
   # closed loop, N = (C (I - A + BK)^-1 B)^+; or a matrix. The paper's plain h(k) is N = [[1]],
   # which settles y at 0.054 for h = 1.

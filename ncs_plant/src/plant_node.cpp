@@ -102,7 +102,7 @@ bool PlantNode::waitForConnections() {
       ROS_WARN(
           "%s: after %.1f s only %u of %d subscribers of %s and %u publishers of %s; starting "
           "anyway",
-          ros::this_node::getName().c_str(), options_.connection_timeout_s,
+          name().c_str(), options_.connection_timeout_s,
           measurement_out_->subscribers(), options_.expected_subscribers,
           measurement_out_->describe().c_str(), applied_sub_.getNumPublishers(),
           applied_sub_.getTopic().c_str());
@@ -125,7 +125,7 @@ void PlantNode::run() {
     std::lock_guard<std::mutex> lock(mutex_);
     t0_ = t0;
   }
-  ROS_INFO("%s: session %lu, T = %g s, k = %ld..%ld", ros::this_node::getName().c_str(),
+  ROS_INFO("%s: session %lu, T = %g s, k = %ld..%ld", name().c_str(),
            static_cast<unsigned long>(session_), T, static_cast<long>(first_k),
            static_cast<long>(scenario_.steps));
   for (int64_t k = first_k; k <= scenario_.steps; ++k) {
@@ -145,7 +145,7 @@ void PlantNode::run() {
         applied_.erase(applied_.begin(), applied_.upper_bound(k - 1));
         if (step.deadline_miss) {
           ROS_WARN_THROTTLE(1.0, "%s: deadline miss at k = %ld (%s): holding the previous input",
-                            ros::this_node::getName().c_str(), static_cast<long>(k - 1),
+                            name().c_str(), static_cast<long>(k - 1),
                             u ? "invalid value" : "no value from the actuator");
         }
         msg.u_prev = toStd(step.u);
@@ -169,7 +169,7 @@ void PlantNode::run() {
     std::lock_guard<std::mutex> lock(mutex_);
     ++samples_published_;
   }
-  ROS_INFO("%s: run complete (k = %ld), %lu deadline misses", ros::this_node::getName().c_str(),
+  ROS_INFO("%s: run complete (k = %ld), %lu deadline misses", name().c_str(),
            static_cast<long>(scenario_.steps),
            static_cast<unsigned long>(sim_->deadlineMisses() + sim_->rejectedInputs()));
   publishCounters();

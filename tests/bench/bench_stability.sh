@@ -14,11 +14,16 @@
 #   --max-n-old N    table 2 runs the compact form for m > 2 only up to n = N (default 5)
 #   --max-m-ref M    table 3: (18) itself (--lmi-form reference --ms-method dense) against the
 #                    reduced form on the paper plant, m = 1..M (default 3)
+#   --no-lab         skip table 4 (lab-sized plants: new = the exact test deciding where it can,
+#                    old = --always-sdp, today's SDP for every case)
 # Table 1: paper plant (n = 2), K = [10.3 3.38]; for m != 3 the delay chain over ages 1..m has
 # row i uniform over the reachable ages 1..min(i+1, m) (the paper's P^r is for m = 3 only).
 # Table 2: random plants (seeded), A with spectral radius 1.05, K by discrete LQR
 # (Q = I, R = 1), D = 0.1 I, E1 = 0.1 * random, E2 = 0.1 * random, the chain above; gamma at
 # m = 2 only.
+# Table 4: config/double_pendulum_scenario.yaml (n = 6, m = 3, its uncertainty; and with the
+# paper's m = 3 chain at m = 5); the random plant of table 2 at n = 12, m = 5 with D, E1, E2 zero
+# (and at n = 6, m = 3); new = default, old = --always-sdp; gamma with --gamma-max 8.
 # Seconds are the tool's analysis_time_s (mean-square test + LMI solve, isolated CSDP child
 # included, Monte Carlo reduced to 1 path x 1 step); ratio = old s / new s; same = equal verdicts
 # (and |d_gamma| <= 1e-3 where gamma ran). Timings on a shared machine are noisy: compare the
@@ -28,7 +33,8 @@ set -euo pipefail
 ROOT="$(cd -P "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 TOOL="$ROOT/catkin_ws/devel/lib/ncs_compensation/check_stability"
 PAPER="$ROOT/ncs_compensation/config/paper_scenario.yaml"
-MAX_M=10 MAX_M_OLD=8 GAMMA_M=4 TIMEOUT=600 SIZES_M="2 4" MAX_N_OLD=5 MAX_M_REF=3
+MAX_M=10 MAX_M_OLD=8 GAMMA_M=4 TIMEOUT=600 SIZES_M="2 4" MAX_N_OLD=5 MAX_M_REF=3 LAB=1
+EXTRA=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --max-m) MAX_M="$2"; shift 2 ;;
@@ -38,6 +44,7 @@ while [ $# -gt 0 ]; do
     --sizes-m) SIZES_M="$2"; shift 2 ;;
     --max-n-old) MAX_N_OLD="$2"; shift 2 ;;
     --max-m-ref) MAX_M_REF="$2"; shift 2 ;;
+    --no-lab) LAB=0; shift ;;
     *) echo "bench_stability: unknown option '$1'" >&2; exit 2 ;;
   esac
 done
@@ -45,11 +52,12 @@ done
 WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT
 
-make_scenario() {  # make_scenario OUT M N SEED
-  /usr/bin/python3 - "$PAPER" "$@" <<'PY'
+make_scenario() {  # make_scenario OUT M N SEED [ZERO(0/1) [SOURCE]]: ZERO sets D, E1, E2 to zero
+  /usr/bin/python3 - "${6:-$PAPER}" "$@" <<'PY'
 import sys, yaml
 import numpy as np
 src, dst, m, n, seed = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+zero = len(sys.argv) > 6 and sys.argv[6] == "1"
 s = yaml.safe_load(open(src))
 s["controller"]["m"] = m
 s["controller"]["horizon"] = m
@@ -73,6 +81,9 @@ if seed != 0:  # random plant of size n
     s["plant"] = {"A": lst(A), "B": lst(B), "C": lst(np.ones((1, n))), "D": lst(0.1 * np.eye(n)),
                   "E1": lst(0.1 * rng.uniform(-1, 1, (n, n))), "E2": lst(0.1 * rng.uniform(-1, 1, (n, 1)))}
     s["controller"]["K"] = lst(K)
+if zero:
+    for key in ("D", "E1", "E2"):
+        s["plant"][key] = [[0.0] * len(r) for r in s["plant"][key]]
 yaml.safe_dump(s, open(dst, "w"))
 PY
 }
@@ -82,7 +93,7 @@ key() { sed -n "s/^$1: //p;s/^  $1: //p" "$2" | head -1; }
 run() {  # run SCENARIO OUT FORM METHOD GAMMA(0/1) -> prints "seconds rho status vars gamma" or "-"
   # (seconds and status from a solve without the gamma bisection; gamma from a second run)
   local args=(--scenario "$1" --mc-paths 1 --mc-steps 1 --lmi-form "$3" --ms-method "$4"
-              --solver-timeout "$TIMEOUT" --output "$2")
+              --solver-timeout "$TIMEOUT" --output "$2" "${EXTRA[@]}")
   local gamma=-
   if [ "$5" = 1 ] && "$TOOL" "${args[@]}" --gamma-max 8 >/dev/null 2>"$2.err"; then
     gamma="$(key robustness_gamma "$2")"
@@ -158,4 +169,35 @@ if [ "$MAX_M_REF" -ge 1 ]; then
   for m in $(seq 1 "$MAX_M_REF"); do
     table ref "$m" 2 0 1 $((m <= GAMMA_M)) reference dense
   done
+fi
+if [ "$LAB" = 1 ]; then
+  echo
+  echo "Table 4: lab-sized plants, new (the exact mean-square test decides (18) where it can:"
+  echo "no uncertainty reaching the loop, or rho(T) >= 1) vs old (--always-sdp: the SDP every time)"
+  echo
+  header
+  lab() {  # lab LABEL M N SEED ZERO SOURCE GAMMA(0/1)
+    local sc="$WORK/lab.yaml"
+    make_scenario "$sc" "$2" "$3" "$4" "$5" "$6"
+    EXTRA=()
+    read -r tn rn sn vn gn <<<"$(run "$sc" "$WORK/new.yaml" reduced krylov "$7")"
+    EXTRA=(--always-sdp)
+    read -r to ro so vo go <<<"$(run "$sc" "$WORK/old.yaml" reduced krylov "$7")"
+    EXTRA=()
+    local ratio=- dg same=-
+    [ "$tn" != - ] && [ "$to" != - ] && ratio="$(/usr/bin/python3 -c "print('%.1f' % ($to / max($tn, 1e-3)))")"
+    dg="$(diff_or_dash "$gn" "$go")"
+    if [ "$sn" != - ] && [ "$so" != - ]; then
+      same=yes
+      [ "$sn" != "$so" ] && same=NO
+      [ "$gn" != "$go" ] && { [ "$dg" = - ] || /usr/bin/python3 -c "import sys; sys.exit($dg <= 1e-3)"; } && same=NO
+    fi
+    printf "| %4s | %2d | %2d | %3d | %5s | %5s | %8s | %8s | %6s | %9s | %-10s | %-10s | %8s | %8s | %7s | %4s |\n" \
+      "$1" "$2" "$3" $(($3 * ($2 + 1))) "$vn" "$vo" "$tn" "$to" "$ratio" "$rn" "$sn" "$so" "$gn" "$go" "$dg" "$same"
+  }
+  DIP="$ROOT/ncs_compensation/config/double_pendulum_scenario.yaml"
+  lab dip 3 6 0 0 "$DIP" 1
+  lab dip0 3 6 0 1 "$DIP" 1
+  lab rnd0 3 6 6 1 "$PAPER" 1
+  lab rnd0 5 12 12 1 "$PAPER" 1
 fi

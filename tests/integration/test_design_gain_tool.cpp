@@ -99,4 +99,28 @@ TEST(DesignGainTool, ExitCodes) {
   EXPECT_EQ(r.exit_code, 4) << r.output;
 }
 
+TEST(DesignGainTool, CostObjectiveSearchesTheSmallestExpectedCost) {
+  const std::string out = ::testing::TempDir() + "/ncs_gain_cost.yaml";
+  const Outcome r =
+      designGain("--scenario " + kPaper + " --objective cost --search" +
+                 " --Q '[[1, 0], [0, 0.5]]' --R '[[0.1]]'" +
+                 " --W '[[0.02, 0.005], [0.005, 0.01]]'" + kFast + " --output " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("evaluations of cost from the LQR gain"), std::string::npos) << r.output;
+  const std::string yaml = slurp(out);
+  for (const char* key : {"objective: cost", "cost: 0.83", "design: search", "W: [[0.02"})
+    EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
+  // The searched J is below the LQR gain's (0.83671, check_stability --cost gives the same).
+  const size_t at = yaml.find("\ncost: ");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_LT(std::stod(yaml.substr(at + 7)), 0.83671);
+  EXPECT_EQ(designGain("--scenario " + kPaper + " --objective size --output " + out).exit_code, 3);
+  EXPECT_EQ(
+      designGain("--scenario " + kPaper + " --W '[[1, 0], [0, 1]]' --output " + out).exit_code, 2);
+  const Outcome bad = designGain("--scenario " + kPaper +
+                                 " --objective cost --W '[[1, 2], [2, 1]]'" + " --output " + out);
+  EXPECT_EQ(bad.exit_code, 3) << bad.output;
+  EXPECT_NE(bad.output.find("--W"), std::string::npos) << bad.output;
+}
+
 }  // namespace

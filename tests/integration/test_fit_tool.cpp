@@ -333,6 +333,30 @@ TEST(FitTool, EmptyInput) {
   expectRefused("--input " + bag, 15, {"all 5 messages had age -1"});
 }
 
+// A ROS run's ages.csv as the run logger writes it (docs/results_contract.md): the warm-up's
+// first instants have no packet yet, age -1 with held = 1. They are gaps, counted, not refused.
+TEST(FitTool, ReadsARunsAgesCsvAsWrittenWithItsInstantsWithoutAPacket) {
+  std::string text = "k,age,source_k,held,deadline_miss,clipped,safe_state\n";
+  for (int64_t k = -10; k < -7; ++k) text += std::to_string(k) + ",-1,-1,1,0,0,0\n";
+  const std::vector<int> ages = paperAges(3000, 5);
+  for (size_t i = 0; i < ages.size(); ++i) {
+    const int64_t k = static_cast<int64_t>(i) - 7;
+    text += std::to_string(k) + "," + std::to_string(ages[i]) + "," +
+            std::to_string(k - ages[i]) + ",0,0,0,0\n";
+  }
+  const std::string csv = write("run_ages.csv", text);
+  const std::string out = dir() + "/run_ages_fit.yaml";
+  const Outcome r = runTool("--input " + csv + " --output " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("3 no packet (skipped)"), std::string::npos) << r.output;
+  const ncs::YamlReader yaml = ncs::YamlReader::fromFile(out);
+  EXPECT_EQ(yaml.getInt("n_no_packet"), 3);
+  EXPECT_EQ(yaml.getInt("n_samples"), 3000);
+  // The same -1 with held = 0 is a bad age, as in a bare CSV: refused with its line.
+  const std::string bad = write("run_ages_bad.csv", "k,age,source_k,held\n0,1,-1,0\n1,-1,-1,0\n");
+  expectRefused("--input " + bad, 16, {bad + ":3", "-1", ">= 0"});
+}
+
 TEST(FitTool, NegativeAges) {
   const std::string csv = write("negative.csv", "k,age\n0,1\n1,-1\n");
   expectRefused("--input " + csv, 16, {csv + ":3", "-1", ">= 0"});

@@ -135,4 +135,131 @@ TEST(StabilityTool, StrayParamFileHasNoEffectAndASolverTimeoutIsAClearError) {
   EXPECT_NE(timeout.output.find("time limit"), std::string::npos) << timeout.output;
 }
 
+TEST(StabilityTool, ExpectedCostOfTheFourLoopsAndItsRefusals) {
+  const std::string out = ::testing::TempDir() + "/ncs_stab_cost.yaml";
+  const Outcome r =
+      runTool("--scenario " + kPaper + " --no-robustness --cost --Q '[[1, 0], [0, 0.5]]'" +
+              " --R '[[0.1]]' --W '[[0.02, 0.005], [0.005, 0.01]]' --output " + out + kFast);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("Expected cost J = E[x'Qx + u'Ru] per sample"), std::string::npos)
+      << r.output;
+  const std::string yaml = slurp(out);
+  // The figures docs/stability.md shows (test_expected_cost checks them against Monte Carlo).
+  for (const char* key :
+       {"cost:\n  delay_free: 1.3926", "  uncompensated: 3.1123", "  compensated: 1.5007",
+        "  consistent: 1.6346", "cost_weights:", "  W: [[0.02, 0.005], [0.005, 0.01]]"}) {
+    EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
+  }
+  // A gain that destabilizes the delayed loops: .inf, not a number.
+  const std::string unstable = ::testing::TempDir() + "/ncs_stab_cost_unstable.yaml";
+  std::ofstream(unstable) << "controller: {K: [[30.9, 10.14]], m: 3, horizon: 3}\n";
+  const std::string merged = ::testing::TempDir() + "/ncs_stab_cost_scenario.yaml";
+  {
+    std::string paper = slurp(kPaper);
+    const size_t at = paper.find("  K: [[10.3, 3.38]]");
+    ASSERT_NE(at, std::string::npos);
+    paper.replace(at, std::string("  K: [[10.3, 3.38]]").size(), "  K: [[30.9, 10.14]]");
+    std::ofstream(merged) << paper;
+  }
+  const std::string out2 = ::testing::TempDir() + "/ncs_stab_cost2.yaml";
+  ASSERT_EQ(runTool("--scenario " + merged + " --no-robustness --cost --output " + out2 + kFast)
+                .exit_code,
+            0);
+  EXPECT_NE(slurp(out2).find(": .inf"), std::string::npos) << slurp(out2);
+  // Refusals: W not PSD and wrong sizes (3), a weight without --cost or unreadable (2).
+  Outcome bad = runTool("--scenario " + kPaper + " --no-robustness --cost --W '[[1, 0], [0, -1]]'");
+  EXPECT_EQ(bad.exit_code, 3) << bad.output;
+  EXPECT_NE(bad.output.find("--W"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("positive semidefinite"), std::string::npos) << bad.output;
+  bad = runTool("--scenario " + kPaper + " --no-robustness --cost --Q '[[1]]'");
+  EXPECT_EQ(bad.exit_code, 3) << bad.output;
+  EXPECT_NE(bad.output.find("must be 2x2"), std::string::npos) << bad.output;
+  EXPECT_EQ(
+      runTool("--scenario " + kPaper + " --no-robustness --cost --R '[[1, 0], [0, 1]]'").exit_code,
+      3);
+  EXPECT_EQ(runTool("--scenario " + kPaper + " --no-robustness --W '[[1, 0], [0, 1]]'").exit_code,
+            2);
+  EXPECT_EQ(runTool("--scenario " + kPaper + " --no-robustness --cost --W 'nonsense'").exit_code,
+            2);
+}
+
+TEST(StabilityTool, WithoutUncertaintyTheExactTestDecidesAndAgreesWithTheSdp) {
+  // D, E1, E2 zero: (18) is the coupled Lyapunov inequality, decided by rho(T) without an SDP;
+  // --always-sdp solves it and gives the same verdict and gamma (capped at --gamma-max).
+  std::string paper = slurp(kPaper);
+  for (const char* key : {"  D: [[0.1, 0.0], [0.0, 0.1]]", "  E1: [[0.02, 0.17], [0.15, 0.12]]",
+                          "  E2: [[0.1], [0.09]]"}) {
+    const size_t at = paper.find(key);
+    ASSERT_NE(at, std::string::npos) << key;
+    const std::string k(key);
+    paper.replace(at, k.size(),
+                  k.substr(0, k.find(':') + 1) + (k[2] == 'D'   ? " [[0, 0], [0, 0]]"
+                                                  : k[3] == '1' ? " [[0, 0], [0, 0]]"
+                                                                : " [[0], [0]]"));
+  }
+  const std::string scenario = ::testing::TempDir() + "/ncs_stab_zero_uncertainty.yaml";
+  std::ofstream(scenario) << paper;
+  const std::string a = ::testing::TempDir() + "/ncs_stab_exact.yaml";
+  const std::string b = ::testing::TempDir() + "/ncs_stab_sdp.yaml";
+  const Outcome exact = runTool("--scenario " + scenario + " --gamma-max 4 --output " + a + kFast);
+  ASSERT_EQ(exact.exit_code, 0) << exact.output;
+  EXPECT_NE(exact.output.find("decided by the exact mean-square test (no SDP)"), std::string::npos)
+      << exact.output;
+  const Outcome sdp =
+      runTool("--scenario " + scenario + " --gamma-max 4 --always-sdp --output " + b + kFast);
+  ASSERT_EQ(sdp.exit_code, 0) << sdp.output;
+  for (const std::string key :
+       {"  status:", "  robustness_gamma:", "  robustness_capped:", "stable:"}) {
+    EXPECT_EQ(lineWith(slurp(a), key), lineWith(slurp(b), key)) << key;
+  }
+  EXPECT_EQ(lineWith(slurp(a), "  status:"), "  status: feasible");
+  EXPECT_EQ(lineWith(slurp(a), "  decided_by:"), "  decided_by: mean_square_test");
+  EXPECT_EQ(lineWith(slurp(b), "  decided_by:"), "  decided_by: sdp");
+  EXPECT_EQ(lineWith(slurp(a), "  robustness_solves:"), "  robustness_solves: 0");
+  // The scenario with controller.fallback_K given as @p gain (a YAML matrix), written to a file.
+  std::string withFallbackGain(const std::string& name, const std::string& gain) {
+    std::string text = slurp(kPaper);
+    const std::string line = "# fallback_K: [[10.3, 3.38]]";
+    text.replace(text.find(line), line.size(), "fallback_K: " + gain);
+    const std::string path = ::testing::TempDir() + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  TEST(StabilityTool, FallbackLoopRadiusAndAFallbackGainOfTheWrongSize) {
+    const std::string out = ::testing::TempDir() + "/ncs_stab_fallback.yaml";
+    // K_fb = K by default: rho(A - BK), whose square is the nominal mean-square radius of the
+    // compensated loop (docs/stability.md).
+    Outcome r = runTool("--scenario " + kPaper + " --no-robustness --output " + out + kFast);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("K_fb = controller.K (no controller.fallback_K)"), std::string::npos)
+        << r.output;
+    const std::string line = lineWith(r.output, "  rho(A - B K_fb) = ");
+    ASSERT_FALSE(line.empty()) << r.output;
+    const double rho = std::stod(line.substr(line.find('=') + 1));
+    EXPECT_NEAR(rho * rho, 0.843444, 1e-6) << line;
+    EXPECT_NE(line.find("-> stable"), std::string::npos) << line;
+    std::string yaml = slurp(out);
+    for (const char* key :
+         {"fallback_loop:", "  gain: controller.K", "  spectral_radius: 0.918", "  stable: true"}) {
+      EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
+    }
+    // K_fb = 0 leaves the open loop: rho(A) = 1.0013 + 0.05, not stable, and said so.
+    r = runTool("--scenario " + withFallbackGain("zero_fb.yaml", "[[0.0, 0.0]]") +
+                " --no-robustness --output " + out + kFast);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("K_fb = controller.fallback_K"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("rho(A - B K_fb) = 1.0513"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("-> NOT stable"), std::string::npos) << r.output;
+    yaml = slurp(out);
+    EXPECT_NE(yaml.find("  gain: controller.fallback_K"), std::string::npos) << yaml;
+    EXPECT_NE(yaml.find("  stable: false"), std::string::npos) << yaml;
+    // A gain that does not act on the model's state is refused: exit 3, key, value and rule.
+    r = runTool("--scenario " + withFallbackGain("wrong_fb.yaml", "[[1.0, 2.0, 3.0]]") + kFast);
+    EXPECT_EQ(r.exit_code, 3) << r.output;
+    EXPECT_NE(r.output.find("controller.fallback_K"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("1x3"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("must be 1x2"), std::string::npos) << r.output;
+  }
+
 }  // namespace

@@ -20,6 +20,7 @@
 
 #include <ros/network.h>
 #include <ros/ros.h>
+#include <std_msgs/Float64MultiArray.h>
 #include <xmlrpcpp/XmlRpc.h>
 
 #include <Eigen/Dense>
@@ -146,6 +147,24 @@ class LoopNodes {
     const pid_t r = waitpid(p, &status, WNOHANG);
     if (r == p) pids_[node] = -1;
     return r == 0;
+  }
+
+  /**
+   * @brief Waits up to @p timeout_s for @p node to exit and reaps it: its exit code (128 + the
+   *        signal when killed), or -1 when it still runs (or was not started).
+   */
+  int waitExit(const std::string& node, double timeout_s) {
+    const pid_t p = pid(node);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
+    int status = 0;
+    while (p > 0 && ros::WallTime::now() < deadline) {
+      if (waitpid(p, &status, WNOHANG) == p) {
+        pids_[node] = -1;  // reaped: its pid is no longer ours to signal
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      ros::WallDuration(0.02).sleep();
+    }
+    return -1;
   }
 
   /// Sends @p sig to the child and reaps it (SIGKILL after 5 s when it does not exit).
@@ -290,6 +309,34 @@ class LoopRecorder {
   std::vector<Received<ncs_compensation::ProxyEvent>> control_events_, measurement_events_;
   std::map<std::string, std::vector<Received<ncs_compensation::Counters>>> counters_;
   std::vector<ros::Subscriber> subs_;
+};
+
+/**
+ * @brief Every command the actuator of the loop in @p ns publishes (`<ns>/command`, the lab loop),
+ *        as received. Not part of LoopRecorder: this subscription counts as the topic's subscriber.
+ */
+class CommandRecorder {
+ public:
+  explicit CommandRecorder(const std::string& ns) {
+    ros::SubscribeOptions o = ros::SubscribeOptions::create<std_msgs::Float64MultiArray>(
+        ns + "/command", 10000,
+        [this](const std_msgs::Float64MultiArray::ConstPtr& m) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          commands_.push_back({*m, ros::WallTime::now()});
+        },
+        ros::VoidPtr(), nullptr);
+    o.transport_hints = ros::TransportHints().tcpNoDelay();
+    sub_ = ros::NodeHandle().subscribe(o);
+  }
+  std::vector<Received<std_msgs::Float64MultiArray>> commands() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return commands_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<Received<std_msgs::Float64MultiArray>> commands_;
+  ros::Subscriber sub_;
 };
 
 /// U(s..s+H|s) of a packet message as a q×(H+1) matrix (column j = U(s+j|s)).

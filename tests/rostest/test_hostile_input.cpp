@@ -142,9 +142,9 @@ class Injector {
         AppliedControl a;
         a.plant_session = g_plant_session;
         std::vector<uint8_t> ab = ncs_test::bytesOf(a);
-        // u's prefix: then age, source_k (int64) and held, deadline_miss, clipped, safe_state
-        // (bool)
-        ncs_test::patchU32(&ab, ab.size() - 24, claim);
+        // u's prefix: then age, source_k (int64), held, deadline_miss, clipped, safe_state
+        // (bool) and fallback (uint8)
+        ncs_test::patchU32(&ab, ab.size() - 25, claim);
         publish(actuator_applied_, ncs_test::rawAs<AppliedControl>(ab));
       }
       // Truncated: a well-formed measurement without its last 8 bytes.

@@ -5,7 +5,8 @@
 // (never a made-up state), u_prev = the actuator's value, the compensated loop regulating after a
 // push where the uncompensated one does worse on the same ages, at T = 60 ms with a faster gain the
 // compensated loop losing the pole where the consistent one holds it, the safe command after a
-// controller kill and the recovery, and bad configurations refused or counted.
+// controller kill and the recovery, the safe command as the last command when the actuator stops
+// (SIGINT), and bad configurations refused or counted. The fallbacks: test_lab_fallback.cpp.
 #include <cmath>
 #include <cstdio>
 
@@ -32,15 +33,7 @@ class LabLoop : public ncs_test::LoopFixture {
   }
   /// Waits for @p node to exit; its exit code, or -1 when it still runs after @p timeout_s.
   int exitCode(const std::string& node, double timeout_s) {
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout_s);
-    int status = 0;
-    while (ros::WallTime::now() < deadline) {
-      if (waitpid(loop_->pid(node), &status, WNOHANG) == loop_->pid(node)) {
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      ros::WallDuration(0.02).sleep();
-    }
-    return -1;
+    return loop_->waitExit(node, timeout_s);
   }
 };
 
@@ -211,6 +204,7 @@ TEST_F(LabLoop, AtSixtyMillisecondsCompensatedLosesThePoleConsistentHoldsIt) {
 TEST_F(LabLoop, ControllerKilledSafeCommandWithinHoldTimeoutThenRecovery) {
   const double hold_timeout_s = 0.5;
   makeLoop("/lab_safe");
+  ncs_test::CommandRecorder commands("/lab_safe");
   start(kLabOrder, 0.0);
   ASSERT_TRUE(waitForK(10, 20.0)) << "no measurements; logs in " << ncs_test::logDir();
   loop_->signal("controller", SIGKILL);
@@ -258,6 +252,16 @@ TEST_F(LabLoop, ControllerKilledSafeCommandWithinHoldTimeoutThenRecovery) {
   const auto counters = rec_->countersAfter("actuator", ros::WallTime::now(), 3.0);
   ASSERT_FALSE(counters.empty());
   EXPECT_EQ(counters.at("safe_state_entries"), 1u);
+  // SIGINT while it applies fresh packets again: the last command is the safe command
+  // (command_on_shutdown, default safe_command zeros).
+  const auto running = commands.commands();
+  ASSERT_FALSE(running.empty());
+  loop_->signal("actuator", SIGINT);
+  ros::WallDuration(0.3).sleep();  // the last message's way to this process
+  const auto stopped = commands.commands();
+  ASSERT_GT(stopped.size(), running.size()) << "no command when the actuator stopped";
+  EXPECT_EQ(stopped.back().msg.data, std::vector<double>{0.0}) << "the safe command comes last";
+  EXPECT_NE(running.back().msg.data.at(0), 0.0) << "the regulating command before it";
   std::printf(
       "safe stop: last fresh packet to safe command %.3f s (hold_timeout_s %.3f), controller kill "
       "to "

@@ -2,13 +2,12 @@
 // delay trace (ages > H for a stretch: hold-last, paper §3.3, then recovery with fresh packets
 // only), and loss bursts with duplication and reordering. Predictions come from the proxy's ground
 // truth (ProxyEvent) and the order the actuator received the packets in.
-#include <diagnostic_msgs/DiagnosticArray.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <set>
 
 #include "loop_fixture.h"
+#include "status_recorder.h"
 
 namespace ncs {
 namespace {
@@ -20,38 +19,10 @@ bool isLost(const ProxyEvent& e) {
   return e.decision.rfind("lost", 0) == 0 || e.decision == "trace_exhausted";
 }
 
-/// The statuses one node publishes on /diagnostics, with the test's receipt time.
-class StatusRecorder {
- public:
-  explicit StatusRecorder(std::string name) : name_(std::move(name)) {
-    sub_ = ros::NodeHandle().subscribe<diagnostic_msgs::DiagnosticArray>(
-        "/diagnostics", 100, [this](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          for (const auto& s : m->status)
-            if (s.name == name_) statuses_.push_back({s, ros::WallTime::now()});
-        });
-  }
-  std::vector<ncs_test::Received<diagnostic_msgs::DiagnosticStatus>> statuses() const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return statuses_;
-  }
-
- private:
-  std::string name_;
-  mutable std::mutex mutex_;
-  std::vector<ncs_test::Received<diagnostic_msgs::DiagnosticStatus>> statuses_;
-  ros::Subscriber sub_;
-};
-
-std::string valueOf(const diagnostic_msgs::DiagnosticStatus& s, const std::string& key) {
-  for (const auto& kv : s.values)
-    if (kv.key == key) return kv.value;
-  return "";
-}
-
 TEST_F(NetworkFaults, CollapseHoldsTheLastInputThenRecoversWithFreshPacketsOnly) {
   makeLoop("/nf_collapse", "collapse");
-  StatusRecorder diagnostics("nf_collapse/actuator: loop");  // diagnostic_updater: "<node>: <task>"
+  ncs_test::StatusRecorder diagnostics(
+      "nf_collapse/actuator: loop");  // diagnostic_updater: "<node>: <task>"
   start(ncs_test::defaultOrder(), 0.0);
   ASSERT_TRUE(waitRunComplete()) << "the run did not complete; logs in " << ncs_test::logDir();
   EXPECT_TRUE(allUp()) << "every node keeps running";
@@ -140,16 +111,16 @@ TEST_F(NetworkFaults, CollapseHoldsTheLastInputThenRecoversWithFreshPacketsOnly)
       ok_after = &s;
   }
   ASSERT_NE(first_error, nullptr) << statuses.size() << " actuator statuses, none ERROR";
-  EXPECT_EQ(valueOf(first_error->msg, "hold state"), "holding");
-  EXPECT_EQ(std::atoll(valueOf(first_error->msg, "held since k").c_str()), stretch_start);
+  EXPECT_EQ(ncs_test::valueOf(first_error->msg, "hold state"), "holding");
+  EXPECT_EQ(std::atoll(ncs_test::valueOf(first_error->msg, "held since k").c_str()), stretch_start);
   // The status is made on the diagnostics thread just after the crossing: the stretch has grown
   // by at most the instants ticked meanwhile.
-  const double held_for_s = std::atof(valueOf(first_error->msg, "held for s").c_str());
+  const double held_for_s = std::atof(ncs_test::valueOf(first_error->msg, "held for s").c_str());
   EXPECT_GT(held_for_s, hold_error_s);
   const double latency_s = (first_error->at - error_applied_at).toSec();
   EXPECT_LT(latency_s, 0.5) << "ERROR came with the periodic update, not at the crossing";
   ASSERT_NE(ok_after, nullptr) << "no OK status after the ERROR";
-  EXPECT_EQ(valueOf(ok_after->msg, "hold state"), "applying");
+  EXPECT_EQ(ncs_test::valueOf(ok_after->msg, "hold state"), "applying");
   std::printf(
       "diagnostics: hold from k = %ld, hold_error_s = %g s crossed at k = %ld; ERROR received %.1f "
       "ms "

@@ -6,7 +6,11 @@
 #   <name>_roslaunch_check:  roslaunch-check (roslaunch's own validator, as
 #                            roslaunch_add_file_check runs it) finds every node executable and
 #                            every package used in the package's package.xml (test_depend counts
-#                            for .test files).
+#                            for .test files);
+#   <name>_takes_use_sim_time: a launch file (not a .test) has the arg use_sim_time and with
+#                            use_sim_time:=true sets /use_sim_time to true (docs/ros_loop.md);
+#   <name>_setpoint_topic:   a launch file's controllers subscribe their set-point on the
+#                            documented <ns>/controller/setpoint (launch_setpoint_topic.py).
 # Usage: test_launch_files.sh JUNIT_XML SOURCE_ROOT (needs the workspace environment).
 set -u
 xml="$1"
@@ -42,10 +46,23 @@ lists_nodes() {  # file
   out="$(roslaunch --nodes "$1" "${args[@]}" 2>&1)" || { echo "$out"; return 1; }
   echo "$out" | grep -q '^/' || { echo "no node listed: $out"; return 1; }
 }
+takes_use_sim_time() {  # file
+  local args out
+  mapfile -t args < <(required_args "$1")
+  out="$(roslaunch --dump-params "$1" use_sim_time:=true "${args[@]}" 2>&1)" || { echo "$out"; return 1; }
+  echo "$out" | grep -qx '/use_sim_time: true' ||
+    { echo "use_sim_time:=true does not set /use_sim_time: true (no arg use_sim_time?)"; return 1; }
+}
+setpoint_topic() {  # file
+  local args
+  mapfile -t args < <(required_args "$1")
+  "$PY" "$here/launch_setpoint_topic.py" "$1" "${args[@]}"
+}
 roslaunch_check() {  # file, options...
   local file="$1"; shift
-  local out
-  out="$("$PY" "$check_script" "$@" -o "$work/check.xml" "$file" 2>&1)" || { echo "$out"; return 1; }
+  local out report
+  report="$(mktemp "$work/check.XXXXXX")"  # one per job: the checks run side by side
+  out="$("$PY" "$check_script" "$@" -o "$report" "$file" 2>&1)" || { echo "$out"; return 1; }
 }
 
 files=()
@@ -53,12 +70,46 @@ for f in "$root"/launch_scripts/launch/*.launch "$root"/tests/bench/*.launch "$r
   [ -e "$f" ] && files+=("$f")
 done
 [ ${#files[@]} -gt 0 ] || { check found_launch_files false; write_junit "$xml" launch_files; exit; }
+# Both checks of a file in a job of their own, $(nproc) at a time (each is a few Python start-ups
+# and nothing here runs in real time); the cases are recorded afterwards, in file order.
+one_file() {  # file, name
+  lists_nodes "$1" >"$work/$2.nodes.out" 2>&1
+  echo $? >"$work/$2.nodes.rc"
+  local opts=(-i)
+  [[ "$1" == *.test ]] && opts+=(-t)
+  roslaunch_check "$1" "${opts[@]}" >"$work/$2.check.out" 2>&1
+  echo $? >"$work/$2.check.rc"
+  if [[ "$1" == *.launch ]]; then
+    takes_use_sim_time "$1" >"$work/$2.sim.out" 2>&1
+    echo $? >"$work/$2.sim.rc"
+    setpoint_topic "$1" >"$work/$2.setpoint.out" 2>&1
+    echo $? >"$work/$2.setpoint.rc"
+  fi
+}
+names=()
 for f in "${files[@]}"; do
   name="$(echo "${f#"$root"/}" | tr ./ __)"
-  check "${name}_lists_nodes" lists_nodes "$f"
-  opts=(-i)
-  [[ "$f" == *.test ]] && opts+=(-t)
-  check "${name}_roslaunch_check" roslaunch_check "$f" "${opts[@]}"
+  names+=("$name")
+  while [ "$(jobs -rp | wc -l)" -ge "$(nproc)" ]; do wait -n; done
+  one_file "$f" "$name" &
+done
+wait
+recorded() { cat "$1.out"; return "$(cat "$1.rc")"; }
+for name in "${names[@]}"; do
+  check "${name}_lists_nodes" recorded "$work/$name.nodes"
+  check "${name}_roslaunch_check" recorded "$work/$name.check"
+  [ ! -e "$work/$name.sim.rc" ] || check "${name}_takes_use_sim_time" recorded "$work/$name.sim"
+  [ ! -e "$work/$name.setpoint.rc" ] || check "${name}_setpoint_topic" recorded "$work/$name.setpoint"
 done
 
+# lab_loop.launch's variant is any ROS name: the nodes run under it and the logger logs that loop.
+lab_variant() {
+  local file="$root/launch_scripts/launch/lab_loop.launch" params nodes
+  params="$(roslaunch --dump-params "$file" variant:=lab/arm1 2>&1)" || { echo "$params"; return 1; }
+  nodes="$(roslaunch --nodes "$file" variant:=lab/arm1 2>&1)" || { echo "$nodes"; return 1; }
+  echo "$params" | grep -qx -- '- namespace: /lab/arm1' ||
+    { echo "variant:=lab/arm1: the logger does not log /lab/arm1:"; echo "$params" | grep -A3 loops; return 1; }
+  echo "$nodes" | grep -qx '/lab/arm1/sensor' || { echo "variant:=lab/arm1: nodes $nodes"; return 1; }
+}
+check lab_loop_variant_is_any_ros_name lab_variant
 write_junit "$xml" launch_files

@@ -55,6 +55,8 @@ node_case m_negative controller/m "-1" "controller.m: value -1 is invalid: must 
 node_case horizon_below_m controller/horizon "1" \
   "controller.horizon: value 1 is invalid: must be >= m = 3 (the packet must cover every normal age)"
 node_case nan_gain controller/K "[[10.3, .nan]]" "controller.K[0][1]: value 'nan' is invalid: must be finite"
+node_case fallback_gain_size controller/fallback_K "[[10.3]]" \
+  "controller.fallback_K: value 1x1 is invalid: must be 1x2 (inputs x states), like controller.K: it acts on the same state"
 rosparam delete /scenario >/dev/null 2>&1; rosparam load "$scenario" /scenario
 
 # Node-private parameters, each with its own rule.
@@ -73,6 +75,14 @@ private_case mode_unknown "$bin/actuator_node" /actuator/mode "bogus" \
   "mode: value 'bogus' is invalid: must be compensated, uncompensated or consistent"
 private_case silence_below_one "$bin/actuator_node" /actuator/plant_silence_periods "0.5" \
   "plant_silence_periods: value 0.500000 is invalid: must be >= 1"
+private_case fallback_unknown "$bin/actuator_node" /actuator/fallback "pray" \
+  "fallback: value 'pray' is invalid: must be safe_command, hold_last or local_feedback"
+private_case fallback_without_hold_timeout "$bin/actuator_node" /actuator/fallback "local_feedback" \
+  "fallback: value local_feedback with hold_timeout_s 0 is invalid: the fallback is entered after hold_timeout_s without a fresh packet; with 0 (hold without limit) it could never engage: set hold_timeout_s > 0"
+private_case command_on_shutdown_unknown "$bin/actuator_node" /actuator/command_on_shutdown "zeros" \
+  "command_on_shutdown: value 'zeros' is invalid: must be safe_command or none"
+private_case command_watch_zero "$bin/actuator_node" /actuator/command_subscriber_timeout_s "0.0" \
+  "command_subscriber_timeout_s: value 0.000000 is invalid: must be in (0, 3600) s"
 rosparam set /run_logger/output_dir "$work/out"
 private_case timeout_negative "$bin/run_logger_node" /run_logger/timeout_s "-2.0" \
   "timeout_s: value -2.000000 is invalid: must be >= 0 s (0: no timeout)"

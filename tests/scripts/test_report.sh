@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # ncs report and ncs watch on a recorded run of the paper scenario: `ncs report` turns the bag
 # into the same CSV files as the live run, byte for byte (bag_to_results shares RunRecorder with
-# run_logger_node), writes summary.md and the PNG plots; `ncs watch` prints one line per variant
-# while the bag is played. Usage: test_report.sh JUNIT_XML (catkin_run_tests_target; needs the
+# run_logger_node), writes summary.md and the PNG plots, also from a bag of an older
+# AppliedControl version (as it is, and after `rosbag fix`); `ncs watch` prints one line per
+# variant while the bag is played. Usage: test_report.sh JUNIT_XML (catkin_run_tests_target; needs the
 # workspace environment). One JUnit test case per check.
 set -u
 xml="$1"
@@ -39,6 +40,28 @@ check summary_md_has_fit grep -q "^| 1 | 2 |" "$work/live/report/summary.md"
 # A second report of the same bag gives the same files again.
 check report_is_repeatable bash -c "'$root/launch_scripts/ncs' report --no-build '$work/live/ncs.bag' \
   --out '$work/again' > /dev/null 2>&1 && for f in ${files[*]}; do cmp '$work/live/report/'\$f '$work/again/'\$f || exit 1; done"
+# A bag of an older run: the same bag with AppliedControl in version 1 (before `fallback`; its
+# definition from the migration rule). ncs report reads it as it is (bag_to_results and the fit:
+# the same CSVs), and `rosbag fix` with the rule upgrades it to version 2 (the same CSVs again).
+rule="$(rospack find ncs_compensation)/migration_rules/AppliedControl.bmr"
+check version_one_bag_written bash -c "/usr/bin/python3 - '$work/live/ncs.bag' '$work/v1.bag' '$rule' <<'PY'
+import re, sys, genpy.dynamic, rosbag
+text = re.search(r'old_full_text = \"\"\"\n(.*?)\"\"\"', open(sys.argv[3]).read(), re.S).group(1)
+V1 = genpy.dynamic.generate_dynamic('ncs_compensation/AppliedControl', text)['ncs_compensation/AppliedControl']
+assert V1._md5sum == '4a33a2adec45329ad61ecf413cd8aba1', V1._md5sum
+with rosbag.Bag(sys.argv[1]) as bag, rosbag.Bag(sys.argv[2], 'w') as out:
+    for topic, m, t in bag.read_messages():
+        if m._type == 'ncs_compensation/AppliedControl':
+            m = V1(**{f: getattr(m, f) for f in V1.__slots__})
+        out.write(topic, m, t)
+PY"
+check report_of_version_one_bag bash -c "'$root/launch_scripts/ncs' report --no-build '$work/v1.bag' \
+  --out '$work/v1' > '$work/v1.log' 2>&1 && for f in ${files[*]}; do cmp '$work/live/report/'\$f '$work/v1/'\$f || exit 1; done && \
+  grep -q '^| 1 | 2 |' '$work/v1/summary.md'"
+check rosbag_fix_upgrades_version_one bash -c "rosbag fix '$work/v1.bag' '$work/fixed.bag' '$rule' > '$work/fix.log' 2>&1 && \
+  rosbag info '$work/fixed.bag' | grep -v 4a33a2adec45329ad61ecf413cd8aba1 | grep -q 'ncs_compensation/AppliedControl \[' && \
+  '$root/launch_scripts/ncs' report --no-build '$work/fixed.bag' --out '$work/fixed' > /dev/null 2>&1 && \
+  for f in ${files[*]}; do cmp '$work/live/report/'\$f '$work/fixed/'\$f || exit 1; done"
 # Loops by name: the bag's /compensated and /uncompensated topics moved to /lab/robot1/... and
 # /lab/robot2/...; `ncs report --loop NS:ROLE` writes each loop under its namespace, the same bytes.
 check named_loops_bag bash -c "/usr/bin/python3 - '$work/live/ncs.bag' '$work/named.bag' <<'PY'

@@ -6,6 +6,9 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/common/yaml_reader.h"
+
 namespace ncs {
 
 CliArgs::CliArgs(int argc, char** argv, const std::set<std::string>& with_value,
@@ -124,6 +127,17 @@ std::vector<int64_t> parseIntegerSet(const std::string& spec, const std::string&
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
+}
+
+Eigen::MatrixXd matrixOption(const CliArgs& args, const std::string& name) {
+  if (!args.has(name)) return Eigen::MatrixXd();
+  const std::string text = args.get(name, "");
+  try {
+    return YamlReader::fromString("M: " + text, "--" + name).getMatrix("M");
+  } catch (const ConfigError& e) {
+    throw UsageError("--" + name + ": '" + text + "' is not a matrix [[a, b], [c, d]] (" +
+                     e.rule() + ")");
+  }
 }
 
 }  // namespace ncs

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "ncs_compensation/common/config_error.h"
+
 namespace ncs {
 
 std::string shapeString(const Eigen::MatrixXd& m) {
@@ -54,6 +56,22 @@ double spectralNorm(const Eigen::MatrixXd& m) {
 double spectralRadius(const Eigen::MatrixXd& m) {
   if (m.size() == 0) return 0.0;
   return Eigen::EigenSolver<Eigen::MatrixXd>(m, false).eigenvalues().cwiseAbs().maxCoeff();
+}
+
+void requireSymmetricSemidefinite(const Eigen::MatrixXd& M, const std::string& where,
+                                  bool definite) {
+  const int n = static_cast<int>(M.rows());
+  if (M.cols() != n || n == 0) throw ConfigError(where, shapeString(M), "must be square");
+  if (!M.allFinite() ||
+      (M - M.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + M.cwiseAbs().maxCoeff())) {
+    throw ConfigError(where, matrixString(M), "must be symmetric with finite entries");
+  }
+  const double min_eig =
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues()(0);
+  if (definite ? !(min_eig > 0.0) : !(min_eig >= -1e-12)) {
+    throw ConfigError(where, matrixString(M),
+                      definite ? "must be positive definite" : "must be positive semidefinite");
+  }
 }
 
 }  // namespace ncs

@@ -1,6 +1,7 @@
 #include "ncs_compensation/design/design_gain_tool.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -28,6 +29,7 @@ const char* kUsage =
     "usage: design_gain --scenario FILE --output gain.yaml [--chain fit.yaml] [--Q M] [--R M]\n"
     "                   [--search] [--max-evaluations N] [--formulation derived|paper|consistent]\n"
     "                   [--seeds SPEC] [--solver-timeout S] [--gamma-max G] [--gamma-tol T]\n"
+    "                   [--objective gamma|cost] [--W M]\n"
     "  --scenario FILE        plant, K, m and delay chain (see config/paper_scenario.yaml)\n"
     "  --output FILE          gain.yaml: K, ms_radius, gamma (load it as controller.K: {file: "
     "..})\n"
@@ -35,7 +37,12 @@ const char* kUsage =
     "                         scenario's delay section\n"
     "  --Q M, --R M           LQR weights as [[..],[..]] on the model state / input\n"
     "                         (default: identity of the model's state size / of q)\n"
-    "  --search               maximize the robustness margin gamma of (18) from the LQR gain\n"
+    "  --search               search from the LQR gain for the best --objective\n"
+    "  --objective O          gamma (default: the largest robustness margin of (18)) or cost\n"
+    "                         (the smallest stationary E[x'Qx + u'Ru] per sample of the loop,\n"
+    "                         with the LQR weights Q, R and process noise W; no SDP per step)\n"
+    "  --W M                  process-noise covariance per sample on the model state for the cost\n"
+    "                         (default: identity)\n"
     "  --max-evaluations N    gamma evaluations of the search, the start's included (default 40)\n"
     "  --formulation F        derived (default), paper or consistent (the consistent actuator's\n"
     "                         loop, also for the IAE), for the radius and gamma\n"
@@ -49,22 +56,11 @@ const char* kUsage =
     "exit codes: 0 written, 2 usage, 3 config, 4 I/O, 5 internal, 6 solver failure,\n"
     "  7 out of memory\n";
 
-Eigen::MatrixXd matrixOption(const CliArgs& args, const std::string& name) {
-  if (!args.has(name)) return Eigen::MatrixXd();
-  const std::string text = args.get(name, "");
-  try {
-    return YamlReader::fromString("M: " + text, "--" + name).getMatrix("M");
-  } catch (const ConfigError& e) {
-    throw UsageError("--" + name + ": '" + text + "' is not a matrix [[a, b], [c, d]] (" +
-                     e.rule() + ")");
-  }
-}
-
 /// One row of the comparison: a gain, its verdicts and its IAE on the common ages.
 struct GainRow {
   std::string label;
   GainEvaluation eval;
-  std::string lmi_status;  ///< (18) at the model's uncertainty (γ = 1)
+  LmiVerdict lmi_status = LmiVerdict::kInconclusive;  ///< (18) at the model's uncertainty (γ = 1)
   double iae_seed = 0.0, iae_mean = 0.0;
 };
 
@@ -85,11 +81,6 @@ std::string brief(const Eigen::MatrixXd& m) {
   return out + "]";
 }
 
-// The loop the gain will run in: the consistent actuator's for its formulation, else the paper's.
-Variant loopOf(Formulation formulation) {
-  return formulation == Formulation::kConsistent ? Variant::kConsistent : Variant::kCompensated;
-}
-
 double loopIae(const Scenario& s, uint64_t seed, Variant variant) {
   return computeMetrics(simulateLoop(variant, s.plantModel(), s.predictor(), s.setpoint,
                                      s.sampleAges(seed), s.loopOptions()))
@@ -99,12 +90,21 @@ double loopIae(const Scenario& s, uint64_t seed, Variant variant) {
 GainRow makeRow(const std::string& label, const GainEvaluation& eval, const Scenario& scenario,
                 const MarkovChain& chain, const GainSearchOptions& options,
                 const std::vector<int64_t>& seeds) {
-  GainRow row{label, eval, "", 0.0, 0.0};
+  GainRow row{label, eval, LmiVerdict::kInconclusive, 0.0, 0.0};
   const Scenario s = withGain(scenario, eval.K, "design_gain: " + label + " K");
+  if (options.objective == GainObjective::kCost) {
+    // The search ran without SDPs; each reported gain still gets its γ.
+    GainSearchOptions gamma = options;
+    gamma.objective = GainObjective::kGamma;
+    const GainEvaluation g = evaluateGain(scenario, chain, eval.K, gamma);
+    row.eval.gamma = g.gamma;
+    row.eval.capped = g.capped;
+    row.eval.solves = g.solves;
+  }
   const ExtendedModel model(s.plant, eval.K, s.m, options.formulation, label);
   row.lmi_status =
       solveLmiMargin(makeLmiData(model, chain), options.sdp, options.robustness.verdict).status;
-  const Variant variant = loopOf(options.formulation);
+  const Variant variant = designedLoop(options.formulation);
   row.iae_seed = loopIae(s, s.seed, variant);
   for (int64_t seed : seeds) row.iae_mean += loopIae(s, static_cast<uint64_t>(seed), variant);
   row.iae_mean /= static_cast<double>(seeds.size());
@@ -112,8 +112,7 @@ GainRow makeRow(const std::string& label, const GainEvaluation& eval, const Scen
 }
 
 void writeGainYaml(const std::string& path, const GainRow& row, const std::string& scenario,
-                   const std::string& chain, Formulation formulation, const Eigen::MatrixXd& Q,
-                   const Eigen::MatrixXd& R, int evaluations) {
+                   const std::string& chain, const GainSearchOptions& options, int evaluations) {
   YAML::Emitter out;
   out << YAML::BeginMap;
   out << YAML::Key << "K" << YAML::Value;
@@ -121,13 +120,20 @@ void writeGainYaml(const std::string& path, const GainRow& row, const std::strin
   out << YAML::Key << "ms_radius" << YAML::Value << formatDouble(row.eval.ms_radius);
   out << YAML::Key << "gamma" << YAML::Value << formatDouble(row.eval.gamma);
   out << YAML::Key << "gamma_capped" << YAML::Value << row.eval.capped;
-  out << YAML::Key << "formulation" << YAML::Value << toString(formulation);
-  out << YAML::Key << "lmi_status" << YAML::Value << row.lmi_status;
+  out << YAML::Key << "formulation" << YAML::Value << toString(options.formulation);
+  out << YAML::Key << "objective" << YAML::Value << toString(options.objective);
+  if (options.objective == GainObjective::kCost) {
+    out << YAML::Key << "cost" << YAML::Value
+        << (std::isfinite(row.eval.cost) ? formatDouble(row.eval.cost) : std::string(".inf"));
+    out << YAML::Key << "W" << YAML::Value;
+    emitMatrix(out, options.cost.W);
+  }
+  out << YAML::Key << "lmi_status" << YAML::Value << toString(row.lmi_status);
   out << YAML::Key << "design" << YAML::Value << row.label;
   out << YAML::Key << "Q" << YAML::Value;
-  emitMatrix(out, Q);
+  emitMatrix(out, options.cost.Q);
   out << YAML::Key << "R" << YAML::Value;
-  emitMatrix(out, R);
+  emitMatrix(out, options.cost.R);
   out << YAML::Key << "evaluations" << YAML::Value << evaluations;
   out << YAML::Key << "scenario" << YAML::Value << scenario;
   out << YAML::Key << "chain" << YAML::Value << chain;
@@ -170,6 +176,10 @@ int run(const CliArgs& args, std::ostream& out) {
     if (s < 0) throw UsageError("--seeds: seeds must be >= 0, got " + std::to_string(s));
   }
   const Eigen::MatrixXd Q_arg = matrixOption(args, "Q"), R_arg = matrixOption(args, "R");
+  const Eigen::MatrixXd W_arg = matrixOption(args, "W");
+  options.objective = parseGainObjective(args.get("objective", "gamma"), "--objective");
+  if (args.has("W") && options.objective != GainObjective::kCost)
+    throw UsageError("--W goes with --objective cost");
 
   const Scenario scenario = loadScenario(scenario_path);
   MarkovChain chain = scenario.age_chain;
@@ -185,6 +195,8 @@ int run(const CliArgs& args, std::ostream& out) {
   const Eigen::MatrixXd Q = Q_arg.size() ? Q_arg : Eigen::MatrixXd::Identity(n, n);
   const Eigen::MatrixXd R = R_arg.size() ? R_arg : Eigen::MatrixXd::Identity(q, q);
   const Eigen::MatrixXd K_lqr = lqrGain(scenario, Q, R);
+  options.cost = CostWeights{Q, R, W_arg.size() ? W_arg : Eigen::MatrixXd::Identity(n, n)};
+  if (options.objective == GainObjective::kCost) checkCostWeights(options.cost, n, q, "--");
 
   std::vector<GainRow> rows;
   rows.push_back(makeRow("scenario", evaluateGain(scenario, chain, scenario.K, options), scenario,
@@ -211,24 +223,31 @@ int run(const CliArgs& args, std::ostream& out) {
       << "  formulation     " << toString(options.formulation) << "\n"
       << "  LQR weights     Q = " << matrixString(Q) << ", R = " << matrixString(R) << "\n";
   if (args.has("search"))
-    out << "  search          " << used << " gamma evaluations from the LQR gain\n";
-  out << "  IAE             " << toString(loopOf(options.formulation)) << " loop, seed "
+    out << "  search          " << used << " evaluations of " << toString(options.objective)
+        << " from the LQR gain\n";
+  if (options.objective == GainObjective::kCost)
+    out << "  cost            J = E[x'Qx + u'Ru] per sample of the "
+        << toString(designedLoop(options.formulation))
+        << " loop, process noise W = " << matrixString(options.cost.W) << "\n";
+  out << "  IAE             " << toString(designedLoop(options.formulation)) << " loop, seed "
       << scenario.seed << " and mean over seeds " << seeds_spec << ", the same ages for every K\n";
   size_t width = 4;
   for (const GainRow& r : rows) width = std::max(width, brief(r.eval.K).size() + 2);
   out << std::left << "  " << std::setw(10) << "gain" << std::setw(width) << "K" << std::setw(11)
       << "ms_radius" << std::setw(14) << "(18) at g=1" << std::setw(10) << "gamma" << std::setw(10)
       << "IAE seed"
-      << "IAE mean\n";
+      << "IAE mean" << (options.objective == GainObjective::kCost ? "  J" : "") << "\n";
   for (const GainRow& r : rows) {
     out << "  " << std::setw(10) << r.label << std::setw(width) << brief(r.eval.K) << std::setw(11)
-        << brief(r.eval.ms_radius) << std::setw(14) << r.lmi_status << std::setw(10)
+        << brief(r.eval.ms_radius) << std::setw(14) << toString(r.lmi_status) << std::setw(10)
         << (brief(r.eval.gamma) + (r.eval.capped ? "+" : "")) << std::setw(10) << brief(r.iae_seed)
-        << brief(r.iae_mean) << "\n";
+        << brief(r.iae_mean);
+    if (options.objective == GainObjective::kCost) out << "  " << brief(r.eval.cost);
+    out << "\n";
   }
   std::string scenario_file = scenario.source;
   if (!scenario_file.empty() && scenario_file.back() == ':') scenario_file.pop_back();
-  writeGainYaml(output, rows.back(), scenario_file, chain_source, options.formulation, Q, R, used);
+  writeGainYaml(output, rows.back(), scenario_file, chain_source, options, used);
   out << "wrote " << output << " (" << chosen_label << " gain)\n";
   return kExitOk;
 }
@@ -239,7 +258,7 @@ int runDesignGain(int argc, char** argv, std::ostream& out, std::ostream& err) {
   const auto body = [&out](int count, char** values) {
     const CliArgs args(count, values,
                        {"scenario", "chain", "Q", "R", "output", "max-evaluations", "formulation",
-                        "seeds", "solver-timeout", "gamma-max", "gamma-tol"},
+                        "seeds", "solver-timeout", "gamma-max", "gamma-tol", "objective", "W"},
                        {"search", "help"});
     if (args.has("help")) {
       out << kUsage;

@@ -11,6 +11,24 @@
 
 namespace ncs {
 
+std::string toString(GainObjective objective) {
+  return objective == GainObjective::kCost ? "cost" : "gamma";
+}
+
+GainObjective parseGainObjective(const std::string& text, const std::string& where) {
+  if (text == "gamma") return GainObjective::kGamma;
+  if (text == "cost") return GainObjective::kCost;
+  throw ConfigError(where, "'" + text + "'", "must be 'gamma' or 'cost'");
+}
+
+Variant designedLoop(Formulation formulation) {
+  return formulation == Formulation::kConsistent ? Variant::kConsistent : Variant::kCompensated;
+}
+
+double score(const GainEvaluation& e, GainObjective objective) {
+  return objective == GainObjective::kCost ? -e.cost : e.gamma;
+}
+
 Eigen::MatrixXd lqrGain(const Scenario& scenario, const Eigen::MatrixXd& Q,
                         const Eigen::MatrixXd& R) {
   const int n = scenario.plant.stateSize(), q = scenario.plant.inputSize();
@@ -29,12 +47,7 @@ Scenario withGain(const Scenario& scenario, const Eigen::MatrixXd& K, const std:
         "must be " + std::to_string(q) + "x" + std::to_string(n) + " (inputs x model states)");
   }
   s.K_given = K;
-  if (s.isContinuous()) {
-    s.discretize(where);  // K on x alone becomes [K 0]; N = auto follows K
-    return s;
-  }
-  s.K = K;
-  if (s.feedforward_auto) s.N = computeFeedforward(s.plant.A, s.plant.B, s.plant.C, s.K, where);
+  s.resolveModel(where);  // K on x alone becomes [K 0] on an augmented model; N = auto follows K
   return s;
 }
 
@@ -46,6 +59,13 @@ GainEvaluation evaluateGain(const Scenario& scenario, const MarkovChain& chain,
   if (!where.empty() && where.back() == ':') where.pop_back();
   const ExtendedModel model(scenario.plant, K, scenario.m, options.formulation, where);
   e.ms_radius = meanSquareStability(nominalModes(model, chain), chain, options.ms_method).radius;
+  if (options.objective == GainObjective::kCost) {
+    e.cost = stationaryCost(noisyLoopModel(designedLoop(options.formulation), scenario.plant, K,
+                                           scenario.m, chain),
+                            chain, options.cost)
+                 .cost;
+    return e;
+  }
   // A gain that destabilizes the nominal loop has no margin: no CSDP solve for it.
   if (!(e.ms_radius < 1.0)) return e;
   const RobustnessResult r = robustnessMargin(scenario.plant, K, scenario.m, options.formulation,
@@ -78,7 +98,7 @@ GainSearchResult searchGain(const Scenario& scenario, const MarkovChain& chain,
         K(i) += sign * step * base(i);
         const GainEvaluation e = evaluateGain(scenario, chain, K, options);
         ++out.evaluations;
-        if (e.gamma > out.best.gamma) {
+        if (score(e, options.objective) > score(out.best, options.objective)) {
           out.best = e;
           ++out.improvements;
           improved = true;

@@ -7,25 +7,6 @@
 #include "ncs_compensation/common/matrix_format.h"
 
 namespace ncs {
-namespace {
-
-void requireSymmetric(const Eigen::MatrixXd& M, const std::string& where, bool definite) {
-  const int n = static_cast<int>(M.rows());
-  if (M.cols() != n) throw ConfigError(where, shapeString(M), "must be square");
-  if (!M.allFinite() ||
-      (M - M.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + M.cwiseAbs().maxCoeff())) {
-    throw ConfigError(where, matrixString(M), "must be symmetric with finite entries");
-  }
-  const double min_eig =
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues()(0);
-  if (definite ? !(min_eig > 0.0) : !(min_eig >= -1e-12)) {
-    throw ConfigError(where, matrixString(M),
-                      definite ? "must be positive definite" : "must be positive semidefinite");
-  }
-}
-
-}  // namespace
-
 LqrResult discreteLqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                       const Eigen::MatrixXd& R) {
   const Eigen::Index n = A.rows(), q = B.cols();
@@ -37,8 +18,8 @@ LqrResult discreteLqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const 
     throw ConfigError("--Q", shapeString(Q), "must be n x n with n = " + std::to_string(n));
   if (R.rows() != q)
     throw ConfigError("--R", shapeString(R), "must be q x q with q = " + std::to_string(q));
-  requireSymmetric(Q, "--Q", false);
-  requireSymmetric(R, "--R", true);
+  requireSymmetricSemidefinite(Q, "--Q", false);
+  requireSymmetricSemidefinite(R, "--R", true);
   LqrResult out;
   Eigen::MatrixXd X = Q;
   for (out.iterations = 1; out.iterations <= 100000; ++out.iterations) {

@@ -108,10 +108,13 @@ class CsvAgeParser {
     const char* age_end = nullptr;
     const char* k_begin = nullptr;
     const char* k_end = nullptr;
+    const char* held_begin = nullptr;
+    const char* held_end = nullptr;
     for (const char* p = begin;; ++p) {
       if (p == end || *p == ',') {
         if (field == age_column_) age_begin = field_begin, age_end = p;
         if (field == k_column_) k_begin = field_begin, k_end = p;
+        if (field == held_column_) held_begin = field_begin, held_end = p;
         ++field;
         if (p == end) break;
         field_begin = p + 1;
@@ -124,6 +127,14 @@ class CsvAgeParser {
     const int64_t age = value(age_begin, age_end, options_.column, line_number);
     const int64_t k =
         k_column_ >= 0 ? value(k_begin, k_end, options_.k_column, line_number) : line_number;
+    // A run's ages.csv (docs/results_contract.md) logs the instants before the first packet as
+    // age -1 with held = 1: no age was observed there. With k given, skipping them leaves a gap
+    // that no transition crosses; they are counted, not fitted. A -1 anywhere else stays refused.
+    if (age == -1 && held_column_ >= 0 && k_column_ >= 0 &&
+        value(held_begin, held_end, "held", line_number) == 1) {
+      ++tally_.no_packet;
+      return;
+    }
     tally_.add(k, age, line_number);
   }
 
@@ -176,6 +187,7 @@ class CsvAgeParser {
     for (int i = 0; i < columns_; ++i) {
       if (names[i] == options_.column) age_column_ = i;
       if (names[i] == options_.k_column) k_column_ = i;
+      if (names[i] == "held") held_column_ = i;
       list += (i ? ", " : "") + names[i];
     }
     if (age_column_ < 0) {
@@ -206,6 +218,7 @@ class CsvAgeParser {
   CsvAgeOptions options_;
   AgeTally tally_;
   int columns_ = 0, age_column_ = -1, k_column_ = -1;
+  int held_column_ = -1;  // a run's ages.csv: `held` marks the instants without a packet
   int64_t pending_blank_ = 0;
 };
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
@@ -329,7 +330,8 @@ MarkovFitResult fitMarkovChain(const TransitionStatistics& stats, const MarkovFi
   const double scale =
       std::max(1.0, static_cast<double>(stats.n_transitions) +
                         options.prior_alpha * static_cast<double>(prior_entries.count()));
-  auto* function = new SimplexRowsFunction(objective, fixed, allowed, free_rows, scale);
+  auto function =
+      std::make_unique<SimplexRowsFunction>(objective, fixed, allowed, free_rows, scale);
   std::vector<double> y;
   for (Eigen::Index i : free_rows) {
     for (Eigen::Index j = 0; j < n; ++j) {
@@ -340,7 +342,6 @@ MarkovFitResult fitMarkovChain(const TransitionStatistics& stats, const MarkovFi
   if (y.empty()) {
     // Every row is determined (unobserved or a single allowed entry): there is nothing for Ceres
     // to do, and an empty problem would report CONVERGENCE without having looked at anything.
-    delete function;
     result.P = fixed;
     result.solver = {"NO_FREE_PARAMETERS", 0, 0.0};
     double cost = 0.0;
@@ -348,7 +349,8 @@ MarkovFitResult fitMarkovChain(const TransitionStatistics& stats, const MarkovFi
       throw MarkovFitError("the data have probability 0 under the structure");
     result.solver.final_cost = cost;
   } else {
-    ceres::GradientProblem problem(function);
+    const SimplexRowsFunction& rows = *function;         // owned by the problem from here on
+    ceres::GradientProblem problem(function.release());  // Ceres 2.1 takes a raw pointer
     ceres::GradientProblemSolver::Options solver_options;
     solver_options.line_search_direction_type = ceres::BFGS;
     solver_options.max_num_iterations = options.max_iterations;
@@ -371,7 +373,7 @@ MarkovFitResult fitMarkovChain(const TransitionStatistics& stats, const MarkovFi
           "); no estimate is written. The likelihood is too flat near its maximum (typically "
           "few samples, maxima on the boundary): use more data or a prior (--prior 1)");
     }
-    result.P = function->matrixFrom(y.data());
+    result.P = rows.matrixFrom(y.data());
   }
   for (Eigen::Index i = 0; i < n; ++i) result.P.row(i) /= result.P.row(i).sum();
   result.log_likelihood = logLikelihood(stats, result.P);

@@ -1,6 +1,7 @@
 #include "ncs_compensation/loop/actuator_output.h"
 
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "ncs_compensation/common/config_error.h"
@@ -8,6 +9,32 @@
 #include "ncs_compensation/common/yaml_reader.h"
 
 namespace ncs {
+
+const char* toString(FallbackMode mode) {
+  switch (mode) {
+    case FallbackMode::kSafeCommand:
+      return "safe_command";
+    case FallbackMode::kHoldLast:
+      return "hold_last";
+    case FallbackMode::kLocalFeedback:
+      return "local_feedback";
+  }
+  return "unknown";
+}
+
+const char* toString(OutputSource source) {
+  switch (source) {
+    case OutputSource::kBuffer:
+      return "buffer";
+    case OutputSource::kSafeCommand:
+      return "safe_command";
+    case OutputSource::kHoldLast:
+      return "hold_last";
+    case OutputSource::kLocalFeedback:
+      return "local_feedback";
+  }
+  return "unknown";
+}
 
 ActuatorOutputOptions parseActuatorOutputOptions(const YamlReader& r, int inputs) {
   ActuatorOutputOptions o;
@@ -42,39 +69,121 @@ ActuatorOutputOptions parseActuatorOutputOptions(const YamlReader& r, int inputs
                         std::to_string(o.safe_command(i)), "must be within [u_min, u_max]");
     }
   }
+  const std::string fallback = r.getString("fallback", toString(o.fallback));
+  bool known = false;
+  for (FallbackMode m :
+       {FallbackMode::kSafeCommand, FallbackMode::kHoldLast, FallbackMode::kLocalFeedback}) {
+    if (fallback == toString(m)) {
+      o.fallback = m;
+      known = true;
+    }
+  }
+  if (!known) {
+    throw ConfigError(r.where("fallback"), "'" + fallback + "'",
+                      "must be safe_command, hold_last or local_feedback");
+  }
+  if (o.fallback != FallbackMode::kSafeCommand && o.hold_timeout_s == 0) {
+    throw ConfigError(r.where("fallback"), fallback + " with hold_timeout_s 0",
+                      "the fallback is entered after hold_timeout_s without a fresh packet; with "
+                      "0 (hold without limit) it could never engage: set hold_timeout_s > 0");
+  }
   return o;
 }
 
-ActuatorOutput::ActuatorOutput(ActuatorOutputOptions options) : options_(std::move(options)) {}
+ActuatorOutput::ActuatorOutput(ActuatorOutputOptions options) : options_(std::move(options)) {
+  if (options_.fallback == FallbackMode::kLocalFeedback &&
+      options_.fallback_K.rows() != options_.safe_command.size()) {
+    throw std::invalid_argument("ActuatorOutput: local_feedback needs K_fb with q rows, got " +
+                                shapeString(options_.fallback_K));
+  }
+}
 
 void ActuatorOutput::reset(double now_s) {
   last_fresh_s_ = now_s;
   timer_started_ = true;
-  in_safe_state_ = false;
+  in_fallback_ = false;
+  missing_in_row_ = 0;
+  last_output_.resize(0);  // a restarted plant starts at rest, without our last command
+  last_source_ = OutputSource::kBuffer;
 }
 
-OutputDecision ActuatorOutput::decide(const AppliedControl& applied, double now_s) {
+bool ActuatorOutput::fallbackDue(double now_s) const {
+  return in_fallback_ || (options_.hold_timeout_s > 0 && timer_started_ &&
+                          now_s - last_fresh_s_ >= options_.hold_timeout_s);
+}
+
+OutputDecision ActuatorOutput::decide(const AppliedControl& applied, double now_s,
+                                      const Eigen::VectorXd* state) {
   OutputDecision out;
   if (!timer_started_) reset(now_s);
-  const bool fresh = !applied.held && applied.age >= 0;
+  const bool fresh = !applied.held && applied.age >= 0 && applied.age <= options_.horizon;
   if (fresh) {
     last_fresh_s_ = now_s;
-    in_safe_state_ = false;
-  } else if (options_.hold_timeout_s > 0 && now_s - last_fresh_s_ >= options_.hold_timeout_s) {
-    out.entered_safe_state = !in_safe_state_;
-    if (out.entered_safe_state) ++safe_entries_;
-    in_safe_state_ = true;
+    out.left_fallback = in_fallback_;
+    in_fallback_ = false;
+  } else if (fallbackDue(now_s)) {
+    out.entered_fallback = !in_fallback_;
+    if (out.entered_fallback) {
+      ++fallback_entries_;
+      missing_in_row_ = 0;
+    }
+    in_fallback_ = true;
   }
-  if (in_safe_state_) {
-    out.safe_state = true;
-    out.u = options_.safe_command;
-    ++safe_instants_;
-    return out;
+  if (in_fallback_) {
+    fallback(state, &out);
+  } else {
+    clip(applied.u, &out);
   }
-  out.u = applied.u.cwiseMax(options_.u_min).cwiseMin(options_.u_max);
-  out.clipped = out.u != applied.u;
-  if (out.clipped) ++clipped_;
+  out.entered_safe_state = out.safe_state && last_source_ != OutputSource::kSafeCommand;
+  if (out.entered_safe_state) ++safe_entries_;
+  if (out.safe_state) ++safe_instants_;
+  last_output_ = out.u;
+  last_source_ = out.source;
   return out;
+}
+
+void ActuatorOutput::fallback(const Eigen::VectorXd* state, OutputDecision* out) {
+  out->fallback = true;
+  ++fallback_instants_;
+  switch (options_.fallback) {
+    case FallbackMode::kSafeCommand:
+      return safe(out);
+    case FallbackMode::kHoldLast:
+      return hold(out);
+    case FallbackMode::kLocalFeedback:
+      break;
+  }
+  if (state && state->size() == options_.fallback_K.cols() && state->allFinite()) {
+    missing_in_row_ = 0;
+    clip(-options_.fallback_K * *state, out);
+    out->source = OutputSource::kLocalFeedback;
+    return;
+  }
+  // No state of this instant: the plant keeps the last value for a few instants (a late or lost
+  // sample), but a sensor that stays silent must not leave it there.
+  out->state_missing = true;
+  ++states_missing_;
+  ++missing_in_row_;
+  if (missing_in_row_ > options_.missing_state_limit) return safe(out);
+  hold(out);
+}
+
+void ActuatorOutput::clip(const Eigen::VectorXd& u, OutputDecision* out) {
+  out->u = u.cwiseMax(options_.u_min).cwiseMin(options_.u_max);
+  out->clipped = out->u != u;
+  if (out->clipped) ++clipped_;
+}
+
+void ActuatorOutput::safe(OutputDecision* out) {
+  out->u = options_.safe_command;
+  out->source = OutputSource::kSafeCommand;
+  out->safe_state = true;
+}
+
+void ActuatorOutput::hold(OutputDecision* out) {
+  if (last_output_.size() == 0) return safe(out);  // nothing output yet: nothing to hold
+  out->u = last_output_;
+  out->source = OutputSource::kHoldLast;
 }
 
 }  // namespace ncs

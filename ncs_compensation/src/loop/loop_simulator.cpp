@@ -1,6 +1,7 @@
 #include "ncs_compensation/loop/loop_simulator.h"
 
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/common/matrix_format.h"
 
 namespace ncs {
 
@@ -80,6 +81,10 @@ LoopResult simulateLoop(Variant variant, const PlantModel& plant, const Predicto
                         "must have one entry per model state (" + std::to_string(n) + ")");
     }
   }
+  if (options.process_noise.enabled() && options.process_noise.G.rows() != n) {
+    throw ConfigError("process_noise", shapeString(options.process_noise.G) + " factor",
+                      "must have one row per model state (" + std::to_string(n) + ")");
+  }
   LoopResult result;
   result.variant = variant;
   result.rows.reserve(static_cast<size_t>(N));
@@ -124,6 +129,7 @@ LoopResult simulateLoop(Variant variant, const PlantModel& plant, const Predicto
       result.rows.push_back(std::move(row));
     }
     x = plant.step(x, applied.u, k);
+    if (k >= 0 && options.process_noise.enabled()) x += options.process_noise.at(k, n);
   }
   result.actuator = buffer.counters();
   return result;

@@ -12,7 +12,7 @@
 namespace ncs {
 namespace {
 
-// A continuous plant is returned with its continuous (A, B); Scenario::discretize() derives the
+// A continuous plant is returned with its continuous (A, B); Scenario::resolveModel() derives the
 // discrete model once T and θ are known.
 PlantMatrices parsePlant(const YamlReader& r, bool* continuous) {
   r.rejectUnknownKeys({"A", "B", "continuous", "C", "D", "E1", "E2"});
@@ -40,20 +40,22 @@ PlantMatrices parsePlant(const YamlReader& r, bool* continuous) {
   return p;
 }
 
-UncertaintyOptions parseUncertainty(const YamlReader& r) {
+// F(k) of eq. (3); a constant F is checked against D and E1.
+UncertaintyOptions parseUncertainty(const YamlReader& r, const PlantMatrices& plant) {
   r.rejectUnknownKeys({"kind", "constant", "seed"});
   UncertaintyOptions u;
   u.kind = parseUncertaintyKind(r.getString("kind"), r.where("kind"));
   if (u.kind == UncertaintyKind::kConstant) u.constant = r.getMatrix("constant");
   if (r.has("seed")) u.seed = r.getUnsigned("seed");
+  Uncertainty(u, plant.uncertaintyRows(), plant.uncertaintyCols(), r.location());
   return u;
 }
 
-// controller.K: {file: gain.yaml} takes the top-level K of design_gain's output; a relative path
-// is relative to the scenario file, so a scenario and its gain move together.
-Eigen::MatrixXd parseGain(const YamlReader& c, std::string scenario_file) {
-  if (!c.has("K") || !c.node()["K"].IsMap()) return c.getMatrix("K");
-  const YamlReader k = c.child("K");
+// controller.K (or fallback_K): {file: gain.yaml} takes the top-level K of design_gain's output; a
+// relative path is relative to the scenario file, so a scenario and its gain move together.
+Eigen::MatrixXd parseGain(const YamlReader& c, const std::string& key, std::string scenario_file) {
+  if (!c.has(key) || !c.node()[key].IsMap()) return c.getMatrix(key);
+  const YamlReader k = c.child(key);
   k.rejectUnknownKeys({"file"});
   std::filesystem::path file = k.getString("file");
   if (!scenario_file.empty() && scenario_file.back() == ':') scenario_file.pop_back();
@@ -112,49 +114,51 @@ std::vector<Disturbance> parseDisturbances(const YamlReader& root, int64_t steps
   return out;
 }
 
-}  // namespace
-
-Scenario parseScenario(const YamlReader& root) {
-  root.rejectUnknownKeys({"name", "sampling_period_s", "actuator_phase", "steps", "warmup_steps",
-                          "seed", "plant", "uncertainty", "controller", "delay", "setpoint",
-                          "disturbances"});
-  Scenario s;
-  s.source = root.location();
-  s.name = root.getString("name");
-  s.sampling_period_s = root.getDouble("sampling_period_s");
-  if (!(s.sampling_period_s > 0.0)) {
-    throw ConfigError(root.where("sampling_period_s"), std::to_string(s.sampling_period_s),
+// sampling_period_s, actuator_phase, steps, seed: the run's timing and length.
+void parseTiming(const YamlReader& root, Scenario* s) {
+  s->sampling_period_s = root.getDouble("sampling_period_s");
+  if (!(s->sampling_period_s > 0.0)) {
+    throw ConfigError(root.where("sampling_period_s"), std::to_string(s->sampling_period_s),
                       "must be > 0 (seconds)");
   }
-  s.actuator_phase = root.getDouble("actuator_phase", s.actuator_phase);
-  if (!(s.actuator_phase >= 0.0 && s.actuator_phase < 1.0)) {
-    throw ConfigError(root.where("actuator_phase"), std::to_string(s.actuator_phase),
+  s->actuator_phase = root.getDouble("actuator_phase", s->actuator_phase);
+  if (!(s->actuator_phase >= 0.0 && s->actuator_phase < 1.0)) {
+    throw ConfigError(root.where("actuator_phase"), std::to_string(s->actuator_phase),
                       "must be in [0, 1): the actuator ticks in [t_k, t_k+1)");
   }
-  s.steps = root.getInt("steps");
-  if (s.steps <= 0) throw ConfigError(root.where("steps"), std::to_string(s.steps), "must be > 0");
-  s.seed = root.getUnsigned("seed");
-  bool continuous = false;
-  s.plant = parsePlant(root.child("plant"), &continuous);
-  if (continuous) s.continuous = s.plant;
-  const int n = s.plant.stateSize(), q = s.plant.inputSize(), p = s.plant.outputSize();
-  s.uncertainty = parseUncertainty(root.child("uncertainty"));
-  // Validates the constant F against D and E1.
-  Uncertainty(s.uncertainty, s.plant.uncertaintyRows(), s.plant.uncertaintyCols(),
-              root.where("uncertainty"));
-
-  const YamlReader c = root.child("controller");
-  c.rejectUnknownKeys({"K", "feedforward", "m", "horizon"});
-  s.K = s.K_given = parseGain(c, s.source);
-  const bool augmented_k = continuous && s.K.rows() == q && s.K.cols() == n + q;
-  if (s.K.rows() != q || (s.K.cols() != n && !augmented_k)) {
-    throw ConfigError(c.where("K"), std::to_string(s.K.rows()) + "x" + std::to_string(s.K.cols()),
-                      "must be " + std::to_string(q) + "x" + std::to_string(n) +
-                          " (inputs x states)" +
-                          (continuous ? " or " + std::to_string(q) + "x" + std::to_string(n + q) +
-                                            " (on the augmented state [x; u(k-1)])"
-                                      : std::string()));
+  s->steps = root.getInt("steps");
+  if (s->steps <= 0) {
+    throw ConfigError(root.where("steps"), std::to_string(s->steps), "must be > 0");
   }
+  s->seed = root.getUnsigned("seed");
+}
+
+// controller: K as given, m, H and the feed-forward as written (N = auto is resolved with the
+// model, Scenario::resolveModel).
+// A state feedback as given (K, fallback_K): q x n, or with a continuous plant also q x (n+q) on
+// the augmented state [x; u(k-1)].
+void checkGainShape(const YamlReader& c, const std::string& key, const Eigen::MatrixXd& K,
+                    bool continuous, int n, int q) {
+  const bool augmented_k = continuous && K.rows() == q && K.cols() == n + q;
+  if (K.rows() == q && (K.cols() == n || augmented_k)) return;
+  throw ConfigError(c.where(key), shapeString(K),
+                    "must be " + std::to_string(q) + "x" + std::to_string(n) +
+                        " (inputs x states)" +
+                        (continuous ? " or " + std::to_string(q) + "x" + std::to_string(n + q) +
+                                          " (on the augmented state [x; u(k-1)])"
+                                    : std::string()) +
+                        (key == "K" ? "" : ", like controller.K: it acts on the same state"));
+}
+
+void parseController(const YamlReader& c, bool continuous, Scenario* s) {
+  c.rejectUnknownKeys({"K", "fallback_K", "feedforward", "m", "horizon"});
+  const int n = s->plant.stateSize(), q = s->plant.inputSize();
+  s->K = s->K_given = parseGain(c, "K", s->source);
+  checkGainShape(c, "K", s->K_given, continuous, n, q);
+  s->fallback_K_is_K = !c.has("fallback_K");
+  s->fallback_K_given = s->fallback_K_is_K ? s->K_given : parseGain(c, "fallback_K", s->source);
+  checkGainShape(c, "fallback_K", s->fallback_K_given, continuous, n, q);
+  s->fallback_K = s->fallback_K_given;
   const int64_t m = c.getInt("m");
   if (m < 0) throw ConfigError(c.where("m"), std::to_string(m), "must be >= 0");
   const int64_t horizon = c.getInt("horizon", m);
@@ -171,71 +175,138 @@ Scenario parseScenario(const YamlReader& root) {
   requireMemoryWithinBound(c.where(c.has("horizon") ? "horizon" : "m"), std::to_string(horizon),
                            horizon_bytes,
                            "(m + 2) packets of H + 1 predicted steps and H + 1 warm-up ages");
-  s.m = static_cast<int>(m);
-  s.horizon = static_cast<int>(horizon);
-  const std::string ff =
-      c.has("feedforward") && c.node()["feedforward"].IsScalar() ? c.getString("feedforward") : "";
-  s.feedforward_auto = !c.has("feedforward") || ff == "auto";
-  if (continuous) {
-    if (!s.feedforward_auto) s.N = c.getMatrix("feedforward");
-    s.discretize(c.where("feedforward"));
-  }
-  if (s.feedforward_auto) {
-    if (!continuous)
-      s.N = computeFeedforward(s.plant.A, s.plant.B, s.plant.C, s.K, c.where("feedforward"));
-  } else {
-    s.N = c.getMatrix("feedforward");
-    if (s.N.rows() != q || s.N.cols() != p) {
-      throw ConfigError(c.where("feedforward"),
-                        std::to_string(s.N.rows()) + "x" + std::to_string(s.N.cols()),
-                        "must be 'auto' or a " + std::to_string(q) + "x" + std::to_string(p) +
-                            " matrix (inputs x outputs)");
-    }
-  }
+  s->m = static_cast<int>(m);
+  s->horizon = static_cast<int>(horizon);
+  const bool scalar = c.has("feedforward") && c.node()["feedforward"].IsScalar();
+  s->feedforward_auto = !c.has("feedforward") || (scalar && c.getString("feedforward") == "auto");
+  if (!s->feedforward_auto) s->N = c.getMatrix("feedforward");
+}
 
-  s.warmup_steps = root.getInt("warmup_steps", s.horizon + 1);
-  if (s.warmup_steps < s.horizon + 1) {
-    throw ConfigError(root.where("warmup_steps"), std::to_string(s.warmup_steps),
-                      "must be >= horizon + 1 = " + std::to_string(s.horizon + 1) +
+// The q x p feed-forward as given (auto is computed, and right by construction).
+void checkFeedforward(const YamlReader& c, const Scenario& s) {
+  const int q = s.plant.inputSize(), p = s.plant.outputSize();
+  if (s.feedforward_auto || (s.N.rows() == q && s.N.cols() == p)) return;
+  throw ConfigError(c.where("feedforward"), shapeString(s.N),
+                    "must be 'auto' or a " + std::to_string(q) + "x" + std::to_string(p) +
+                        " matrix (inputs x outputs)");
+}
+
+// warmup_steps, and the memory the four variants' rows of a run take.
+void parseWarmup(const YamlReader& root, Scenario* s) {
+  s->warmup_steps = root.getInt("warmup_steps", s->horizon + 1);
+  if (s->warmup_steps < s->horizon + 1) {
+    throw ConfigError(root.where("warmup_steps"), std::to_string(s->warmup_steps),
+                      "must be >= horizon + 1 = " + std::to_string(s->horizon + 1) +
                           " so the actuator buffer is full at k = 0");
   }
+  const int n = s->plant.stateSize(), q = s->plant.inputSize(), p = s->plant.outputSize();
   // Four variants' rows (k, h, X, Y, U per step) kept for the results, and the age path.
   const double row_bytes = sizeof(int64_t) * 4 + 4 * 32.0 + 8.0 * (2 * p + n + q);
   requireMemoryWithinBound(
       root.where("steps") + " + warmup_steps",
-      std::to_string(s.steps) + " + " + std::to_string(s.warmup_steps),
-      4.0 * static_cast<double>(s.steps) * row_bytes +
-          12.0 * (static_cast<double>(s.steps) + static_cast<double>(s.warmup_steps)),
+      std::to_string(s->steps) + " + " + std::to_string(s->warmup_steps),
+      4.0 * static_cast<double>(s->steps) * row_bytes +
+          12.0 * (static_cast<double>(s->steps) + static_cast<double>(s->warmup_steps)),
       "4 variants x steps rows of the trajectory and the age path");
+}
 
-  const YamlReader d = root.child("delay");
+// delay: the age chain r_k of eq. (6) on ages 0..m, and its initial state.
+void parseDelay(const YamlReader& d, Scenario* s) {
   d.rejectUnknownKeys({"states", "transition_matrix", "initial_state"});
   std::vector<int> states;
   for (int64_t v : d.getIntList("states")) {
-    if (v < 0 || v > s.m) {
+    if (v < 0 || v > s->m) {
       throw ConfigError(d.where("states"), std::to_string(v),
-                        "ages must be in 0..m = 0.." + std::to_string(s.m));
+                        "ages must be in 0..m = 0.." + std::to_string(s->m));
     }
     states.push_back(static_cast<int>(v));
   }
-  s.age_chain = MarkovChain(states, d.getMatrix("transition_matrix"), d.location());
+  s->age_chain = MarkovChain(states, d.getMatrix("transition_matrix"), d.location());
   // At θ = 0 the actuator applies at t_k what arrived before t_k: the packet of k itself cannot.
-  if (s.actuator_phase == 0.0 && s.age_chain.indexOf(0) >= 0) {
+  if (s->actuator_phase == 0.0 && s->age_chain.indexOf(0) >= 0) {
     throw ConfigError(d.where("states"), "0", "ages must be >= 1 with actuator_phase 0");
   }
   std::string violation;
-  if (!s.age_chain.respectsAgeStructure(&violation)) {
+  if (!s->age_chain.respectsAgeStructure(&violation)) {
     throw ConfigError(d.where("transition_matrix"), "(matrix)", violation);
   }
   if (d.has("initial_state")) {
     const int64_t initial = d.getInt("initial_state");
-    s.initial_age_index = s.age_chain.indexOf(static_cast<int>(initial));
-    if (s.initial_age_index < 0) {
+    s->initial_age_index = s->age_chain.indexOf(static_cast<int>(initial));
+    if (s->initial_age_index < 0) {
       throw ConfigError(d.where("initial_state"), std::to_string(initial),
                         "must be one of delay.states");
     }
   }
-  s.setpoint = parseSetpoint(root.child("setpoint"), p);
+}
+
+// A gain of a continuous plant's scenario (controller.@p key as @p given) on the model state.
+Eigen::MatrixXd gainOnModelState(const Scenario& s, const std::string& key,
+                                 const Eigen::MatrixXd& given) {
+  const int n = s.continuous.stateSize(), q = s.continuous.inputSize();
+  if (given.cols() == s.plant.stateSize()) return given;
+  if (given.cols() != n) {
+    throw ConfigError(s.source + ": controller." + key, shapeString(given),
+                      "must be " + std::to_string(q) + "x" + std::to_string(n) + " or " +
+                          std::to_string(q) + "x" + std::to_string(s.plant.stateSize()) +
+                          " for actuator_phase " + formatDouble(s.actuator_phase));
+  }
+  // A gain on x alone acts as [K 0] on [x; U(k−1)].
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(q, s.plant.stateSize());
+  K.leftCols(n) = given;
+  return K;
+}
+
+// The discrete model of a continuous s.plant for T and θ, and s.K, s.fallback_K on its state.
+void discretizeContinuous(Scenario* scenario) {
+  Scenario& s = *scenario;
+  const PlantMatrices& continuous = s.continuous;
+  const int n = continuous.stateSize(), q = continuous.inputSize();
+  const std::string at = s.source + ": plant.continuous (T = " + formatDouble(s.sampling_period_s) +
+                         " s, actuator_phase = " + formatDouble(s.actuator_phase) + ")";
+  const DelayedInputDiscretization d =
+      discretizeDelayedInput(continuous.A, continuous.B, s.sampling_period_s, s.actuator_phase, at);
+  s.plant = continuous;
+  if (s.actuator_phase == 0.0) {
+    s.plant.A = d.Phi;
+    s.plant.B = d.Gamma0;
+  } else {
+    // U(k−1) acts during [t_k, t_k + θT): it becomes part of the state, eq. (1) stays exact.
+    const AugmentedPair a = augment(d);
+    s.plant.A = a.A;
+    s.plant.B = a.B;
+    s.plant.C = Eigen::MatrixXd::Zero(continuous.outputSize(), n + q);
+    s.plant.C.leftCols(n) = continuous.C;
+    s.plant.D = Eigen::MatrixXd::Zero(n + q, continuous.uncertaintyRows());
+    s.plant.D.topRows(n) = continuous.D;
+    s.plant.E1 = Eigen::MatrixXd::Zero(continuous.uncertaintyCols(), n + q);
+    s.plant.E1.leftCols(n) = continuous.E1;
+  }
+  s.K = gainOnModelState(s, "K", s.K_given);
+  s.fallback_K = gainOnModelState(s, "fallback_K", s.fallback_K_given);
+}
+
+}  // namespace
+
+Scenario parseScenario(const YamlReader& root) {
+  root.rejectUnknownKeys({"name", "sampling_period_s", "actuator_phase", "steps", "warmup_steps",
+                          "seed", "plant", "uncertainty", "controller", "delay", "setpoint",
+                          "disturbances"});
+  Scenario s;
+  s.source = root.location();
+  s.name = root.getString("name");
+  parseTiming(root, &s);
+  bool continuous = false;
+  s.plant = parsePlant(root.child("plant"), &continuous);
+  if (continuous) s.continuous = s.plant;
+  s.uncertainty = parseUncertainty(root.child("uncertainty"), s.plant);
+  const YamlReader c = root.child("controller");
+  parseController(c, continuous, &s);
+  s.resolveModel(c.where("feedforward"));
+  checkFeedforward(c, s);
+  parseWarmup(root, &s);
+  parseDelay(root.child("delay"), &s);
+  s.setpoint = parseSetpoint(root.child("setpoint"), s.plant.outputSize());
   s.disturbances = parseDisturbances(root, s.steps, s.measuredStates(), s.plant.stateSize());
   return s;
 }
@@ -244,40 +315,12 @@ Scenario loadScenario(const std::string& path) {
   return parseScenario(YamlReader::fromFile(path));
 }
 
-void Scenario::discretize(const std::string& where) {
-  if (!isContinuous()) return;
-  const int n = continuous.stateSize(), q = continuous.inputSize();
-  const std::string at = source + ": plant.continuous (T = " + formatDouble(sampling_period_s) +
-                         " s, actuator_phase = " + formatDouble(actuator_phase) + ")";
-  const DelayedInputDiscretization d =
-      discretizeDelayedInput(continuous.A, continuous.B, sampling_period_s, actuator_phase, at);
-  plant = continuous;
-  if (actuator_phase == 0.0) {
-    plant.A = d.Phi;
-    plant.B = d.Gamma0;
+void Scenario::resolveModel(const std::string& where) {
+  if (isContinuous()) {
+    discretizeContinuous(this);
   } else {
-    // U(k−1) acts during [t_k, t_k + θT): it becomes part of the state, eq. (1) stays exact.
-    const AugmentedPair a = augment(d);
-    plant.A = a.A;
-    plant.B = a.B;
-    plant.C = Eigen::MatrixXd::Zero(continuous.outputSize(), n + q);
-    plant.C.leftCols(n) = continuous.C;
-    plant.D = Eigen::MatrixXd::Zero(n + q, continuous.uncertaintyRows());
-    plant.D.topRows(n) = continuous.D;
-    plant.E1 = Eigen::MatrixXd::Zero(continuous.uncertaintyCols(), n + q);
-    plant.E1.leftCols(n) = continuous.E1;
-  }
-  K = K_given;
-  if (K.cols() != plant.stateSize()) {
-    if (K.cols() != n) {
-      throw ConfigError(source + ": controller.K", shapeString(K),
-                        "must be " + std::to_string(q) + "x" + std::to_string(n) + " or " +
-                            std::to_string(q) + "x" + std::to_string(plant.stateSize()) +
-                            " for actuator_phase " + formatDouble(actuator_phase));
-    }
-    // A gain on x alone acts as [K 0] on [x; U(k−1)].
-    K = Eigen::MatrixXd::Zero(q, plant.stateSize());
-    K.leftCols(n) = K_given;
+    K = K_given;
+    fallback_K = fallback_K_given;
   }
   if (feedforward_auto) N = computeFeedforward(plant.A, plant.B, plant.C, K, where);
 }
@@ -287,7 +330,7 @@ void Scenario::setSamplingPeriod(double period_s, const std::string& where) {
     throw ConfigError(where, formatDouble(period_s), "must be > 0 (seconds)");
   }
   sampling_period_s = period_s;
-  discretize(where);
+  resolveModel(where);
 }
 
 Eigen::VectorXd Scenario::modelState(const Eigen::VectorXd& x,

@@ -146,14 +146,7 @@ LmiSolution solveCompactMargin(const LmiData& d, const SdpSettings& settings,
   LmiSolution out = solverFacts(problem, sol);
   const bool verified =
       verifyCompactPoint(d, decodeCompactPoint(d, sol.y), verdict.tolerance, &out);
-  if (verified) {
-    out.status = "feasible";
-  } else if (sol.code == 0 && out.margin >= -verdict.tolerance &&
-             out.lower_bound >= -verdict.tolerance) {
-    out.status = "infeasible";
-  } else {
-    out.status = "inconclusive";
-  }
+  out.status = decideLmiVerdict(verified, sol.code, out.margin, out.lower_bound, verdict.tolerance);
   return out;
 }
 

@@ -266,15 +266,12 @@ LmiSolution solveReducedMargin(const LmiData& d, const SdpSettings& settings,
     out = solverFacts(problem, sol);
     solved = true;
     double worst = 0.0;
-    if (extendAndVerify(d, st, decodeReducedPoint(d, st, sol.y), verdict.tolerance, &out, &worst)) {
-      out.status = "feasible";
-      return out;
-    }
-    if (sol.code == 0 && out.margin >= -verdict.tolerance &&
-        out.lower_bound >= -verdict.tolerance) {
-      out.status = "infeasible";
-      return out;
-    }
+    const bool verified =
+        extendAndVerify(d, st, decodeReducedPoint(d, st, sol.y), verdict.tolerance, &out, &worst);
+    out.status =
+        decideLmiVerdict(verified, sol.code, out.margin, out.lower_bound, verdict.tolerance);
+    // An inconclusive reduced solve is settled by the compact form below.
+    if (out.status != LmiVerdict::kInconclusive) return out;
   } else {
     // Nothing is relevant (no uncertainty output): only the outside recursion, λ_i = 1.
     ReducedPoint p;
@@ -285,7 +282,7 @@ LmiSolution solveReducedMargin(const LmiData& d, const SdpSettings& settings,
     double worst = 0.0;
     if (extendAndVerify(d, st, p, verdict.tolerance, &out, &worst)) {
       // No SDP: the margin is that of the verified point itself.
-      out.status = "feasible";
+      out.status = LmiVerdict::kFeasible;
       out.margin = out.lower_bound = worst;
       out.solver_code = 0;
       return out;
@@ -295,7 +292,7 @@ LmiSolution solveReducedMargin(const LmiData& d, const SdpSettings& settings,
   // of the tools counts the reduced unknowns): then the reduced verdict stays inconclusive.
   const double compact_unknowns = 1.0 + d.modes() * (1.0 + d.N() * (d.N() + 1.0) / 2.0);
   if (8.0 * compact_unknowns * compact_unknowns > kMemoryBoundBytes) {
-    out.status = "inconclusive";
+    out.status = LmiVerdict::kInconclusive;
     return out;
   }
   const double seconds = solved ? out.seconds : 0.0;

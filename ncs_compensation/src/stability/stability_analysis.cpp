@@ -87,6 +87,7 @@ StabilityReport analyseStability(const Scenario& scenario, const MarkovChain& ch
   const LmiData data = makeLmiData(model, chain);
   r.lmi = solveLmiMargin(data, options.sdp, options.verdict);
   r.lmi_form = options.verdict.form;
+  r.uncertainty_free = uncertaintyFree(data);
   RobustnessOptions robustness = options.robustness_options;
   robustness.verdict = options.verdict;
   if (options.robustness) {
@@ -127,6 +128,12 @@ StabilityReport analyseStability(const Scenario& scenario, const MarkovChain& ch
   if (chain_source == "scenario delay section") mc.initial_index = scenario.initial_age_index;
   r.monte_carlo = monteCarloMeanSquare(loop, plant.uncertainty(), chain, mc);
   r.uncertainty_kind = toString(scenario.uncertainty.kind);
+  if (options.cost) {
+    r.cost_weights = options.cost;
+    r.costs = expectedCosts(scenario.plant, scenario.K, scenario.m, chain, *options.cost);
+  }
+  r.fallback_radius = spectralRadius(scenario.plant.A - scenario.plant.B * scenario.fallback_K);
+  r.fallback_K_is_K = scenario.fallback_K_is_K;
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
@@ -151,7 +158,8 @@ void writeStabilityYaml(const std::string& path, const StabilityReport& r) {
   out << YAML::Key << "lmi" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "formulation" << YAML::Value << toString(r.formulation);
   out << YAML::Key << "form" << YAML::Value << toString(r.lmi_form);
-  out << YAML::Key << "status" << YAML::Value << r.lmi.status;
+  out << YAML::Key << "status" << YAML::Value << toString(r.lmi.status);
+  out << YAML::Key << "decided_by" << YAML::Value << (r.lmi.exact ? "mean_square_test" : "sdp");
   out << YAML::Key << "fallback_to_compact" << YAML::Value << r.lmi.fallback;
   out << YAML::Key << "margin" << YAML::Value << formatDouble(r.lmi.margin);
   out << YAML::Key << "margin_lower_bound" << YAML::Value << formatDouble(r.lmi.lower_bound);
@@ -183,7 +191,7 @@ void writeStabilityYaml(const std::string& path, const StabilityReport& r) {
     out << YAML::BeginMap << YAML::Key << "formulation" << YAML::Value << toString(f.formulation);
     out << YAML::Key << "ms_radius_nominal" << YAML::Value << formatDouble(f.nominal.radius);
     out << YAML::Key << "ms_stable_nominal" << YAML::Value << f.nominal.stable();
-    out << YAML::Key << "lmi_status" << YAML::Value << f.lmi_status;
+    out << YAML::Key << "lmi_status" << YAML::Value << toString(f.lmi_status);
     out << YAML::Key << "robustness_gamma" << YAML::Value;
     if (f.robustness)
       out << formatDouble(f.robustness->gamma);
@@ -234,6 +242,33 @@ void writeStabilityYaml(const std::string& path, const StabilityReport& r) {
   out << YAML::Key << "note" << YAML::Value
       << "evidence only: a simulation cannot prove mean-square stability";
   out << YAML::EndMap;
+  if (r.cost_weights) {
+    // J per sample of each loop; .inf (YAML's infinity) when it is not mean-square stable.
+    out << YAML::Key << "cost" << YAML::Value << YAML::BeginMap;
+    for (const SchemeCost& c : r.costs) {
+      out << YAML::Key << toString(c.variant) << YAML::Value
+          << (std::isfinite(c.cost) ? formatDouble(c.cost) : std::string(".inf"));
+    }
+    out << YAML::EndMap;
+    out << YAML::Key << "cost_ms_radius" << YAML::Value << YAML::BeginMap;
+    for (const SchemeCost& c : r.costs)
+      out << YAML::Key << toString(c.variant) << YAML::Value << formatDouble(c.ms_radius);
+    out << YAML::EndMap;
+    out << YAML::Key << "cost_weights" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "Q" << YAML::Value;
+    emitMatrix(out, r.cost_weights->Q);
+    out << YAML::Key << "R" << YAML::Value;
+    emitMatrix(out, r.cost_weights->R);
+    out << YAML::Key << "W" << YAML::Value;
+    emitMatrix(out, r.cost_weights->W);
+    out << YAML::EndMap;
+  }
+  out << YAML::Key << "fallback_loop" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "gain" << YAML::Value
+      << (r.fallback_K_is_K ? "controller.K" : "controller.fallback_K");
+  out << YAML::Key << "spectral_radius" << YAML::Value << formatDouble(r.fallback_radius);
+  out << YAML::Key << "stable" << YAML::Value << (r.fallback_radius < 1.0);
+  out << YAML::EndMap;
   out << YAML::Key << "analysis_time_s" << YAML::Value << formatDouble(r.seconds);
   out << YAML::EndMap;
 
@@ -268,12 +303,23 @@ void printStabilityReport(std::ostream& o, const StabilityReport& r) {
   }
   o << "\n\n";
 
-  o << "Robust LMI (18), " << toString(r.lmi_form) << " form, CSDP " << csdpVersion() << " ("
-    << r.lmi.variables << " variables, " << fixed(r.lmi.seconds, 3) << " s, "
-    << csdpReturnCodeText(r.lmi.solver_code) << (r.lmi.fallback ? ", via the compact form" : "")
-    << ")\n"
-    << "  margin t* = " << fixed(r.lmi.margin) << " (lower bound " << fixed(r.lmi.lower_bound)
-    << ", t* < 0 <=> (18) strictly feasible)  -> " << r.lmi.status << "\n";
+  if (r.lmi.exact) {
+    o << "Robust LMI (18), decided by the exact mean-square test (no SDP)\n";
+    if (r.uncertainty_free) {
+      o << "  no uncertainty reaches the loop (D, E1, E2 give D^ F^ E^ = 0): (18) is the coupled "
+           "Lyapunov inequality, feasible iff rho(T) < 1";
+    } else {
+      o << "  rho(T) >= 1: (18) implies the coupled Lyapunov inequality, so it cannot hold";
+    }
+    o << "  -> " << toString(r.lmi.status) << "\n";
+  } else {
+    o << "Robust LMI (18), " << toString(r.lmi_form) << " form, CSDP " << csdpVersion() << " ("
+      << r.lmi.variables << " variables, " << fixed(r.lmi.seconds, 3) << " s, "
+      << csdpReturnCodeText(r.lmi.solver_code) << (r.lmi.fallback ? ", via the compact form" : "")
+      << ")\n"
+      << "  margin t* = " << fixed(r.lmi.margin) << " (lower bound " << fixed(r.lmi.lower_bound)
+      << ", t* < 0 <=> (18) strictly feasible)  -> " << toString(r.lmi.status) << "\n";
+  }
   if (r.robustness) {
     const RobustnessResult& g = *r.robustness;
     o << "  robustness margin: (18) holds with D, E1, E2 scaled by gamma up to ";
@@ -295,7 +341,7 @@ void printStabilityReport(std::ostream& o, const StabilityReport& r) {
       o << "  " << std::left << std::setw(11) << toString(f.formulation) << std::right
         << " rho(T) = " << fixed(f.nominal.radius) << " ("
         << (f.nominal.stable() ? "mean-square stable" : "NOT mean-square stable") << "), (18) "
-        << f.lmi_status << ", gamma = ";
+        << toString(f.lmi_status) << ", gamma = ";
       if (!f.robustness)
         o << "not computed (--no-robustness)";
       else if (!f.robustness->nominal_feasible)
@@ -306,6 +352,13 @@ void printStabilityReport(std::ostream& o, const StabilityReport& r) {
     }
     o << "\n";
   }
+
+  o << "Local fallback loop (actuator fallback local_feedback: u = -K_fb x(k) on the plant host, "
+       "no network)\n"
+    << "  K_fb = "
+    << (r.fallback_K_is_K ? "controller.K (no controller.fallback_K)" : "controller.fallback_K")
+    << "\n  rho(A - B K_fb) = " << fixed(r.fallback_radius) << "  -> "
+    << (r.fallback_radius < 1.0 ? "stable" : "NOT stable") << "\n\n";
 
   if (r.certificate) {
     const CertificateCheck& c = *r.certificate;
@@ -320,6 +373,19 @@ void printStabilityReport(std::ostream& o, const StabilityReport& r) {
     o << "  -> " << (c.satisfied ? "satisfies (18)" : "does NOT satisfy (18)") << "\n\n";
   }
 
+  if (r.cost_weights) {
+    o << "Expected cost J = E[x'Qx + u'Ru] per sample (nominal plant, process noise W per sample; "
+         "exact second moments)\n"
+      << "  Q = " << matrixString(r.cost_weights->Q) << ", R = " << matrixString(r.cost_weights->R)
+      << ", W = " << matrixString(r.cost_weights->W) << "\n";
+    for (const SchemeCost& c : r.costs) {
+      o << "  " << std::left << std::setw(14) << toString(c.variant) << std::right << " J = "
+        << (std::isfinite(c.cost) ? fixed(c.cost) : std::string("inf (not mean-square stable)"))
+        << "  (rho(T) = " << fixed(c.ms_radius) << ")\n";
+    }
+    o << "\n";
+  }
+
   const MonteCarloResult& mc = r.monte_carlo;
   o << "Monte Carlo E|Z_k|^2 (evidence only: a simulation cannot prove mean-square stability)\n"
     << "  " << mc.paths << " seeded paths (seed " << mc.seed << ") x " << mc.steps
@@ -330,8 +396,9 @@ void printStabilityReport(std::ostream& o, const StabilityReport& r) {
     << "\n\n";
   o << "Verdict: nominal " << (r.nominal.stable() ? "mean-square stable" : "mean-square UNSTABLE")
     << "; robust stability "
-    << (r.lmi.status == "feasible" ? "certified by (18)"
-                                   : "NOT certified by (18) (" + r.lmi.status + ")")
+    << (r.lmi.status == LmiVerdict::kFeasible
+            ? "certified by (18)"
+            : "NOT certified by (18) (" + toString(r.lmi.status) + ")")
     << "  [" << fixed(r.seconds, 3) << " s]\n";
 }
 

@@ -22,6 +22,7 @@ const char* kUsage =
     "                       [--no-robustness] [--mc-paths N] [--mc-steps N] [--seed N]\n"
     "                       [--solver-timeout S] [--gamma-max G] [--gamma-tol T]\n"
     "                       [--lmi-form reduced|compact|reference] [--ms-method krylov|dense]\n"
+    "                       [--always-sdp] [--cost [--Q M] [--R M] [--W M]]\n"
     "  --scenario FILE     plant, K, m and delay chain (see config/paper_scenario.yaml)\n"
     "  --chain FILE        delay chain from FILE (top-level states, transition_matrix; e.g. "
     "fit.yaml)\n"
@@ -46,6 +47,12 @@ const char* kUsage =
     "                      compact (the same on the full extended state; slow for m >= 8) or\n"
     "                      reference ((18) itself in P_i, eps_i; slow for m >= 5)\n"
     "  --ms-method M       krylov (default: matrix-free) or dense (the s N^2 operator, reference)\n"
+    "  --always-sdp        solve (18)'s SDP also where the exact mean-square test decides it\n"
+    "                      (no uncertainty reaching the loop, or rho(T) >= 1): for comparison\n"
+    "  --cost              also the stationary E[x'Qx + u'Ru] per sample of the four loops under\n"
+    "                      process noise of covariance W per sample (nominal plant, exact)\n"
+    "  --Q M, --R M, --W M weights on the model state / input and the noise covariance on the\n"
+    "                      model state, as [[..],[..]] (default: identities of n / q / n)\n"
     "exit codes: 0 analysed, 1 not stable (--require-stable), 2 usage, 3 config, 4 I/O,\n"
     "  5 internal, 6 solver failure, 7 out of memory\n";
 
@@ -60,6 +67,20 @@ int run(const CliArgs& args, std::ostream& out) {
   options.compare_modes = args.has("compare-modes");
   options.verdict.form = parseLmiForm(args.get("lmi-form", "reduced"), "--lmi-form");
   options.ms_method = parseMsMethod(args.get("ms-method", "krylov"), "--ms-method");
+  options.verdict.exact_when_decidable = !args.has("always-sdp");
+  for (const char* name : {"Q", "R", "W"}) {
+    if (args.has(name) && !args.has("cost"))
+      throw UsageError(std::string("--") + name + " goes with --cost");
+  }
+  if (args.has("cost")) {
+    const int n = scenario.plant.stateSize(), q = scenario.plant.inputSize();
+    CostWeights w{matrixOption(args, "Q"), matrixOption(args, "R"), matrixOption(args, "W")};
+    if (!w.Q.size()) w.Q = Eigen::MatrixXd::Identity(n, n);
+    if (!w.R.size()) w.R = Eigen::MatrixXd::Identity(q, q);
+    if (!w.W.size()) w.W = Eigen::MatrixXd::Identity(n, n);
+    checkCostWeights(w, n, q, "--");
+    options.cost = w;
+  }
   options.monte_carlo.paths = args.getInt("mc-paths", 1000);
   options.monte_carlo.steps = args.getInt("mc-steps", 200);
   const int64_t seed = args.getInt("seed", static_cast<int64_t>(scenario.seed));
@@ -131,8 +152,9 @@ int runCheckStability(int argc, char** argv, std::ostream& out, std::ostream& er
     const CliArgs args(
         count, values,
         {"scenario", "chain", "formulation", "certificate", "output", "mc-paths", "mc-steps",
-         "seed", "solver-timeout", "gamma-max", "gamma-tol", "lmi-form", "ms-method"},
-        {"require-stable", "no-robustness", "compare-modes", "help"});
+         "seed", "solver-timeout", "gamma-max", "gamma-tol", "lmi-form", "ms-method", "Q", "R",
+         "W"},
+        {"require-stable", "no-robustness", "compare-modes", "always-sdp", "cost", "help"});
     if (args.has("help")) {
       out << kUsage;
       return static_cast<int>(kExitOk);

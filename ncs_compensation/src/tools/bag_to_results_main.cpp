@@ -11,6 +11,7 @@
 #include "ncs_compensation/cli/cli_args.h"
 #include "ncs_compensation/cli/tool_runner.h"
 #include "ncs_compensation/common/config_error.h"
+#include "ncs_compensation/ros/bag/applied_control_bag.h"
 #include "ncs_compensation/ros/bag/run_recorder.h"
 
 namespace ncs {
@@ -136,7 +137,7 @@ int run(int argc, char** argv) {
       if (!msg) wrongType(bag_path, m, "ncs_compensation/SetpointChange");
       recorder.addSetpointChange(v, *msg);
     } else if (rest == "actuator/applied") {
-      const auto msg = m.instantiate<ncs_compensation::AppliedControl>();
+      const auto msg = instantiateApplied(m);  // either version
       if (!msg) wrongType(bag_path, m, "ncs_compensation/AppliedControl");
       recorder.addApplied(v, *msg);
     } else if (rest.size() > 9 && rest.compare(rest.size() - 9, 9, "/counters") == 0 &&

@@ -315,3 +315,40 @@ TEST(LoopSimulator, DisturbancesOutsideTheRunOrOfTheWrongSizeAreRefused) {
 
 }  // namespace
 }  // namespace ncs
+
+namespace ncs {
+namespace {
+
+TEST(LoopSimulator, ProcessNoiseIsAddedFromKZeroOnAndIsTheSameInEveryVariant) {
+  Scenario s = paper();
+  s.uncertainty.kind = UncertaintyKind::kZero;
+  LoopOptions options = s.loopOptions();
+  options.process_noise =
+      ProcessNoise::fromCovariance(1e-4 * Eigen::MatrixXd::Identity(2, 2), 9, "W");
+  const std::vector<int64_t> ages = s.sampleAges(s.seed);
+  const LoopResult quiet = simulateLoop(Variant::kDelayFree, s.plantModel(), s.predictor(),
+                                        s.setpoint, ages, s.loopOptions());
+  const LoopResult noisy =
+      simulateLoop(Variant::kDelayFree, s.plantModel(), s.predictor(), s.setpoint, ages, options);
+  // X(0) is the warm-up's rest state in both; X(1) differs by w(0) exactly.
+  EXPECT_EQ(quiet.rows[0].x, noisy.rows[0].x);
+  EXPECT_TRUE((noisy.rows[1].x - quiet.rows[1].x).isApprox(options.process_noise.at(0, 2), 1e-12));
+  // The draws depend on (seed, k) alone: a second run is the same, and the compensated loop
+  // (another path through the code) sees the same w(k): with the nominal plant and ages all 0
+  // its prediction error is exactly the noise it cannot know.
+  const LoopResult again =
+      simulateLoop(Variant::kDelayFree, s.plantModel(), s.predictor(), s.setpoint, ages, options);
+  for (size_t i = 0; i < noisy.rows.size(); ++i) EXPECT_EQ(noisy.rows[i].x, again.rows[i].x);
+  const std::vector<int64_t> zero_ages(ages.size(), 0);
+  const LoopResult comp = simulateLoop(Variant::kCompensated, s.plantModel(), s.predictor(),
+                                       s.setpoint, zero_ages, options);
+  for (size_t i = 0; i < noisy.rows.size(); ++i)
+    EXPECT_TRUE(comp.rows[i].x.isApprox(noisy.rows[i].x, 1e-12)) << i;
+  options.process_noise.G = Eigen::MatrixXd::Identity(3, 3);
+  EXPECT_THROW(
+      simulateLoop(Variant::kDelayFree, s.plantModel(), s.predictor(), s.setpoint, ages, options),
+      ConfigError);
+}
+
+}  // namespace
+}  // namespace ncs

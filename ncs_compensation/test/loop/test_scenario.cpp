@@ -229,6 +229,42 @@ TEST(Scenario, ContinuousPlantRefusals) {
   EXPECT_NE(extra.find("Ts"), std::string::npos) << extra;
 }
 
+TEST(Scenario, FallbackGainDefaultsToKAndActsOnTheSameState) {
+  const Scenario paper = parseScenario(YamlReader::fromString(paperText(), "p.yaml"));
+  EXPECT_TRUE(paper.fallback_K_is_K);
+  EXPECT_EQ(paper.fallback_K, paper.K);
+  const std::string line = "# fallback_K: [[10.3, 3.38]]";
+  const Scenario own =
+      parseScenario(YamlReader::fromString(edited(line, "fallback_K: [[5.0, 2.0]]"), "o.yaml"));
+  EXPECT_FALSE(own.fallback_K_is_K);
+  EXPECT_EQ(own.fallback_K, (Eigen::MatrixXd(1, 2) << 5.0, 2.0).finished());
+  EXPECT_EQ(own.K, paper.K) << "K is the controller's, whatever K_fb is";
+  EXPECT_EQ(own.N, paper.N) << "N = auto follows K, not K_fb";
+  // The wrong size is refused naming the key, the value and the rule (K's state).
+  const std::string wrong = errorOf(edited(line, "fallback_K: [[5.0]]")).what();
+  EXPECT_NE(wrong.find("bad.yaml: controller.fallback_K"), std::string::npos) << wrong;
+  EXPECT_NE(wrong.find("1x1"), std::string::npos) << wrong;
+  EXPECT_NE(wrong.find("1x2"), std::string::npos) << wrong;
+  EXPECT_NE(wrong.find("same state"), std::string::npos) << wrong;
+  const std::string rows = errorOf(edited(line, "fallback_K: [[5.0, 2.0], [1.0, 1.0]]")).what();
+  EXPECT_NE(rows.find("2x2"), std::string::npos) << rows;
+  // Continuous at θ > 0 (augmented [x; u(k-1)]): q x n is used as [K_fb 0], q x (n+q) as given.
+  const std::string k = "K: [[0.5, 0.5]]";
+  const Scenario padded = parseScenario(YamlReader::fromString(
+      continuousScenarioText(k, k + "\n  fallback_K: [[1.0, 2.0]]"), "c.yaml"));
+  EXPECT_EQ(padded.fallback_K, (Eigen::MatrixXd(1, 3) << 1.0, 2.0, 0.0).finished());
+  const Scenario full = parseScenario(YamlReader::fromString(
+      continuousScenarioText(k, k + "\n  fallback_K: [[1.0, 2.0, 0.25]]"), "c.yaml"));
+  EXPECT_EQ(full.fallback_K, (Eigen::MatrixXd(1, 3) << 1.0, 2.0, 0.25).finished());
+  const std::string four =
+      errorOf(continuousScenarioText(k, k + "\n  fallback_K: [[1.0, 2.0, 0.5, 0.5]]")).what();
+  EXPECT_NE(four.find("1x2"), std::string::npos) << four;
+  EXPECT_NE(four.find("1x3"), std::string::npos) << four;
+  // fallback_K is an admissible key and {file: ...} reads a gain file as for K (unknown key: no).
+  const std::string typo = errorOf(edited(line, "fallback_K: {flie: gain.yaml}")).what();
+  EXPECT_NE(typo.find("flie"), std::string::npos) << typo;
+}
+
 TEST(Scenario, GainFromAFileRelativeToTheScenario) {
   // controller.K: {file: ..} takes the top-level K of a gain.yaml (design_gain's output).
   const std::filesystem::path dir =

@@ -5,6 +5,7 @@
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/model/plant_model.h"
+#include "ncs_compensation/model/process_noise.h"
 
 namespace ncs {
 namespace {
@@ -108,6 +109,59 @@ TEST(PlantModel, ParsesUncertaintyKinds) {
   EXPECT_EQ(parseUncertaintyKind("sin", "k"), UncertaintyKind::kSin);
   EXPECT_EQ(toString(UncertaintyKind::kRandom), "random");
   EXPECT_THROW(parseUncertaintyKind("cos", "k"), ConfigError);
+}
+
+}  // namespace
+}  // namespace ncs
+
+namespace ncs {
+namespace {
+
+TEST(ProcessNoise, DrawsDependOnSeedAndIndexOnlyAndHaveTheCovariance) {
+  Eigen::MatrixXd W(2, 2);
+  W << 4.0, 1.0, 1.0, 0.5;
+  const ProcessNoise noise = ProcessNoise::fromCovariance(W, 3, "W");
+  EXPECT_TRUE((noise.G * noise.G.transpose()).isApprox(W, 1e-12));
+  // The same (seed, k) gives the same draw in any order; another seed another draw.
+  const Eigen::VectorXd w5 = noise.at(5, 2);
+  noise.at(4, 2);
+  EXPECT_EQ(w5, noise.at(5, 2));
+  ProcessNoise other = noise;
+  other.seed = 4;
+  EXPECT_NE(w5, other.at(5, 2));
+  // The sample covariance of 20000 draws is W within a few standard errors.
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(2, 2);
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::VectorXd w = noise.at(k, 2);
+    S += w * w.transpose();
+  }
+  S /= n;
+  EXPECT_NEAR(S(0, 0), 4.0, 4.0 * 5 * std::sqrt(2.0 / n)) << S;
+  EXPECT_NEAR(S(1, 1), 0.5, 0.5 * 5 * std::sqrt(2.0 / n)) << S;
+  EXPECT_NEAR(S(0, 1), 1.0, 5 * std::sqrt((4.0 * 0.5 + 1.0) / n)) << S;
+  EXPECT_EQ(ProcessNoise{}.at(3, 2), Eigen::VectorXd::Zero(2));
+}
+
+TEST(ProcessNoise, RefusesACovarianceThatIsNotSymmetricPositiveSemidefinite) {
+  Eigen::MatrixXd asym(2, 2), negative(2, 2);
+  asym << 1.0, 0.5, 0.0, 1.0;
+  negative << 1.0, 2.0, 2.0, 1.0;  // eigenvalues 3 and -1
+  EXPECT_THROW(ProcessNoise::fromCovariance(asym, 1, "W"), ConfigError);
+  EXPECT_THROW(ProcessNoise::fromCovariance(negative, 1, "W"), ConfigError);
+  EXPECT_THROW(ProcessNoise::fromCovariance(Eigen::MatrixXd::Ones(2, 3), 1, "W"), ConfigError);
+  try {
+    ProcessNoise::fromCovariance(negative, 1, "--W");
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--W"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("positive semidefinite"), std::string::npos) << e.what();
+  }
+  // A singular covariance (noise on one state only) is a valid one.
+  Eigen::MatrixXd one = Eigen::MatrixXd::Zero(2, 2);
+  one(1, 1) = 0.25;
+  const ProcessNoise noise = ProcessNoise::fromCovariance(one, 1, "W");
+  EXPECT_DOUBLE_EQ(noise.at(7, 2)(0), 0.0);
+  EXPECT_NE(noise.at(7, 2)(1), 0.0);
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include "ncs_compensation/common/yaml_reader.h"
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/stability/lmi_condition.h"
+#include "ncs_compensation/stability/lmi_reference.h"
+#include "ncs_compensation/stability/lmi_robustness.h"
 #include "ncs_compensation/stability/ms_stability.h"
 
 namespace ncs {
@@ -29,6 +31,14 @@ Eigen::MatrixXd randomMatrix(int rows, int cols, Rng& rng) {
   for (int i = 0; i < rows; ++i)
     for (int j = 0; j < cols; ++j) m(i, j) = rng.uniform(-1.0, 1.0);
   return m;
+}
+
+/// Verdict options that always solve the SDP (no exactLmiVerdict() shortcut), in form @p f.
+LmiVerdictOptions sdpOnly(LmiForm f = LmiForm::kReduced) {
+  LmiVerdictOptions o;
+  o.form = f;
+  o.exact_when_decidable = false;
+  return o;
 }
 
 /// One mode, x+ = (a + d f e) x with |f| ≤ 1: (18) reduces to the S-procedure, which is lossless
@@ -82,9 +92,11 @@ TEST(LmiCondition, SdpBlocksAreTIMinusMiAtAnyPoint) {
 }
 
 TEST(LmiCondition, ScalarCaseMatchesTheSProcedureAnswer) {
-  EXPECT_EQ(solveLmiMargin(scalarData(0.5, 0.4, 1.0), SdpSettings{}).status, "feasible");
-  EXPECT_EQ(solveLmiMargin(scalarData(-0.5, 1.0, 0.45), SdpSettings{}).status, "feasible");
-  EXPECT_EQ(solveLmiMargin(scalarData(0.5, 0.6, 1.0), SdpSettings{}).status, "infeasible");
+  EXPECT_EQ(solveLmiMargin(scalarData(0.5, 0.4, 1.0), SdpSettings{}).status, LmiVerdict::kFeasible);
+  EXPECT_EQ(solveLmiMargin(scalarData(-0.5, 1.0, 0.45), SdpSettings{}).status,
+            LmiVerdict::kFeasible);
+  EXPECT_EQ(solveLmiMargin(scalarData(0.5, 0.6, 1.0), SdpSettings{}).status,
+            LmiVerdict::kInfeasible);
   // Scaling d and e by γ: |a| + γ²|de| < 1, so γ* = sqrt((1 − |a|)/|de|).
   RobustnessOptions options;
   options.relative_tol = 1e-4;
@@ -117,7 +129,8 @@ TEST(LmiCondition, NominalLmiIsFeasibleExactlyWhenTheJumpSystemIsMeanSquareStabl
       d.output = {Eigen::MatrixXd::Zero(1, 2), Eigen::MatrixXd::Zero(1, 2)};
       d.Dhat = Eigen::MatrixXd::Zero(2, 1);
       EXPECT_NEAR(meanSquareStability(d.nominal, chain).radius, target, 1e-9);
-      EXPECT_EQ(solveLmiMargin(d, SdpSettings{}).status, target < 1.0 ? "feasible" : "infeasible")
+      EXPECT_EQ(solveLmiMargin(d, SdpSettings{}, sdpOnly()).status,
+                target < 1.0 ? LmiVerdict::kFeasible : LmiVerdict::kInfeasible)
           << "trial " << trial << " target " << target;
     }
   }
@@ -126,16 +139,15 @@ TEST(LmiCondition, NominalLmiIsFeasibleExactlyWhenTheJumpSystemIsMeanSquareStabl
 TEST(LmiCondition, CompactFormGivesTheVerdictOfTheReferenceForm) {
   // Both SDPs decide the same robust decrease (lmi_compact.h): same verdict at every γ, and the
   // compact point, mapped to P_i = S_i⁻¹, ε_i = 1/λ_i, satisfies (18) itself.
-  LmiVerdictOptions reference, compact_form;
-  reference.form = LmiForm::kReference;
-  compact_form.form = LmiForm::kCompact;
+  const LmiVerdictOptions reference = sdpOnly(LmiForm::kReference);
+  const LmiVerdictOptions compact_form = sdpOnly(LmiForm::kCompact);
   for (Formulation f : {Formulation::kDerived, Formulation::kPaper, Formulation::kConsistent}) {
     for (double gamma : {0.0, 0.3, 0.6, 0.7, 0.718, 0.73, 1.0}) {
       const LmiData d = paperData(gamma, f);
       const LmiSolution compact = solveLmiMargin(d, SdpSettings{}, compact_form);
       const LmiSolution full = solveLmiMargin(d, SdpSettings{}, reference);
       EXPECT_EQ(compact.status, full.status) << toString(f) << " gamma " << gamma;
-      if (compact.status == "feasible") {
+      if (compact.status == LmiVerdict::kFeasible) {
         EXPECT_TRUE(compact.check.satisfied) << toString(f) << " gamma " << gamma;
       }
     }
@@ -158,7 +170,7 @@ TEST(LmiCondition, CompactFormGivesTheVerdictOfTheReferenceForm) {
     for (const auto& M : modes) d.nominal.push_back(c * M);
     d.output.assign(3, 0.1 * randomMatrix(2, 3, rng));
     d.Dhat = Eigen::MatrixXd::Zero(3, 2);
-    const std::string expected = trial % 2 ? "infeasible" : "feasible";
+    const LmiVerdict expected = trial % 2 ? LmiVerdict::kInfeasible : LmiVerdict::kFeasible;
     EXPECT_EQ(solveLmiMargin(d, SdpSettings{}, compact_form).status, expected) << "trial " << trial;
     EXPECT_EQ(solveLmiMargin(d, SdpSettings{}, reference).status, expected) << "trial " << trial;
   }
@@ -180,15 +192,17 @@ TEST(LmiCondition, CompactFormRobustnessMarginEqualsTheReference) {
 
 TEST(LmiCondition, PaperPlantIsFeasibleWithSmallUncertaintyNotWithScaledUpUncertainty) {
   for (Formulation f : {Formulation::kDerived, Formulation::kPaper, Formulation::kConsistent}) {
-    const LmiSolution nominal = solveLmiMargin(paperData(0.0, f), SdpSettings{});
-    EXPECT_EQ(nominal.status, "feasible") << toString(f);
+    const LmiSolution nominal = solveLmiMargin(paperData(0.0, f), SdpSettings{}, sdpOnly());
+    EXPECT_EQ(nominal.status, LmiVerdict::kFeasible) << toString(f);
     EXPECT_LT(nominal.margin, -1e-4);
-    EXPECT_EQ(solveLmiMargin(paperData(0.5, f), SdpSettings{}).status, "feasible") << toString(f);
+    EXPECT_EQ(solveLmiMargin(paperData(0.5, f), SdpSettings{}).status, LmiVerdict::kFeasible)
+        << toString(f);
     const LmiSolution big = solveLmiMargin(paperData(3.0, f), SdpSettings{});
-    EXPECT_EQ(big.status, "infeasible") << toString(f);
+    EXPECT_EQ(big.status, LmiVerdict::kInfeasible) << toString(f);
     EXPECT_NEAR(big.margin, 0.0, 1e-7);  // t* ≤ 0 always here: infeasible shows as t* = 0
     // The paper's own plant (γ = 1) is already beyond what (18) can certify.
-    EXPECT_EQ(solveLmiMargin(paperData(1.0, f), SdpSettings{}).status, "infeasible") << toString(f);
+    EXPECT_EQ(solveLmiMargin(paperData(1.0, f), SdpSettings{}).status, LmiVerdict::kInfeasible)
+        << toString(f);
   }
 }
 
@@ -198,7 +212,7 @@ TEST(LmiCondition, AFeasibleCertificateGivesARobustLyapunovDecrease) {
   const ExtendedModel model(scaleUncertainty(s.plant, gamma), s.K, s.m, Formulation::kDerived, "p");
   const LmiData d = makeLmiData(model, s.age_chain);
   const LmiSolution sol = solveLmiMargin(d, SdpSettings{});
-  ASSERT_EQ(sol.status, "feasible");
+  ASSERT_EQ(sol.status, LmiVerdict::kFeasible);
   EXPECT_TRUE(checkCertificate(d, sol.certificate, "solution").satisfied);
   // (18) with P_i = S_i⁻¹ means Π_i(F)ᵀ (Σ_j P_ij S_j) Π_i(F) − S_i < 0 for every ‖F‖ ≤ 1.
   std::vector<Eigen::MatrixXd> S;
@@ -289,5 +303,65 @@ TEST(LmiCondition, BadCertificatesAreRefusedNamingFileKeyAndRule) {
   EXPECT_THROW(readCertificate(YamlReader::fromString("modes: []\n", "c.yaml")), ConfigError);
 }
 
+TEST(LmiCondition, TheExactTestDecidesEighteenWithoutUncertaintyOrForAnUnstableNominalLoop) {
+  // No uncertainty reaching the loop (D^ = 0 or E^ = 0): (18) is the coupled Lyapunov
+  // inequality, decided by ρ(T) without an SDP, and the SDP agrees.
+  Rng rng(5);
+  Eigen::MatrixXd P(2, 2);
+  P << 0.5, 0.5, 0.2, 0.8;
+  const MarkovChain chain({1, 2}, P, "test");
+  for (int trial = 0; trial < 4; ++trial) {
+    const std::vector<Eigen::MatrixXd> modes = {randomMatrix(3, 3, rng), randomMatrix(3, 3, rng)};
+    const double radius = meanSquareStability(modes, chain).radius;
+    for (double target : {0.85, 1.2}) {
+      const double c = std::sqrt(target / radius);
+      LmiData d;
+      d.states = {1, 2};
+      d.P = P;
+      d.nominal = {c * modes[0], c * modes[1]};
+      d.output = {randomMatrix(1, 3, rng), randomMatrix(1, 3, rng)};
+      d.Dhat = randomMatrix(3, 1, rng);
+      if (trial % 2) {
+        d.Dhat.setZero();
+      } else {
+        for (Eigen::MatrixXd& E : d.output) E.setZero();
+      }
+      ASSERT_TRUE(uncertaintyFree(d));
+      const LmiSolution exact = solveLmiMargin(d, SdpSettings{});
+      const std::string at = "trial " + std::to_string(trial) + " target " + std::to_string(target);
+      EXPECT_TRUE(exact.exact) << at;
+      EXPECT_EQ(exact.variables, 0) << at;
+      EXPECT_NEAR(exact.margin, target - 1.0, 1e-9) << at;
+      EXPECT_EQ(exact.status, target < 1.0 ? LmiVerdict::kFeasible : LmiVerdict::kInfeasible) << at;
+      EXPECT_EQ(solveLmiMargin(d, SdpSettings{}, sdpOnly()).status, exact.status) << at;
+    }
+  }
+  // With uncertainty, ρ(T) ≥ 1 alone proves (18) infeasible; ρ(T) < 1 leaves it to the SDP.
+  const LmiData unstable = scalarData(1.05, 0.1, 0.1);
+  EXPECT_FALSE(uncertaintyFree(unstable));
+  const LmiSolution u = solveLmiMargin(unstable, SdpSettings{});
+  EXPECT_TRUE(u.exact);
+  EXPECT_EQ(u.status, LmiVerdict::kInfeasible);
+  EXPECT_EQ(solveLmiMargin(unstable, SdpSettings{}, sdpOnly()).status, LmiVerdict::kInfeasible);
+  EXPECT_FALSE(exactLmiVerdict(scalarData(0.5, 0.4, 1.0)).has_value());
+}
+
+TEST(LmiCondition, RobustnessMarginOfAnUncertaintyThatDoesNotReachTheLoopIsTheLimit) {
+  Scenario s = paper();
+  s.plant.D.setZero();
+  RobustnessOptions options;
+  options.gamma_max = 8.0;
+  const RobustnessResult exact = robustnessMargin(s.plant, s.K, s.m, Formulation::kDerived,
+                                                  s.age_chain, SdpSettings{}, options);
+  EXPECT_TRUE(exact.capped);
+  EXPECT_EQ(exact.gamma, 8.0);
+  EXPECT_EQ(exact.solves, 0);
+  options.verdict = sdpOnly();
+  const RobustnessResult sdp = robustnessMargin(s.plant, s.K, s.m, Formulation::kDerived,
+                                                s.age_chain, SdpSettings{}, options);
+  EXPECT_TRUE(sdp.capped);
+  EXPECT_EQ(sdp.gamma, exact.gamma);
+  EXPECT_GT(sdp.solves, 0);
+}
 }  // namespace
 }  // namespace ncs

@@ -9,6 +9,7 @@
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/stability/lmi_condition.h"
 #include "ncs_compensation/stability/lmi_reduced.h"
+#include "ncs_compensation/stability/lmi_robustness.h"
 
 namespace ncs {
 namespace {
@@ -33,6 +34,7 @@ MarkovChain uniformChain(int m) {
 
 LmiVerdictOptions form(LmiForm f) {
   LmiVerdictOptions o;
+  o.exact_when_decidable = false;  // the SDP forms themselves are compared
   o.form = f;
   return o;
 }
@@ -80,7 +82,7 @@ TEST(LmiReduced, SameVerdictAsTheCompactFormForMOneToFour) {
         if (gamma > 0.0 && m > 1) EXPECT_LT(reduced.variables, compact.variables) << at;
         // Schur complements of a compact point satisfy the reduced LMI: t̃* ≤ t_c* (+ accuracy).
         EXPECT_LE(reduced.margin, compact.margin + 1e-7) << at;
-        if (reduced.status == "feasible") EXPECT_TRUE(reduced.check.satisfied) << at;
+        if (reduced.status == LmiVerdict::kFeasible) EXPECT_TRUE(reduced.check.satisfied) << at;
       }
     }
   }
@@ -144,8 +146,8 @@ TEST(LmiReduced, SameVerdictAsTheCompactFormOnRandomPlantsAndChains) {
       const LmiSolution compact = solveLmiMargin(d, SdpSettings{}, form(LmiForm::kCompact));
       EXPECT_EQ(reduced.status, compact.status) << "trial " << trial << " gamma " << gamma;
       EXPECT_FALSE(reduced.fallback) << "trial " << trial << " gamma " << gamma;
-      feasible += compact.status == "feasible";
-      infeasible += compact.status == "infeasible";
+      feasible += compact.status == LmiVerdict::kFeasible;
+      infeasible += compact.status == LmiVerdict::kInfeasible;
     }
   }
   // Both verdicts occur, so the comparison is not vacuous.

@@ -105,7 +105,7 @@ TEST(StabilityAnalysis, WritesTheStabilityYamlContract) {
   EXPECT_EQ(y.getVector("mode_radii").size(), 3);
   const YamlReader lmi = y.child("lmi");
   EXPECT_EQ(lmi.getString("formulation"), "derived");
-  EXPECT_EQ(lmi.getString("status"), r.lmi.status);
+  EXPECT_EQ(lmi.getString("status"), toString(r.lmi.status));
   EXPECT_EQ(lmi.getDouble("margin"), r.lmi.margin);
   EXPECT_TRUE(lmi.node()["robustness_gamma"].IsNull());  // --no-robustness
   EXPECT_EQ(lmi.getString("solver"), "CSDP 6.2.0");
@@ -145,7 +145,7 @@ TEST(StabilityAnalysis, ComparesBothRunningLoopsWhateverTheSelectedFormulation) 
   ASSERT_TRUE(list.IsSequence());
   ASSERT_EQ(list.size(), 2u);
   EXPECT_EQ(list[1]["formulation"].as<std::string>(), "consistent");
-  EXPECT_EQ(list[0]["lmi_status"].as<std::string>(), r.modes_compared[0].lmi_status);
+  EXPECT_EQ(list[0]["lmi_status"].as<std::string>(), toString(r.modes_compared[0].lmi_status));
   EXPECT_TRUE(list[0]["robustness_gamma"].IsNull());
   // With the γ bisection: each mode's γ is robustnessMargin() of its own model.
   o.robustness = true;
@@ -170,9 +170,9 @@ TEST(StabilityAnalysis, PaperScenarioLmiCertifiesTheConsistentLoopFurther) {
     const ExtendedModel model(scaleUncertainty(s.plant, gamma), s.K, s.m, f, "paper");
     return solveLmiMargin(makeLmiData(model, s.age_chain), SdpSettings{}).status;
   };
-  EXPECT_EQ(status(Formulation::kDerived, 0.718), "infeasible");
-  EXPECT_EQ(status(Formulation::kConsistent, 0.718), "feasible");
-  EXPECT_EQ(status(Formulation::kConsistent, 0.725), "infeasible");
+  EXPECT_EQ(status(Formulation::kDerived, 0.718), LmiVerdict::kInfeasible);
+  EXPECT_EQ(status(Formulation::kConsistent, 0.718), LmiVerdict::kFeasible);
+  EXPECT_EQ(status(Formulation::kConsistent, 0.725), LmiVerdict::kInfeasible);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
  */
 #pragma once
 
+#include <Eigen/Dense>
 #include <cstdint>
 #include <map>
 #include <set>
@@ -56,5 +57,9 @@ double integerSetSize(const std::string& spec, const std::string& where);
 
 /// Parses "1-3", "0,1,2,3" or "1-3,5" into a sorted list of distinct integers.
 std::vector<int64_t> parseIntegerSet(const std::string& spec, const std::string& where);
+
+/// Option @p name as a matrix in the YAML files' text, "[[1, 0], [0, 1]]"; empty when absent.
+/// @throws UsageError naming the option when the text is not a matrix
+Eigen::MatrixXd matrixOption(const CliArgs& args, const std::string& name);
 
 }  // namespace ncs

@@ -21,5 +21,12 @@ std::string formatDouble(double value);
 double spectralNorm(const Eigen::MatrixXd& m);
 /// Largest absolute eigenvalue.
 double spectralRadius(const Eigen::MatrixXd& m);
+/**
+ * @brief Refuses a matrix that is not square, symmetric (to 1e-12 relative) with finite entries,
+ *        and positive semidefinite (smallest eigenvalue ≥ −1e-12), or definite when @p definite.
+ * @throws ConfigError naming @p where, the matrix and the rule
+ */
+void requireSymmetricSemidefinite(const Eigen::MatrixXd& m, const std::string& where,
+                                  bool definite = false);
 
 }  // namespace ncs

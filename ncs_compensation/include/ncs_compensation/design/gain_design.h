@@ -9,11 +9,13 @@
 
 #include <Eigen/Dense>
 #include <iosfwd>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "ncs_compensation/loop/scenario.h"
-#include "ncs_compensation/stability/lmi_condition.h"
+#include "ncs_compensation/stability/expected_cost.h"
+#include "ncs_compensation/stability/lmi_robustness.h"
 #include "ncs_compensation/stability/ms_stability.h"
 
 namespace ncs {
@@ -35,6 +37,19 @@ Eigen::MatrixXd lqrGain(const Scenario& scenario, const Eigen::MatrixXd& Q,
  */
 Scenario withGain(const Scenario& scenario, const Eigen::MatrixXd& K, const std::string& where);
 
+/// What searchGain() optimizes.
+enum class GainObjective {
+  kGamma,  ///< the largest robustness margin γ of (18)
+  kCost    ///< the smallest expected cost J of the designed loop (expected_cost.h)
+};
+/// "gamma" or "cost".
+std::string toString(GainObjective objective);
+/// Inverse of toString(); throws ConfigError naming @p where.
+GainObjective parseGainObjective(const std::string& text, const std::string& where);
+
+/// The loop a gain of @p formulation runs in: the consistent actuator's, else the paper's.
+Variant designedLoop(Formulation formulation);
+
 struct GainSearchOptions {
   Formulation formulation = Formulation::kDerived;
   MsMethod ms_method = MsMethod::kKrylov;
@@ -44,6 +59,8 @@ struct GainSearchOptions {
   int max_evaluations = 40;   ///< γ evaluations of the search, the start's included
   double initial_step = 0.2;  ///< first pattern step, relative to |K_ij| (to ‖K‖ for K_ij = 0)
   double min_step = 1e-3;     ///< stop when every relative step is below this
+  GainObjective objective = GainObjective::kGamma;
+  CostWeights cost;  ///< Q, R, W of J (objective kCost): the LQR weights and the noise
 };
 
 /// One gain and its stability figures.
@@ -53,11 +70,17 @@ struct GainEvaluation {
   double gamma = 0.0;      ///< verified robustness margin of (18); 0 when ms_radius ≥ 1
   bool capped = false;     ///< γ reached the search limit: a lower bound
   int solves = 0;          ///< CSDP solves of the γ bisection
+  /// J of designedLoop() (objective kCost; +∞ when not mean-square stable), else not computed.
+  double cost = std::numeric_limits<double>::infinity();
 };
 
+/// The search's figure of merit, larger is better: γ, or −J.
+double score(const GainEvaluation& evaluation, GainObjective objective);
+
 /**
- * @brief Nominal mean-square radius and robustness γ of the scenario's model with gain @p K. The
- *        CSDP bisection is skipped (γ = 0) when the nominal loop is not mean-square stable.
+ * @brief Nominal mean-square radius and, for objective kGamma, the robustness γ of the scenario's
+ *        model with gain @p K (the CSDP bisection is skipped, γ = 0, when the nominal loop is not
+ *        mean-square stable); for kCost, J of designedLoop() instead (no SDP).
  * @throws SolverError from CSDP
  */
 GainEvaluation evaluateGain(const Scenario& scenario, const MarkovChain& chain,
@@ -65,14 +88,15 @@ GainEvaluation evaluateGain(const Scenario& scenario, const MarkovChain& chain,
 
 struct GainSearchResult {
   GainEvaluation start;
-  GainEvaluation best;   ///< best.gamma ≥ start.gamma always
+  GainEvaluation best;   ///< score(best) ≥ score(start) always
   int evaluations = 0;   ///< evaluateGain calls, the start's included
   int improvements = 0;  ///< accepted steps
 };
 
 /**
- * @brief Compass (pattern) search over the entries of K for the largest γ: from @p K0, each entry
- *        in turn is moved by ± its step; a strictly larger γ is accepted at once; after a sweep
+ * @brief Compass (pattern) search over the entries of K for the best score() (largest γ, or
+ *        smallest J): from @p K0, each entry in turn is moved by ± its step; a strictly better
+ *        score is accepted at once; after a sweep
  *        without improvement every step is halved. Stops at options.max_evaluations or when the
  *        steps are below options.min_step. Derivative-free because γ is the result of a bisection
  *        over SDP feasibility (piecewise constant at the bisection's resolution).

@@ -15,6 +15,7 @@
 #include "ncs_compensation/loop/actuator_buffer.h"
 #include "ncs_compensation/model/plant_model.h"
 #include "ncs_compensation/model/predictor.h"
+#include "ncs_compensation/model/process_noise.h"
 #include "ncs_compensation/model/setpoint_schedule.h"
 
 namespace ncs {
@@ -67,11 +68,13 @@ struct Disturbance {
   Eigen::VectorXd x;  ///< added to the model state X(k), n entries (model units)
 };
 
-/// Run length, start-up and the disturbances.
+/// Run length, start-up, the disturbances and the process noise.
 struct LoopOptions {
   int64_t steps = 200;       ///< N: logged rows k = 0..N−1
   int64_t warmup_steps = 4;  ///< W ≥ H + 1 steps before k = 0 at rest with h = 0
   std::vector<Disturbance> disturbances = {};  ///< none by default (the paper's runs)
+  /// w(k) added to X(k+1) for k = 0..N−1 (the warm-up stays at rest); none by default.
+  ProcessNoise process_noise = {};
 };
 
 /**
@@ -85,7 +88,7 @@ void validateAgeSequence(const std::vector<int64_t>& ages, const std::string& wh
  * @brief Simulates one variant.
  * @param ages r_k for k = −W .. N−1 (size W + N); ignored for kDelayFree
  * @throws ConfigError for a bad age sequence or options (W < H + 1, N ≤ 0, a disturbance
- *         outside 0 ≤ k < N or not of n entries)
+ *         outside 0 ≤ k < N or not of n entries, process noise whose factor has not n rows)
  */
 LoopResult simulateLoop(Variant variant, const PlantModel& plant, const Predictor& predictor,
                         const SetpointSchedule& setpoint, const std::vector<int64_t>& ages,

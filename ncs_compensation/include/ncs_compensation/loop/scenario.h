@@ -38,14 +38,19 @@ struct Scenario {
   /// the physical state x); A is empty for a discrete scenario.
   PlantMatrices continuous;
   UncertaintyOptions uncertainty;
-  Eigen::MatrixXd K;             ///< q×n state feedback on the model state (resolved)
-  Eigen::MatrixXd K_given;       ///< K as written: q×n, or q×(n+q) on the augmented state
-  bool feedforward_auto = true;  ///< N = unit DC gain (computeFeedforward)
-  Eigen::MatrixXd N;             ///< q×p feed-forward gain (resolved when auto)
-  int m = 3;                     ///< largest age under normal network conditions
-  int horizon = 3;               ///< H ≥ m: packet length − 1
-  MarkovChain age_chain;         ///< P^r over ages, eq. (6)
-  int initial_age_index = -1;    ///< index into age_chain.states(); −1 = stationary draw
+  Eigen::MatrixXd K;        ///< q×n state feedback on the model state (resolved)
+  Eigen::MatrixXd K_given;  ///< K as written: q×n, or q×(n+q) on the augmented state
+  /// K_fb of the actuator's local_feedback fallback, u = −K_fb X(k) on the plant host without the
+  /// network (config/actuator.yaml `fallback`), on the model state like K (resolved).
+  Eigen::MatrixXd fallback_K;
+  Eigen::MatrixXd fallback_K_given;  ///< controller.fallback_K as written (absent: K_given)
+  bool fallback_K_is_K = true;       ///< controller.fallback_K absent: K_fb = K
+  bool feedforward_auto = true;      ///< N = unit DC gain (computeFeedforward)
+  Eigen::MatrixXd N;                 ///< q×p feed-forward gain (resolved when auto)
+  int m = 3;                         ///< largest age under normal network conditions
+  int horizon = 3;                   ///< H ≥ m: packet length − 1
+  MarkovChain age_chain;             ///< P^r over ages, eq. (6)
+  int initial_age_index = -1;        ///< index into age_chain.states(); −1 = stationary draw
   SetpointSchedule setpoint;
   /// State impulses (key `disturbances`, default none) on the model state: a measured-state
   /// impulse is padded with zeros on an augmented model. Applied by the offline simulator and
@@ -64,8 +69,13 @@ struct Scenario {
    * @throws ConfigError naming @p where when T ≤ 0 or the model cannot be derived.
    */
   void setSamplingPeriod(double period_s, const std::string& where);
-  /// Derives plant, K and N from continuous/K_given for the current T and θ (no-op if discrete).
-  void discretize(const std::string& where);
+  /**
+   * @brief Derives the model the loop uses from what was given, for the current T and θ: a
+   *        continuous plant is discretized (ZOH, or the augmented pair for θ > 0), K_given and
+   *        fallback_K_given become K and fallback_K on the model state, and N = auto follows K
+   *        (@p where names it in an error).
+   */
+  void resolveModel(const std::string& where);
 
   PlantModel plantModel() const;
   Predictor predictor() const;

@@ -1,7 +1,10 @@
 /**
  * @file lmi_condition.h
- * @brief The robust stability condition (18) of the paper: its blocks, the margin t* by SDP,
- *        a check of a given certificate (P_i, ε_i), and the robustness margin γ.
+ * @brief The robust stability condition (18) of the paper: its data, the verdict and the rule
+ *        that decides it, and the margin solve in the chosen form. The parts live apart:
+ *        lmi_certificate.h (a given (P_i, ε_i): reading and checking it), lmi_reference.h (the SDP
+ *        of (18) itself), lmi_compact.h and lmi_reduced.h (the smaller equivalent SDPs),
+ *        lmi_robustness.h (the robustness margin γ).
  *
  * For every mode i (an age r of the chain, the paper's P^r over 1..m) with Π̄_i = Λ + Γ_i L,
  * Ê_i = Ê1 + Ê2(i) L, W_i = [√P_i1 I … √P_is I] (N × sN) and Q = diag(P_1, …, P_s):
@@ -22,17 +25,16 @@
 #pragma once
 
 #include <Eigen/Dense>
-#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "ncs_compensation/model/markov_chain.h"
 #include "ncs_compensation/stability/csdp_solver.h"
 #include "ncs_compensation/stability/extended_model.h"
+#include "ncs_compensation/stability/lmi_certificate.h"
 
 namespace ncs {
-
-class YamlReader;
 
 /// The matrices (18) is built from, one entry per mode in the chain's state order.
 struct LmiData {
@@ -50,47 +52,28 @@ struct LmiData {
 /// (18)'s data of @p model for the modes of @p chain (every state must be an age in 0..m).
 LmiData makeLmiData(const ExtendedModel& model, const MarkovChain& chain);
 
-/// M_i of (18) for mode index @p i (symmetric when the P_j are).
-Eigen::MatrixXd lmiMatrix(const LmiData& data, int i, const std::vector<Eigen::MatrixXd>& P,
-                          double epsilon);
-
-/// P_i and ε_i for every mode, e.g. the paper's printed P1, P2, P3, ε1..ε3.
-struct Certificate {
-  std::vector<int> states;         ///< ages the P_i belong to
-  std::vector<Eigen::MatrixXd> P;  ///< P_i, N×N
-  Eigen::VectorXd epsilon;         ///< ε_i
+/// What a margin solve says of (18).
+enum class LmiVerdict {
+  kFeasible,     ///< the returned point re-verifies with Eigen: (18) strictly feasible
+  kInfeasible,   ///< a full-accuracy solve bounds the margin at ≥ −tolerance: not feasible
+  kInconclusive  ///< neither (reduced accuracy, or a margin inside the tolerance band)
 };
+/// "feasible", "infeasible" or "inconclusive" (the text of the report and of stability.yaml).
+std::string toString(LmiVerdict verdict);
 
 /**
- * @brief Reads a certificate file: `modes: [{age: 1, epsilon: 0.0973, P: [[...], ...]}, ...]`
- *        (see config/paper_certificate.yaml).
- * @throws ConfigError naming file and key for missing keys, non-square P or bad values
+ * @brief The one rule every form decides by: kFeasible when @p point_verified (the form's
+ *        Eigen re-check of its returned point passed); kInfeasible when a full-accuracy solve
+ *        (CSDP code 0) gives a margin and a lower bound both ≥ −@p tolerance; kInconclusive
+ *        otherwise.
  */
-Certificate readCertificate(const YamlReader& root);
-
-/// What checkCertificate() finds.
-struct CertificateCheck {
-  std::vector<double> max_eigenvalues;    ///< λ_max(M_i); (18) needs every one < 0
-  std::vector<double> min_eigenvalues_P;  ///< λ_min(sym P_i); needs > 0
-  std::vector<double> asymmetry;          ///< max |P_i − P_iᵀ| (0 for a symmetric P_i)
-  bool satisfied = false;                 ///< every λ_max(M_i) < 0, every P_i > 0, every ε_i > 0
-  /// With the given P_i but the best ε_i > 0 for each mode (λ_max(M_i) is convex in ε_i):
-  std::vector<double> best_epsilon;
-  std::vector<double> best_max_eigenvalues;
-};
-
-/**
- * @brief Evaluates (18) at the given (P_i, ε_i). A non-symmetric P_i is evaluated through its
- *        symmetric part (P_i + P_iᵀ)/2 and its asymmetry is reported.
- * @throws ConfigError naming @p where when the modes or sizes do not match the data
- */
-CertificateCheck checkCertificate(const LmiData& data, const Certificate& certificate,
-                                  const std::string& where, bool search_epsilon = false);
+LmiVerdict decideLmiVerdict(bool point_verified, int solver_code, double margin, double lower_bound,
+                            double tolerance);
 
 /// The margin t* and what the solver returned.
 struct LmiSolution {
-  std::string status;        ///< "feasible", "infeasible" or "inconclusive"
-  double margin = 0.0;       ///< t* (the solver's t at its returned point)
+  LmiVerdict status = LmiVerdict::kInconclusive;  ///< decideLmiVerdict() of this solve
+  double margin = 0.0;                            ///< t* (the solver's t at its returned point)
   double lower_bound = 0.0;  ///< CSDP's primal objective: t* ≥ this (up to its accuracy)
   Certificate certificate;   ///< the returned P_i (Σ tr P_i = 1) and ε_i
   CertificateCheck check;    ///< (18) re-evaluated at that point with Eigen
@@ -100,10 +83,13 @@ struct LmiSolution {
   /// Reduced form only: its point did not verify nor prove infeasibility, so this is the
   /// compact form's solution (seconds include both solves).
   bool fallback = false;
+  /// Decided by the exact mean-square test without an SDP (exactLmiVerdict()): margin and
+  /// lower_bound are then ρ(T) − 1, variables 0, solver_code −1, no certificate.
+  bool exact = false;
 };
 
-/// The solver's facts about one margin SDP (t*, its bound, code, size, time); status and the
-/// certificate are left for the form that decodes the point.
+/// The solver's facts about one margin SDP (t*, its bound, code, size, time); the verdict and
+/// the certificate are left for the form that decodes the point.
 LmiSolution solverFacts(const SdpProblem& problem, const SdpSolution& solution);
 
 /// Which SDP decides (18): all give the same verdict and γ; only t* differs (lmi_compact.h,
@@ -121,52 +107,37 @@ LmiForm parseLmiForm(const std::string& text, const std::string& where);
 /// Tolerance of the verdict, in units of the trace-normalized t (CSDP solves to ~1e-8).
 struct LmiVerdictOptions {
   LmiForm form = LmiForm::kReduced;
-  /// "feasible": every re-evaluated λ_max(M_i) < −tolerance (and P_i > 0, ε_i > 0);
-  /// "infeasible": a full-accuracy solve (code 0) with t* and its lower bound ≥ −tolerance.
+  /// kFeasible: every re-evaluated λ_max(M_i) < −tolerance (and P_i > 0, ε_i > 0);
+  /// kInfeasible: a full-accuracy solve (code 0) with t* and its lower bound ≥ −tolerance.
   double tolerance = 1e-7;
+  /// Let the exact mean-square test decide where it can (exactLmiVerdict()); false always
+  /// solves the SDP (the tools' --always-sdp, for comparison).
+  bool exact_when_decidable = true;
 };
 
-/// The SDP of t*, in CSDP's LMI form (variables t, ε_1..ε_s, the P_j entries but P_1(0,0)).
-SdpProblem buildMarginSdp(const LmiData& data);
-/// Inverse of buildMarginSdp()'s variable layout: t, and the (P_j, ε_j) of a point y.
-Certificate decodeMarginPoint(const LmiData& data, const Eigen::VectorXd& y, double* t);
+/**
+ * @brief (18) decided without an SDP where the exact nominal test settles it:
+ *        - no uncertainty reaches the loop (D̂ = 0 or every Ê_i = 0, e.g. D, E1, E2 all zero):
+ *          (18) is then the coupled Lyapunov inequality Π̄_iᵀ(Σ_j P_ij S_j)Π̄_i − S_i ≺ 0,
+ *          S_i ≻ 0 (λ_i → ∞ for Ê = 0, λ_i → 0 for D̂ = 0 in the compact form), which is
+ *          feasible exactly when ρ(T) < 1 (Costa, Fragoso, Marques, Discrete-Time Markov Jump
+ *          Linear Systems, Thm. 3.9): kFeasible or kInfeasible by ρ(T);
+ *        - ρ(T) ≥ 1 with uncertainty: (18) implies that inequality (its top-left block), so
+ *          kInfeasible.
+ * @return the decision (LmiSolution::exact), or nothing when an SDP must decide
+ */
+std::optional<LmiSolution> exactLmiVerdict(const LmiData& data);
+
+/// True when no uncertainty reaches the loop: D̂ = 0 or every Ê_i = 0.
+bool uncertaintyFree(const LmiData& data);
 
 /**
- * @brief Solves for t*. "feasible" only when the returned point verifies (checkCertificate);
- *        "infeasible" only from a full-accuracy solve; "inconclusive" otherwise.
+ * @brief exactLmiVerdict() when it decides (and verdict.exact_when_decidable), else the
+ *        margin SDP in @p verdict.form (lmi_reference.h, lmi_compact.h, lmi_reduced.h), each
+ *        decided by decideLmiVerdict().
  * @throws SolverError from solveSdp()
  */
 LmiSolution solveLmiMargin(const LmiData& data, const SdpSettings& settings,
                            const LmiVerdictOptions& verdict = LmiVerdictOptions{});
-
-/// The robustness margin: the largest γ for which (18) holds with D, E1, E2 scaled by γ.
-struct RobustnessResult {
-  double gamma = 0.0;           ///< largest γ found feasible (0 when the nominal case is not)
-  double gamma_infeasible = 0;  ///< smallest γ found not feasible (the bracket's upper end)
-  bool nominal_feasible = false;
-  bool capped = false;  ///< feasible up to the search limit: gamma is a lower bound
-  int solves = 0;
-  double seconds = 0.0;
-};
-
-struct RobustnessOptions {
-  double gamma_max = 1024.0;   ///< search limit
-  double relative_tol = 1e-3;  ///< stop when (upper − lower) ≤ tol · upper
-  LmiVerdictOptions verdict;   ///< form and tolerance of every solve
-};
-
-/**
- * @brief Bisection on γ (doubling from 1 first) for (18) built by @p data_at(γ). A solve that is
- *        not verified feasible counts as infeasible.
- */
-RobustnessResult robustnessMargin(const std::function<LmiData(double)>& data_at,
-                                  const SdpSettings& settings,
-                                  const RobustnessOptions& options = RobustnessOptions{});
-
-/// The same for the extended model with D, E1, E2 scaled by γ (ΔA = γD F γE1 scales by γ²).
-RobustnessResult robustnessMargin(const PlantMatrices& plant, const Eigen::MatrixXd& K, int m,
-                                  Formulation formulation, const MarkovChain& chain,
-                                  const SdpSettings& settings,
-                                  const RobustnessOptions& options = RobustnessOptions{});
 
 }  // namespace ncs

@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "ncs_compensation/loop/scenario.h"
+#include "ncs_compensation/stability/expected_cost.h"
 #include "ncs_compensation/stability/lmi_condition.h"
+#include "ncs_compensation/stability/lmi_robustness.h"
 #include "ncs_compensation/stability/monte_carlo.h"
 #include "ncs_compensation/stability/ms_stability.h"
 
@@ -43,14 +45,16 @@ struct StabilityOptions {
   /// Also give the nominal mean-square test, (18) and γ of both loops that run, derived (the
   /// paper's compensation) and consistent, side by side (StabilityReport::modes_compared).
   bool compare_modes = false;
+  /// Also the expected cost of the four loops (expected_cost.h) with these weights.
+  std::optional<CostWeights> cost;
 };
 
 /// One loop's nominal mean-square test and (18) at the scenario's D, E1, E2, and its γ.
 struct ModeFigures {
   Formulation formulation = Formulation::kDerived;
   MeanSquareResult nominal;
-  std::string lmi_status;                      ///< LmiSolution::status
-  std::optional<RobustnessResult> robustness;  ///< absent with robustness off
+  LmiVerdict lmi_status = LmiVerdict::kInconclusive;  ///< LmiSolution::status
+  std::optional<RobustnessResult> robustness;         ///< absent with robustness off
 };
 
 struct StabilityReport {
@@ -62,7 +66,8 @@ struct StabilityReport {
   Formulation formulation = Formulation::kDerived;
   MeanSquareResult nominal;  ///< exact test of the selected formulation's nominal modes
   LmiSolution lmi;
-  LmiForm lmi_form = LmiForm::kReduced;  ///< the SDP that decided lmi
+  LmiForm lmi_form = LmiForm::kReduced;  ///< the SDP that decided lmi (unless lmi.exact)
+  bool uncertainty_free = false;         ///< no uncertainty reaches the loop (uncertaintyFree())
   std::optional<RobustnessResult> robustness;
   std::string certificate_file;  ///< empty when no certificate was checked
   std::optional<CertificateCheck> certificate;
@@ -70,10 +75,16 @@ struct StabilityReport {
   MonteCarloResult monte_carlo;
   std::vector<ModeFigures> modes_compared;  ///< derived, consistent; empty without compare_modes
   std::string uncertainty_kind;
-  double seconds = 0.0;  ///< wall time of the whole analysis
+  std::optional<CostWeights> cost_weights;  ///< StabilityOptions::cost
+  std::vector<SchemeCost> costs;            ///< the four loops' J; empty without cost
+  /// The actuator's local_feedback fallback loop, on the plant host without the network:
+  /// ρ(A − B K_fb) of the nominal model with K_fb = controller.fallback_K (config/actuator.yaml).
+  double fallback_radius = 0.0;
+  bool fallback_K_is_K = true;  ///< controller.fallback_K absent: K_fb = controller.K
+  double seconds = 0.0;         ///< wall time of the whole analysis
 
   /// Nominal mean-square stable and (18) verified feasible.
-  bool stable() const { return nominal.stable() && lmi.status == "feasible"; }
+  bool stable() const { return nominal.stable() && lmi.status == LmiVerdict::kFeasible; }
 };
 
 /**

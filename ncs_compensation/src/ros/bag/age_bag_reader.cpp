@@ -1,6 +1,5 @@
 #include "ncs_compensation/ros/bag/age_bag_reader.h"
 
-#include <ncs_compensation/AppliedControl.h>
 #include <rosbag/bag.h>
 #include <rosbag/exceptions.h>
 #include <rosbag/view.h>
@@ -11,6 +10,8 @@
 #include <map>
 #include <set>
 #include <vector>
+
+#include "ncs_compensation/ros/bag/applied_control_bag.h"
 
 namespace ncs {
 namespace {
@@ -205,12 +206,12 @@ std::string chooseTopic(const std::string& path, const std::string& requested,
       throw AgeInputError(AgeInputProblem::kWrongType, path + ": topic " + topic,
                           "type " + c->datatype, std::string("must be ") + kType);
     }
-    if (c->md5sum != expected_md5) {
-      throw AgeInputError(AgeInputProblem::kWrongType, path + ": topic " + topic,
-                          "md5 " + c->md5sum,
-                          std::string("was recorded with another definition of ") + kType +
-                              "; this build expects md5 " + expected_md5 +
-                              " (re-record, or fit with the matching version)");
+    if (!readableAppliedControl(c->md5sum)) {
+      throw AgeInputError(
+          AgeInputProblem::kWrongType, path + ": topic " + topic, "md5 " + c->md5sum,
+          std::string("was recorded with another definition of ") + kType +
+              "; this build reads md5 " + expected_md5 + " (version 2) and " +
+              kAppliedControlV1Md5 + " (version 1) (re-record, or fit with the matching version)");
     }
   }
   if (!found) {
@@ -265,7 +266,7 @@ BagAges readAgeBag(const std::string& path, const std::string& topic, const KRan
   try {
     for (const rosbag::MessageInstance& m : view) {
       ++index;
-      const auto msg = m.instantiate<ncs_compensation::AppliedControl>();
+      const auto msg = instantiateApplied(m);
       if (!msg) {
         throw AgeInputError(AgeInputProblem::kWrongType, out.tally.location().format(index),
                             "md5 " + m.getMD5Sum(), std::string("cannot be read as ") + kType);

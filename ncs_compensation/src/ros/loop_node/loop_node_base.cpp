@@ -156,6 +156,7 @@ void LoopNodeBase::stop() {
   for (std::thread& t : threads_)
     if (t.joinable()) t.join();
   if (queue_group_) queue_group_->leave(loop_queue_.get());
+  publishFinal();  // nothing of the node's threads or loop callbacks can follow it
   counters_timer_.stop();
   {
     std::lock_guard<std::mutex> diag_lock(diag_mutex_);

@@ -38,7 +38,7 @@ ControllerNode::ControllerNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       "setpoint", 10, [this](const std_msgs::Float64MultiArray::ConstPtr& m) { onSetpoint(m); });
   measurement_in_ = std::make_unique<ChannelReceiver<ncs_compensation::Measurement>>(
       nh_, "measurement", loopQueue(), [this](const auto& m) { onMeasurement(m); }, channel);
-  ROS_INFO("%s: session %lu, H = %d, predicting from %s to %s", ros::this_node::getName().c_str(),
+  ROS_INFO("%s: session %lu, H = %d, predicting from %s to %s", name().c_str(),
            static_cast<unsigned long>(session_), predictor_.horizon(),
            measurement_in_->describe().c_str(), control_out_->describe().c_str());
 }
@@ -65,7 +65,7 @@ void ControllerNode::onMeasurement(const ncs_compensation::Measurement::ConstPtr
     return;
   }
   if (verdict == MeasurementVerdict::kNewSession) {
-    ROS_INFO("%s: plant session %lu starts at k = %ld", ros::this_node::getName().c_str(),
+    ROS_INFO("%s: plant session %lu starts at k = %ld", name().c_str(),
              static_cast<unsigned long>(msg->plant_session), static_cast<long>(msg->k));
   }
   if (pending_setpoint_) {
@@ -103,12 +103,11 @@ void ControllerNode::onSetpoint(const std_msgs::Float64MultiArray::ConstPtr& msg
     case SetpointSchedule::ValueCheck::kWrongLength:
       ++setpoint_wrong_length_;
       ROS_WARN_THROTTLE(1.0, "%s: setpoint dropped: %zu entries, need %d (one per output)",
-                        ros::this_node::getName().c_str(), msg->data.size(), setpoint_.outputs());
+                        name().c_str(), msg->data.size(), setpoint_.outputs());
       return;
     case SetpointSchedule::ValueCheck::kNonFinite:
       ++setpoint_non_finite_;
-      ROS_WARN_THROTTLE(1.0, "%s: setpoint dropped: non-finite entry",
-                        ros::this_node::getName().c_str());
+      ROS_WARN_THROTTLE(1.0, "%s: setpoint dropped: non-finite entry", name().c_str());
       return;
     case SetpointSchedule::ValueCheck::kOk:
       break;

@@ -51,7 +51,7 @@ DelayMonitorNode::DelayMonitorNode(ros::NodeHandle nh, ros::NodeHandle private_n
   ROS_INFO(
       "%s: window %lld samples, test every %lld, alpha %.3g per test (%.3g false alarms/h), %d "
       "ages, stability of the %s loop",
-      ros::this_node::getName().c_str(), static_cast<long long>(o.window_samples),
+      name().c_str(), static_cast<long long>(o.window_samples),
       static_cast<long long>(o.test_every_samples), alphaPerTest(o), o.false_alarms_per_hour,
       o.reference.size(), toString(config_.actuator_mode));
 }
@@ -97,8 +97,8 @@ void DelayMonitorNode::onApplied(const ncs_compensation::AppliedControl::ConstPt
   if (test && test->alarm && !(shown_test_ && shown_test_->alarm)) {
     ROS_WARN(
         "%s: the age chain changed at about k = %lld: G = %.4g on %d dof, p = %.3g < alpha = %.3g",
-        ros::this_node::getName().c_str(), static_cast<long long>(msg->k), test->statistic,
-        test->dof, test->p_value, monitor_->alpha());
+        name().c_str(), static_cast<long long>(msg->k), test->statistic, test->dof, test->p_value,
+        monitor_->alpha());
   }
   if (test) shown_test_ = test;
 }
@@ -222,8 +222,8 @@ void DelayMonitorNode::stabilityLoop() {
       const bool was_ok = !ms_radius_ || *ms_radius_ < 1.0 - config_.stability_margin_warn;
       ms_radius_ = r.radius;
       if (was_ok && r.radius >= 1.0 - config_.stability_margin_warn) {
-        ROS_WARN("%s: mean-square margin of the live chain %.4g is under %.4g",
-                 ros::this_node::getName().c_str(), 1.0 - r.radius, config_.stability_margin_warn);
+        ROS_WARN("%s: mean-square margin of the live chain %.4g is under %.4g", name().c_str(),
+                 1.0 - r.radius, config_.stability_margin_warn);
       }
     }
     // Until the first verdict, look again every second: the window fills well before the period.

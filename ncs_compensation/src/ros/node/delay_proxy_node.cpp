@@ -118,10 +118,10 @@ DelayProxyNode::DelayProxyNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
     // Ground truth of the scheduled change of network, for the monitor's evaluation (issue 16).
     private_nh_.setParam("ground_truth/age_switch_at_k",
                          static_cast<int>(options.delay.switch_at_k));
-    ROS_INFO("%s: age chain switches at k = %lld", ros::this_node::getName().c_str(),
+    ROS_INFO("%s: age chain switches at k = %lld", name().c_str(),
              static_cast<long long>(options.delay.switch_at_k));
   }
-  ROS_INFO("%s: %s stream, delay model %s, loss %s, %s", ros::this_node::getName().c_str(),
+  ROS_INFO("%s: %s stream, delay model %s, loss %s, %s", name().c_str(),
            toString(options.stream).c_str(), toString(options.delay.model).c_str(),
            toString(options.loss.model).c_str(), describe_.c_str());
 }

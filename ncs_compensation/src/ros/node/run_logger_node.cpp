@@ -167,9 +167,9 @@ void RunLoggerNode::waitAndWrite() {
   done_pub_.publish(msg);
   if (missing > 0) {
     ROS_ERROR("%s: wrote %s with %zu logged instants missing (run incomplete)",
-              ros::this_node::getName().c_str(), options_.output_dir.c_str(), missing);
+              name().c_str(), options_.output_dir.c_str(), missing);
   } else {
-    ROS_INFO("%s: wrote %s", ros::this_node::getName().c_str(), options_.output_dir.c_str());
+    ROS_INFO("%s: wrote %s", name().c_str(), options_.output_dir.c_str());
   }
   if (options_.exit_when_done) finish();  // else the node stays up until it is stopped
 }

@@ -1,6 +1,7 @@
 #include "ncs_compensation/ros/runtime/node_runner.h"
 
 #include <ros/ros.h>
+#include <ros/xmlrpc_manager.h>
 
 #include <pthread.h>
 #include <sched.h>
@@ -37,6 +38,24 @@ int realtimePriority() {
 
 void onSignal(int) {
   g_stop = true;
+}
+
+// `rosnode kill` (and the master, when another node takes this name) calls the node's XML-RPC
+// `shutdown`, whose roscpp handler shuts ROS down at once: the node could publish nothing after
+// it (the actuator's shutdown command, the final counters). Answered here like SIGTERM: the node
+// stops through its own stop path, then runNode shuts ROS down.
+void routeShutdownRequests() {
+  ros::XMLRPCManager::instance()->unbind("shutdown");
+  ros::XMLRPCManager::instance()->bind(
+      "shutdown", [](XmlRpc::XmlRpcValue& params, XmlRpc::XmlRpcValue& result) {
+        if (params.getType() == XmlRpc::XmlRpcValue::TypeArray && params.size() > 1) {
+          const std::string reason = params[1];
+          ROS_WARN("%s: shutdown requested (%s): stopping", ros::this_node::getName().c_str(),
+                   reason.c_str());
+          g_stop = true;
+        }
+        result = ros::xmlrpc::responseInt(1, "", 0);
+      });
 }
 
 // roscpp's own threads (the network poll thread that reads every loop message, XML-RPC, the
@@ -77,6 +96,7 @@ void reportFatal(const std::string& text) {
 // publishes is stamped 0 and no grid is anchored at t0 = 0.
 void waitForValidTime() {
   ros::start();  // subscribes /clock; started explicitly, so no NodeHandle lifetime ends the node
+  routeShutdownRequests();
   if (!ros::Time::isSimTime()) return;
   bool said = false;
   while (!ros::Time::isValid() && !stopRequested()) {

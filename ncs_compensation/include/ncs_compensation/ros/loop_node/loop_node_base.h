@@ -111,7 +111,8 @@ class LoopNodeBase {
    *        (a nodelet's manager spins it). Returns at once.
    */
   void start(bool own_spinner);
-  /// Ends and joins every thread, then publishes the final counters. Idempotent.
+  /// Ends and joins every thread, then publishes the node's last messages (publishFinal()) and
+  /// the final counters. Idempotent.
   void stop();
   /// True once stop() was called, SIGINT/SIGTERM arrived or ROS shuts down.
   bool stopping() const;
@@ -123,6 +124,13 @@ class LoopNodeBase {
   virtual void startThreads() {}
   /// Wakes the node's threads blocked on its own condition variables; called by stop().
   virtual void wakeThreads() {}
+  /**
+   * @brief The node's last messages (the actuator's shutdown command), once, from stop(): after
+   *        its threads have ended and its loop callbacks have stopped, before the final counters.
+   *        Whatever it publishes must be on the wire before it returns (roscpp drops what is
+   *        still queued when the publisher goes).
+   */
+  virtual void publishFinal() {}
   /// The node's counters (taken under the node's lock; published outside it).
   virtual CounterSnapshot snapshot() { return {}; }
   /// The node's own assessment, merged into the status after the generic one.
