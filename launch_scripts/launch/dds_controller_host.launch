@@ -23,6 +23,7 @@
 
   <env name="CYCLONEDDS_URI" value="$(eval optenv('CYCLONEDDS_URI', 'file://' + find('ncs_launch') + '/cyclonedds/unicast.xml'))"/>
   <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
+  <param name="scenario/source_file" value="$(arg scenario)"/>  <!-- a relative K: {file: ...} resolves beside it -->
   <param name="scenario/sampling_period_s" value="$(arg sampling_period_s)" type="double"/>
   <include file="$(find ncs_launch)/launch/loop.launch">
     <arg name="use_sim_time" value="$(arg use_sim_time)"/>

@@ -47,6 +47,7 @@
   <arg name="pc_config" value="$(eval proxy_control_config if proxy_control_config else passthrough)"/>
 
   <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
+  <param name="scenario/source_file" value="$(arg scenario)"/>  <!-- a relative K: {file: ...} resolves beside it -->
   <group ns="$(arg variant)">
     <group if="$(arg plant_side)">
       <node pkg="ncs_compensation" type="sensor_node" name="sensor" output="$(arg output)" required="true">

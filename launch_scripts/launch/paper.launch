@@ -33,6 +33,7 @@
   <arg name="start_delay_s" default="1.0" unless="$(arg record)"/>  <!-- the logger ends the launch once it has written -->
 
   <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
+  <param name="scenario/source_file" value="$(arg scenario)"/>  <!-- a relative K: {file: ...} resolves beside it -->
   <!-- The discrete results do not depend on T; a short period gives a sub-minute run. -->
   <param name="scenario/sampling_period_s" value="$(arg sampling_period_s)" type="double"/>
 

@@ -19,6 +19,7 @@
   <arg name="output_dir" default="/tmp/ncs_plant_host"/>
 
   <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
+  <param name="scenario/source_file" value="$(arg scenario)"/>  <!-- a relative K: {file: ...} resolves beside it -->
   <param name="scenario/sampling_period_s" value="$(arg sampling_period_s)" type="double"/>
   <group ns="$(arg variant)">
     <node pkg="ncs_plant" type="plant_node" name="plant" output="screen">

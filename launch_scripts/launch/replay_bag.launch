@@ -16,6 +16,7 @@
   <arg name="timeout_s" default="120"/>
 
   <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
+  <param name="scenario/source_file" value="$(arg scenario)"/>  <!-- a relative K: {file: ...} resolves beside it -->
   <param name="scenario/sampling_period_s" value="$(arg sampling_period_s)" type="double"/>
   <node pkg="ncs_compensation" type="run_logger_node" name="run_logger" output="screen" required="true">
     <param name="output_dir" value="$(arg output_dir)"/>

@@ -22,6 +22,7 @@
   <param name="/use_sim_time" value="$(arg use_sim_time)" type="bool"/>
 
   <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
+  <param name="scenario/source_file" value="$(arg scenario)"/>  <!-- a relative K: {file: ...} resolves beside it -->
   <param name="scenario/sampling_period_s" value="$(arg sampling_period_s)" type="double"/>
   <group ns="$(arg ns)">
     <node pkg="ncs_compensation" type="controller_node" name="controller" output="$(arg output_screen)">

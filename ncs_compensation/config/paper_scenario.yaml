@@ -6,6 +6,13 @@
 # Free text, written into summary.md.
 name: "paper scenario (Sec. 5): square wave, F(k) = sin(k), P^r over ages {1,2,3}"
 
+# The scenario's own file (a path, optional): a relative `{file: ...}` of controller.K or
+# fallback_K resolves against its folder. Not needed in a file read directly (its own folder is
+# used); the launch files set it, `<param name="scenario/source_file" value="$(arg scenario)"/>`,
+# when they load the scenario onto the parameter server, where the file's path is lost. Without
+# it, a relative gain file read from the parameter server is refused.
+# source_file: /path/to/this_scenario.yaml
+
 # Sampling period T in seconds, > 0. The results of a discrete plant do not depend on it; the ROS
 # loop runs at this period unless --sampling-period overrides it. A continuous plant
 # (plant.continuous) is discretized for the period actually used, the override included.
@@ -55,6 +62,8 @@ uncertainty:
 controller:
   # q x n state feedback, U = N h - K X, designed without the network. With plant.continuous
   # and actuator_phase > 0 also q x (n+q) on [x; U(k-1)]; a q x n gain is used as [K 0].
+  # K: {file: gain.yaml} reads the top-level K of that file (design_gain's output); a relative
+  # path is relative to the scenario file's folder (see source_file).
   K: [[10.3, 3.38]]
   # K_fb of the actuator's local_feedback fallback (config/actuator.yaml `fallback`): after
   # hold_timeout_s without a fresh packet the actuator outputs u = -K_fb X(k) from the plant's own

@@ -8,6 +8,7 @@
   <arg name="use_sim_time" default="false"/>
   <arg name="proxy_control_config" default="$(find ncs_compensation)/config/proxy_passthrough.yaml"/>
   <rosparam file="$(arg scenario)" command="load" ns="scenario"/>
+  <param name="scenario/source_file" value="$(arg scenario)"/>
   <param name="scenario/sampling_period_s" value="$(arg sampling_period_s)" type="double"/>
   <param name="scenario/steps" value="$(arg steps)" type="int"/>
   <include file="$(find ncs_launch)/launch/loop.launch">

@@ -25,6 +25,7 @@
 #include "ncs_compensation/common/yaml_reader.h"
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/ros/bag/delay_trace_bag.h"
+#include "ncs_compensation/ros/loop_node/loop_node_base.h"
 #include "ncs_compensation/ros/node/actuator_node.h"
 #include "ncs_compensation/ros/node/delay_proxy_node.h"
 #include "ncs_compensation/ros/node/run_logger_node.h"
@@ -109,10 +110,12 @@ void checkWithReader(const std::string& path, const std::string& reader, const S
     parseActuatorOptions(r);
     parseChannelOptions(r);
   } else if (reader == "controller") {
-    // controller_node's whole reading of its private parameters.
+    // controller_node's whole reading of its private parameters: the channel's and the node
+    // base's diagnostics thresholds.
     const YamlReader r = YamlReader::fromFile(path);
-    r.rejectUnknownKeys(withChannelKeys({}));
+    r.rejectUnknownKeys(withChannelKeys({"diagnostics"}));
     parseChannelOptions(r);
+    parseDiagnosticThresholds(r);
   } else if (reader == "run_logger") {
     parseRunLoggerOptions(YamlReader::fromFile(path));
   } else if (reader == "plant") {

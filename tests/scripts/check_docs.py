@@ -25,9 +25,16 @@ import sys
 HASH = re.compile(r"(?<![\w.])[0-9a-f]{7,40}(?![\w.])")
 
 
+# A message's md5 (rosbag's message definition checksum) is 32 hex digits named as such: not a
+# commit.
+MD5 = re.compile(r"md5\W{0,3}$")
+
+
 def hashes_in(text):
     for m in HASH.finditer(text):
         token = m.group(0)
+        if len(token) == 32 and MD5.search(text[max(0, m.start() - 8):m.start()]):
+            continue
         if re.search(r"[a-f]", token) and re.search(r"[0-9]", token):
             yield m
 

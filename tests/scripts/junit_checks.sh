@@ -35,3 +35,8 @@ write_junit() {  # xml, suite
   } > "$xml"
   [ "$failures" -eq 0 ]
 }
+# free_port: a TCP port no one listens on now (the kernel's pick), for a test's own ROS master, so
+# that two runs of a test side by side (two worktrees, a developer's roscore) never share one.
+free_port() {
+  /usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
+}

@@ -8,12 +8,13 @@ set -u
 xml="$1" build="$2"
 here="$(cd -P "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 src="$(cd -P "$here/../.." && pwd)"
-port="${NCS_INSTALL_TEST_PORT:-11413}"  # its own master port: another master is left alone
 work="$(mktemp -d /tmp/ncs_install.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
 JUNIT_SUITE=install_space
 # shellcheck source=junit_checks.sh
 source "$here/junit_checks.sh"
+# Its own master on a free port: another master (or another run of this test) is left alone.
+port="${NCS_INSTALL_TEST_PORT:-$(free_port)}"
 
 # The install step of the built workspace (what `catkin_make install` runs after building), staged
 # with DESTDIR and moved to the temporary prefix: the install space must not depend on its path.

@@ -9,6 +9,7 @@
 #                            for .test files);
 #   <name>_takes_use_sim_time: a launch file (not a .test) has the arg use_sim_time and with
 #                            use_sim_time:=true sets /use_sim_time to true (docs/ros_loop.md);
+#   <name>_scenario_source_file: a launch file that loads a scenario sets its source_file;
 #   <name>_setpoint_topic:   a launch file's controllers subscribe their set-point on the
 #                            documented <ns>/controller/setpoint (launch_setpoint_topic.py).
 # Usage: test_launch_files.sh JUNIT_XML SOURCE_ROOT (needs the workspace environment).
@@ -46,12 +47,26 @@ lists_nodes() {  # file
   out="$(roslaunch --nodes "$1" "${args[@]}" 2>&1)" || { echo "$out"; return 1; }
   echo "$out" | grep -q '^/' || { echo "no node listed: $out"; return 1; }
 }
-takes_use_sim_time() {  # file
-  local args out
+dump_params() {  # file: its parameters with use_sim_time:=true, as roslaunch sets them
+  local args
   mapfile -t args < <(required_args "$1")
-  out="$(roslaunch --dump-params "$1" use_sim_time:=true "${args[@]}" 2>&1)" || { echo "$out"; return 1; }
-  echo "$out" | grep -qx '/use_sim_time: true' ||
+  roslaunch --dump-params "$1" use_sim_time:=true "${args[@]}"
+}
+takes_use_sim_time() {  # dumped parameters
+  grep -qx '/use_sim_time: true' "$1" ||
     { echo "use_sim_time:=true does not set /use_sim_time: true (no arg use_sim_time?)"; return 1; }
+}
+# A file that loads a scenario onto the parameter server also sets its source_file, against
+# whose folder a relative controller.K: {file: ...} resolves (config/paper_scenario.yaml).
+sets_scenario_source_file() {  # dumped parameters
+  local loaded
+  loaded="$(grep -o '^/\([^ :]*/\)\?scenario/name:' "$1" | sed 's|name:$||')"
+  [ -n "$loaded" ] || { echo "no scenario loaded"; return 0; }
+  local ns
+  for ns in $loaded; do
+    grep -q "^${ns}source_file: /" "$1" ||
+      { echo "${ns} is loaded without ${ns}source_file (add <param name=\"scenario/source_file\" value=\"\$(arg scenario)\"/>)"; return 1; }
+  done
 }
 setpoint_topic() {  # file
   local args
@@ -80,8 +95,15 @@ one_file() {  # file, name
   roslaunch_check "$1" "${opts[@]}" >"$work/$2.check.out" 2>&1
   echo $? >"$work/$2.check.rc"
   if [[ "$1" == *.launch ]]; then
-    takes_use_sim_time "$1" >"$work/$2.sim.out" 2>&1
-    echo $? >"$work/$2.sim.rc"
+    if dump_params "$1" >"$work/$2.params" 2>&1; then
+      takes_use_sim_time "$work/$2.params" >"$work/$2.sim.out" 2>&1
+      echo $? >"$work/$2.sim.rc"
+      sets_scenario_source_file "$work/$2.params" >"$work/$2.source.out" 2>&1
+      echo $? >"$work/$2.source.rc"
+    else
+      cp "$work/$2.params" "$work/$2.sim.out"; echo 1 >"$work/$2.sim.rc"
+      cp "$work/$2.params" "$work/$2.source.out"; echo 1 >"$work/$2.source.rc"
+    fi
     setpoint_topic "$1" >"$work/$2.setpoint.out" 2>&1
     echo $? >"$work/$2.setpoint.rc"
   fi
@@ -99,6 +121,7 @@ for name in "${names[@]}"; do
   check "${name}_lists_nodes" recorded "$work/$name.nodes"
   check "${name}_roslaunch_check" recorded "$work/$name.check"
   [ ! -e "$work/$name.sim.rc" ] || check "${name}_takes_use_sim_time" recorded "$work/$name.sim"
+  [ ! -e "$work/$name.source.rc" ] || check "${name}_scenario_source_file" recorded "$work/$name.source"
   [ ! -e "$work/$name.setpoint.rc" ] || check "${name}_setpoint_topic" recorded "$work/$name.setpoint"
 done
 

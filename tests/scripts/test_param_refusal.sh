@@ -14,9 +14,11 @@ bin="$(catkin_find --first-only --libexec ncs_compensation 2>/dev/null || echo)"
 [ -d "$bin" ] || bin="$(dirname "$(catkin_find ncs_compensation controller_node | head -1)")"
 plant_bin="$(dirname "$(catkin_find ncs_plant plant_node | head -1)")"
 scenario="$pkg/config/paper_scenario.yaml"
-# Its own master port, so a master of the user (or another test) is left alone.
-export ROS_MASTER_URI=http://localhost:11421
-rosmaster --core -p 11421 > "$work/master.log" 2>&1 &
+# Its own master on a free port, so a master of the user (or another run of this test) is left
+# alone.
+port="$(free_port)"
+export ROS_MASTER_URI=http://localhost:$port
+rosmaster --core -p "$port" > "$work/master.log" 2>&1 &
 master=$!
 trap 'kill $master 2>/dev/null; wait $master 2>/dev/null; rm -rf "$work"' EXIT
 for _ in $(seq 50); do rosparam list >/dev/null 2>&1 && break; sleep 0.2; done

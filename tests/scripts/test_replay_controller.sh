@@ -11,8 +11,9 @@ trap 'rm -rf "$work"' EXIT
 JUNIT_SUITE=replay_controller
 # shellcheck source=junit_checks.sh
 source "$(dirname "${BASH_SOURCE[0]}")/junit_checks.sh"
-# Its own master port, so a master of the user (or another test) is left alone.
-port="${NCS_TEST_MASTER_PORT:-11417}"
+# Its own master on a free port, so a master of the user (or another run of this test) is left
+# alone.
+port="${NCS_TEST_MASTER_PORT:-$(free_port)}"
 export ROS_MASTER_URI="http://localhost:$port"
 player="$(rospack find ncs_launch)/scripts/replay_controller.py"
 mkdir -p "$work/live"  # rosbag record does not create directories

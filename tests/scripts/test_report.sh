@@ -15,8 +15,9 @@ scenario="$(rospack find ncs_compensation)/config/paper_scenario.yaml"
 JUNIT_SUITE=report
 # shellcheck source=junit_checks.sh
 source "$(dirname "${BASH_SOURCE[0]}")/junit_checks.sh"
-# Its own master port, so a master of the user (or another test) is left alone.
-port="${NCS_TEST_MASTER_PORT:-11412}"
+# Its own master on a free port, so a master of the user (or another run of this test) is left
+# alone.
+port="${NCS_TEST_MASTER_PORT:-$(free_port)}"
 export ROS_MASTER_URI=http://localhost:$port
 mkdir -p "$work/live"
 check live_run_records_a_bag bash -c "timeout 180 roslaunch -p $port ncs_launch paper.launch output_dir:='$work/live' \

@@ -6,7 +6,9 @@
 # Usage: test_yaml_files.sh JUNIT_XML SOURCE_ROOT
 set -u
 xml="$1"
-root="$(cd "$2" && pwd)"
+# The physical tree: catkin passes a path through catkin_ws/src's symlinks, which find would not
+# enter.
+root="$(readlink -f "$2")"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 JUNIT_SUITE=yaml_files
 # shellcheck source=junit_checks.sh

@@ -52,14 +52,23 @@ UncertaintyOptions parseUncertainty(const YamlReader& r, const PlantMatrices& pl
 }
 
 // controller.K (or fallback_K): {file: gain.yaml} takes the top-level K of design_gain's output; a
-// relative path is relative to the scenario file, so a scenario and its gain move together.
-Eigen::MatrixXd parseGain(const YamlReader& c, const std::string& key, std::string scenario_file) {
+// relative path is relative to the scenario's file (Scenario::source_file), so a scenario and its
+// gain move together, also when the nodes read the scenario from the parameter server.
+Eigen::MatrixXd parseGain(const YamlReader& c, const std::string& key,
+                          const std::string& scenario_file) {
   if (!c.has(key) || !c.node()[key].IsMap()) return c.getMatrix(key);
   const YamlReader k = c.child(key);
   k.rejectUnknownKeys({"file"});
   std::filesystem::path file = k.getString("file");
-  if (!scenario_file.empty() && scenario_file.back() == ':') scenario_file.pop_back();
-  if (file.is_relative()) file = std::filesystem::path(scenario_file).parent_path() / file;
+  if (file.is_relative()) {
+    if (scenario_file.empty()) {
+      throw ConfigError(k.where("file"), file.string(),
+                        "is relative, and the scenario came from the parameter server without "
+                        "source_file: set scenario/source_file to the scenario file's path (the "
+                        "launch files do) or give an absolute path");
+    }
+    file = std::filesystem::path(scenario_file).parent_path() / file;
+  }
   return YamlReader::fromFile(file.string()).getMatrix("K");
 }
 
@@ -153,10 +162,11 @@ void checkGainShape(const YamlReader& c, const std::string& key, const Eigen::Ma
 void parseController(const YamlReader& c, bool continuous, Scenario* s) {
   c.rejectUnknownKeys({"K", "fallback_K", "feedforward", "m", "horizon"});
   const int n = s->plant.stateSize(), q = s->plant.inputSize();
-  s->K = s->K_given = parseGain(c, "K", s->source);
+  s->K = s->K_given = parseGain(c, "K", s->source_file);
   checkGainShape(c, "K", s->K_given, continuous, n, q);
   s->fallback_K_is_K = !c.has("fallback_K");
-  s->fallback_K_given = s->fallback_K_is_K ? s->K_given : parseGain(c, "fallback_K", s->source);
+  s->fallback_K_given =
+      s->fallback_K_is_K ? s->K_given : parseGain(c, "fallback_K", s->source_file);
   checkGainShape(c, "fallback_K", s->fallback_K_given, continuous, n, q);
   s->fallback_K = s->fallback_K_given;
   const int64_t m = c.getInt("m");
@@ -286,14 +296,29 @@ void discretizeContinuous(Scenario* scenario) {
   s.fallback_K = gainOnModelState(s, "fallback_K", s.fallback_K_given);
 }
 
+// The file the scenario came from: source_file when given (the launch files set it when they load
+// the scenario onto the parameter server), else the reader's file; empty for a scenario read from
+// the parameter server without it.
+std::string scenarioFile(const YamlReader& root) {
+  if (root.has("source_file")) {
+    const std::string file = root.getString("source_file");
+    if (file.empty()) throw ConfigError(root.where("source_file"), "''", "must name a file");
+    return file;
+  }
+  std::string location = root.location();
+  if (!location.empty() && location.back() == ':') location.pop_back();
+  return location.rfind("param ", 0) == 0 ? std::string() : location;
+}
+
 }  // namespace
 
 Scenario parseScenario(const YamlReader& root) {
   root.rejectUnknownKeys({"name", "sampling_period_s", "actuator_phase", "steps", "warmup_steps",
                           "seed", "plant", "uncertainty", "controller", "delay", "setpoint",
-                          "disturbances"});
+                          "disturbances", "source_file"});
   Scenario s;
   s.source = root.location();
+  s.source_file = scenarioFile(root);
   s.name = root.getString("name");
   parseTiming(root, &s);
   bool continuous = false;

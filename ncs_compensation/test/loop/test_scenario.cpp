@@ -289,6 +289,23 @@ TEST(Scenario, GainFromAFileRelativeToTheScenario) {
   }
   const std::string typo = errorOf(edited("K: [[10.3, 3.38]]", "K: {flie: gain.yaml}")).what();
   EXPECT_NE(typo.find("flie"), std::string::npos) << typo;
+  // Read from the parameter server (as the nodes read /scenario), the file's folder comes from
+  // source_file, which the launch files set to the scenario's path.
+  const std::string relative = edited("K: [[10.3, 3.38]]", "K: {file: gains/gain.yaml}");
+  const YAML::Node with_source =
+      YAML::Load(relative + "source_file: " + (dir / "s.yaml").string() + "\n");
+  const Scenario from_param = parseScenario(YamlReader(with_source, "param /scenario:"));
+  EXPECT_EQ(from_param.K, (Eigen::MatrixXd(1, 2) << 7.5, 2.25).finished());
+  EXPECT_EQ(from_param.source_file, (dir / "s.yaml").string());
+  try {
+    parseScenario(YamlReader(YAML::Load(relative), "param /scenario:"));
+    ADD_FAILURE() << "a relative gain file without source_file accepted";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("param /scenario: controller.K.file"), std::string::npos) << what;
+    EXPECT_NE(what.find("gains/gain.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("scenario/source_file"), std::string::npos) << what;
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -23,8 +23,13 @@ namespace ncs {
 class YamlReader;
 
 struct Scenario {
-  std::string name;                ///< free text, written into summary.md
-  std::string source;              ///< file it was read from
+  std::string name;    ///< free text, written into summary.md
+  std::string source;  ///< file it was read from
+  /// The scenario's file, against whose folder a relative `controller.K: {file: ...}` resolves:
+  /// the key `source_file` when given (the launch files set it, `scenario/source_file`, when they
+  /// load the scenario onto the parameter server), else the file read; empty when read from the
+  /// parameter server without it.
+  std::string source_file;
   double sampling_period_s = 0.5;  ///< T > 0
   double actuator_phase = 0.5;     ///< θ in (0, 1): the actuator applies U(k) at t_k + θT
   int64_t steps = 200;             ///< N > 0 logged samples k = 0..N−1
