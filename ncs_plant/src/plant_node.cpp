@@ -102,10 +102,9 @@ bool PlantNode::waitForConnections() {
       ROS_WARN(
           "%s: after %.1f s only %u of %d subscribers of %s and %u publishers of %s; starting "
           "anyway",
-          name().c_str(), options_.connection_timeout_s,
-          measurement_out_->subscribers(), options_.expected_subscribers,
-          measurement_out_->describe().c_str(), applied_sub_.getNumPublishers(),
-          applied_sub_.getTopic().c_str());
+          name().c_str(), options_.connection_timeout_s, measurement_out_->subscribers(),
+          options_.expected_subscribers, measurement_out_->describe().c_str(),
+          applied_sub_.getNumPublishers(), applied_sub_.getTopic().c_str());
       return true;
     }
     ros::WallDuration(0.05).sleep();

@@ -341,8 +341,8 @@ TEST(FitTool, ReadsARunsAgesCsvAsWrittenWithItsInstantsWithoutAPacket) {
   const std::vector<int> ages = paperAges(3000, 5);
   for (size_t i = 0; i < ages.size(); ++i) {
     const int64_t k = static_cast<int64_t>(i) - 7;
-    text += std::to_string(k) + "," + std::to_string(ages[i]) + "," +
-            std::to_string(k - ages[i]) + ",0,0,0,0\n";
+    text += std::to_string(k) + "," + std::to_string(ages[i]) + "," + std::to_string(k - ages[i]) +
+            ",0,0,0,0\n";
   }
   const std::string csv = write("run_ages.csv", text);
   const std::string out = dir() + "/run_ages_fit.yaml";

@@ -166,8 +166,8 @@ void RunLoggerNode::waitAndWrite() {
   msg.data = options_.output_dir;
   done_pub_.publish(msg);
   if (missing > 0) {
-    ROS_ERROR("%s: wrote %s with %zu logged instants missing (run incomplete)",
-              name().c_str(), options_.output_dir.c_str(), missing);
+    ROS_ERROR("%s: wrote %s with %zu logged instants missing (run incomplete)", name().c_str(),
+              options_.output_dir.c_str(), missing);
   } else {
     ROS_INFO("%s: wrote %s", name().c_str(), options_.output_dir.c_str());
   }

@@ -86,8 +86,7 @@ void SensorNode::onJointState(const sensor_msgs::JointState::ConstPtr& msg) {
       sampler_.fromJointState({&msg->name, {&msg->position, &msg->velocity, &msg->effort}}, &why);
   if (!x) {
     ROS_WARN_THROTTLE(1.0, "%s: dropped a JointState on %s: %s (see ~state); counted",
-                      name().c_str(), state_sub_.getTopic().c_str(),
-                      toString(why));
+                      name().c_str(), state_sub_.getTopic().c_str(), toString(why));
     return;
   }
   sampler_.offer(*x, now_s);
@@ -100,8 +99,7 @@ void SensorNode::onArray(const std_msgs::Float64MultiArray::ConstPtr& msg) {
   const auto x = sampler_.fromArray(msg->data, &why);
   if (!x) {
     ROS_WARN_THROTTLE(1.0, "%s: dropped a Float64MultiArray on %s: %s (see ~indices); counted",
-                      name().c_str(), state_sub_.getTopic().c_str(),
-                      toString(why));
+                      name().c_str(), state_sub_.getTopic().c_str(), toString(why));
     return;
   }
   sampler_.offer(*x, now_s);
@@ -130,10 +128,9 @@ bool SensorNode::waitForConnections() {
       ROS_WARN(
           "%s: after %.1f s only %u of %d subscribers of %s and %u publishers of %s; starting "
           "anyway",
-          name().c_str(), o.connection_timeout_s,
-          measurement_out_->subscribers(), o.expected_subscribers,
-          measurement_out_->describe().c_str(), state_sub_.getNumPublishers(),
-          state_sub_.getTopic().c_str());
+          name().c_str(), o.connection_timeout_s, measurement_out_->subscribers(),
+          o.expected_subscribers, measurement_out_->describe().c_str(),
+          state_sub_.getNumPublishers(), state_sub_.getTopic().c_str());
       return true;
     }
     ros::WallDuration(0.05).sleep();
@@ -149,10 +146,9 @@ void SensorNode::run() {
   // As the simulator: t_0 such that the first sample, k = -W, is start_delay_s from now.
   const ros::Time t0 = ros::Time::now() + ros::Duration(sampler_.options().start_delay_s -
                                                         static_cast<double>(first_k) * T);
-  ROS_INFO("%s: session %lu, T = %g s, k = %ld..%ld, state from %s",
-           name().c_str(), static_cast<unsigned long>(session_), T,
-           static_cast<long>(first_k), static_cast<long>(scenario_.steps),
-           state_sub_.getTopic().c_str());
+  ROS_INFO("%s: session %lu, T = %g s, k = %ld..%ld, state from %s", name().c_str(),
+           static_cast<unsigned long>(session_), T, static_cast<long>(first_k),
+           static_cast<long>(scenario_.steps), state_sub_.getTopic().c_str());
   for (int64_t k = first_k; k <= scenario_.steps; ++k) {
     const ros::Time t_k = gridInstant(t0, T, k);
     if (!sleepUntil(t_k, [this] { return stopping(); })) return;
@@ -167,8 +163,7 @@ void SensorNode::run() {
           ROS_WARN(
               "%s: no fresh input on %s at k = %ld (newest %s, limit max_input_age_s = %g s): no "
               "measurement until one arrives; counted as stale_input",
-              name().c_str(), state_sub_.getTopic().c_str(),
-              static_cast<long>(k),
+              name().c_str(), state_sub_.getTopic().c_str(), static_cast<long>(k),
               take.input_age_s < 0 ? "none yet"
                                    : (std::to_string(take.input_age_s) + " s old").c_str(),
               sampler_.options().max_input_age_s);
