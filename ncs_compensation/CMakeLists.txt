@@ -26,8 +26,8 @@ generate_messages(DEPENDENCIES std_msgs)
 
 # One library per folder of src/ (docs/design.md "Source layout"); the ROS-free ones depend on
 # Eigen, yaml-cpp, Ceres (fit) and CSDP (stability) only.
-set(NCS_CORE_LIBRARIES ncs_common ncs_cli ncs_model ncs_loop ncs_evaluation ncs_network ncs_fit ncs_monitor
-                       ncs_stability)
+set(NCS_CORE_LIBRARIES ncs_common ncs_cli ncs_model ncs_estimation ncs_loop ncs_evaluation ncs_network
+                       ncs_fit ncs_monitor ncs_stability)
 set(NCS_ROS_LIBRARIES ncs_ros_runtime ncs_ros_loop_node ncs_ros_convert ncs_ros_transport ncs_ros_bag ncs_ros_node)
 
 catkin_package(
@@ -61,7 +61,7 @@ function(ncs_add_ros_library name)
   add_dependencies(${name} ${PROJECT_NAME}_generate_messages_cpp)
 endfunction()
 
-foreach(dir common cli model loop evaluation network fit monitor stability design
+foreach(dir common cli model estimation loop evaluation network fit monitor stability design
             ros/runtime ros/convert ros/transport ros/bag ros/loop_node ros/node ros/nodelet nodes
             tools)
   add_subdirectory(src/${dir})

@@ -5,7 +5,7 @@
 
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
-#include "ncs_compensation/design/lqr.h"
+#include "ncs_compensation/estimation/riccati.h"
 #include "ncs_compensation/model/predictor.h"
 #include "ncs_compensation/stability/extended_model.h"
 

@@ -1,4 +1,4 @@
-#include "ncs_compensation/design/lqr.h"
+#include "ncs_compensation/estimation/riccati.h"
 
 #include <cmath>
 #include <string>
@@ -7,20 +7,22 @@
 #include "ncs_compensation/common/matrix_format.h"
 
 namespace ncs {
-LqrResult discreteLqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-                      const Eigen::MatrixXd& R) {
+
+RiccatiSolution solveDiscreteRiccati(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                     const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
+                                     const RiccatiNames& names) {
   const Eigen::Index n = A.rows(), q = B.cols();
   if (A.cols() != n || B.rows() != n) {
-    throw ConfigError("LQR plant", shapeString(A) + " and " + shapeString(B),
+    throw ConfigError(names.problem + " plant", shapeString(A) + " and " + shapeString(B),
                       "need A n x n and B n x q");
   }
   if (Q.rows() != n)
-    throw ConfigError("--Q", shapeString(Q), "must be n x n with n = " + std::to_string(n));
+    throw ConfigError(names.Q, shapeString(Q), "must be n x n with n = " + std::to_string(n));
   if (R.rows() != q)
-    throw ConfigError("--R", shapeString(R), "must be q x q with q = " + std::to_string(q));
-  requireSymmetricSemidefinite(Q, "--Q", false);
-  requireSymmetricSemidefinite(R, "--R", true);
-  LqrResult out;
+    throw ConfigError(names.R, shapeString(R), "must be q x q with q = " + std::to_string(q));
+  requireSymmetricSemidefinite(Q, names.Q, false);
+  requireSymmetricSemidefinite(R, names.R, true);
+  RiccatiSolution out;
   Eigen::MatrixXd X = Q;
   for (out.iterations = 1; out.iterations <= 100000; ++out.iterations) {
     const Eigen::MatrixXd K = (R + B.transpose() * X * B).ldlt().solve(B.transpose() * X * A);
@@ -33,14 +35,25 @@ LqrResult discreteLqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const 
     if (!std::isfinite(change) || !std::isfinite(size) || size > 1e150) break;
     if (change <= 1e-13 * std::max(1.0, size)) {
       out.X = X;
-      out.K = (R + B.transpose() * X * B).ldlt().solve(B.transpose() * X * A);
       return out;
     }
   }
-  throw ConfigError(
-      "LQR", "A = " + matrixString(A) + ", B = " + matrixString(B),
-      "the Riccati recursion did not converge in 100000 steps ((A, B) must be stabilizable "
-      "and (A, Q) detectable)");
+  throw ConfigError(names.problem, "A = " + matrixString(A) + ", B = " + matrixString(B),
+                    "the Riccati recursion did not converge in 100000 steps (" + names.rule + ")");
+}
+
+LqrResult discreteLqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                      const Eigen::MatrixXd& R) {
+  RiccatiNames names;
+  names.problem = "LQR";
+  names.Q = "--Q";
+  names.R = "--R";
+  const RiccatiSolution s = solveDiscreteRiccati(A, B, Q, R, names);
+  LqrResult out;
+  out.X = s.X;
+  out.iterations = s.iterations;
+  out.K = (R + B.transpose() * s.X * B).ldlt().solve(B.transpose() * s.X * A);
+  return out;
 }
 
 }  // namespace ncs

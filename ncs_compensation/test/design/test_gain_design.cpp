@@ -12,7 +12,7 @@
 #include "ncs_compensation/common/yaml_reader.h"
 #include "ncs_compensation/design/design_gain_tool.h"
 #include "ncs_compensation/design/gain_design.h"
-#include "ncs_compensation/design/lqr.h"
+#include "ncs_compensation/estimation/riccati.h"
 #include "ncs_compensation/model/predictor.h"
 
 namespace ncs {

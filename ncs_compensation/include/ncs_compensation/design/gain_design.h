@@ -21,8 +21,8 @@
 namespace ncs {
 
 /**
- * @brief The discrete LQR gain (design/lqr.h) for the scenario's model x(k+1) = A x + B u: the
- *        plant's discrete A, B, i.e. the augmented pair on [x; U(k−1)] for a continuous plant with
+ * @brief The discrete LQR gain (estimation/riccati.h) for the scenario's model x(k+1) = A x + B u:
+ * the plant's discrete A, B, i.e. the augmented pair on [x; U(k−1)] for a continuous plant with
  *        actuator_phase > 0 (the gain is then q×(n+q)).
  * @param Q empty for the default I (model state size); @param R empty for the default I (q×q)
  * @throws ConfigError from discreteLqr()
