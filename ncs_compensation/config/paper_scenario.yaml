@@ -106,3 +106,28 @@ setpoint:
 # state's units, finite. Several entries add up. sensor_node (a real plant) refuses them.
 # disturbances:
 #   - {k: 50, x: [0.5, 0.0]}
+
+# State estimator on the plant host (beyond the paper, which measures the whole state; default:
+# none, the key absent). For plants that measure only some entries (encoders, a camera) and with
+# noise: a steady-state Kalman filter runs where the sensor is, with the inputs the actuator really
+# applied, and Measurement.x carries its estimate x^(k|k); controller, actuator and logger are
+# unchanged. sensor_node then reads ~state / ~indices as the p measured entries, in C's row order
+# (config/sensor.yaml). The gain comes from the discrete Riccati equation of the discretized model
+# for the T the run uses (plant.continuous with actuator_phase > 0: on the augmented model, whose
+# U(k-1) is known, so only x is estimated). Refused at load: (A, C) not detectable (rank of
+# [lambda I - A; C] < n at an eigenvalue |lambda| >= 1), wrong sizes, a standard deviation that
+# is not finite and > 0, a covariance that is not symmetric positive definite, and a noise given
+# both as std and as covariance. check_stability prints rho((I - L C) A), the estimate error's
+# decay per sample (docs/stability.md "With an estimator").
+#   C: p x n, p >= 1: row i says what measured entry i is, on the physical state x (the
+#      deviation from the operating point the model was linearized at); finite.
+#   measurement_std: p standard deviations of the measurement noise v(k), the measured units,
+#      each finite and > 0. Or measurement_covariance: p x p, symmetric positive definite.
+#      One of the two is required.
+#   process_std: n standard deviations of the process noise w(k) per sample, the state's units,
+#      each finite and > 0 (how far the model may be off in one sample). Or process_covariance:
+#      n x n, symmetric positive definite. One of the two is required.
+# estimator:
+#   C: [[1.0, 0.0]]
+#   measurement_std: [0.01]
+#   process_std: [0.001, 0.01]

@@ -12,7 +12,7 @@ foreach(name discretization markov_chain plant_model predictor)
   ncs_add_test(model ${name} ncs_model)
 endforeach()
 foreach(name actuator_buffer actuator_output command_watch input_consistent loop_simulator measurement_filter
-             scenario sensor_sampler)
+             scenario scenario_estimator sensor_sampler)
   ncs_add_test(loop ${name} ncs_loop)
 endforeach()
 foreach(name metrics paper_claim replay results_writer)

@@ -98,17 +98,17 @@ SteadyStateKalman::SteadyStateKalman(const KalmanModel& model, const std::string
     requireShape(model.B_delayed, n, q, where + ": B_delayed", "must have the shape of B");
   }
   if (p == 0) throw ConfigError(where + ": C", shapeString(model.C), "needs a measured entry");
-  requireShape(model.C, p, n,  where + ": C",
-               "must be " + std::to_string(p) + "x" + std::to_string(n) +
-                   " (measured entries x states)");
+  requireShape(
+      model.C, p, n, where + ": C",
+      "must be " + std::to_string(p) + "x" + std::to_string(n) + " (measured entries x states)");
   if (model.W.rows() != n || model.W.cols() != n) {
     throw ConfigError(where + ": process covariance", shapeString(model.W),
                       "must be " + std::to_string(n) + "x" + std::to_string(n) + " (states)");
   }
   if (model.V.rows() != p || model.V.cols() != p) {
-    throw ConfigError(where + ": measurement covariance", shapeString(model.V),
-                      "must be " + std::to_string(p) + "x" + std::to_string(p) +
-                          " (measured entries)");
+    throw ConfigError(
+        where + ": measurement covariance", shapeString(model.V),
+        "must be " + std::to_string(p) + "x" + std::to_string(p) + " (measured entries)");
   }
   requireCovariance(model.W, where + ": process covariance");
   requireCovariance(model.V, where + ": measurement covariance");

@@ -7,6 +7,7 @@
 #include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/common/resource_bound.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/loop/scenario_estimator.h"
 #include "ncs_compensation/model/discretization.h"
 
 namespace ncs {
@@ -291,7 +292,7 @@ void discretizeContinuous(Scenario* scenario) {
 Scenario parseScenario(const YamlReader& root) {
   root.rejectUnknownKeys({"name", "sampling_period_s", "actuator_phase", "steps", "warmup_steps",
                           "seed", "plant", "uncertainty", "controller", "delay", "setpoint",
-                          "disturbances"});
+                          "disturbances", "estimator"});
   Scenario s;
   s.source = root.location();
   s.name = root.getString("name");
@@ -308,6 +309,7 @@ Scenario parseScenario(const YamlReader& root) {
   parseDelay(root.child("delay"), &s);
   s.setpoint = parseSetpoint(root.child("setpoint"), s.plant.outputSize());
   s.disturbances = parseDisturbances(root, s.steps, s.measuredStates(), s.plant.stateSize());
+  if (root.has("estimator")) s.estimator = parseEstimator(root.child("estimator"), s);
   return s;
 }
 

@@ -57,8 +57,8 @@ TEST(SteadyStateKalman, GainIsTheLimitOfTheFilterCovarianceRecursion) {
   }
   EXPECT_LT((filter.gain() - L).norm(), 1e-9 * L.norm());
   EXPECT_LT((filter.predictedCovariance() - P).norm(), 1e-9 * P.norm());
-  const Eigen::MatrixXd residual = m.A * filter.filteredCovariance() * m.A.transpose() + m.W -
-                                   filter.predictedCovariance();
+  const Eigen::MatrixXd residual =
+      m.A * filter.filteredCovariance() * m.A.transpose() + m.W - filter.predictedCovariance();
   EXPECT_LT(residual.norm(), 1e-9 * P.norm());
   EXPECT_LT(filter.errorRadius(), 1.0);
   EXPECT_NEAR(filter.errorRadius(), spectralRadius(filter.errorTransition()), 1e-15);

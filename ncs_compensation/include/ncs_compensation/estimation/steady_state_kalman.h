@@ -52,7 +52,8 @@ void requireCovariance(const Eigen::MatrixXd& covariance, const std::string& whe
  * @brief The PBH test: every eigenvalue λ of A with |λ| ≥ 1 has rank [λI − A; C] = n.
  * @throws ConfigError naming @p where with C, the rank, the eigenvalue and the rule
  */
-void requireDetectable(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, const std::string& where);
+void requireDetectable(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C,
+                       const std::string& where);
 
 class SteadyStateKalman {
  public:
@@ -72,11 +73,11 @@ class SteadyStateKalman {
   /// Restarts at x̂ = @p x (n) with u(k−1) = @p u_prev (q, or empty: 0).
   void reset(const Eigen::VectorXd& x, const Eigen::VectorXd& u_prev = Eigen::VectorXd());
 
-  const Eigen::VectorXd& estimate() const { return x_; }      ///< x̂ after the last call, n
-  const Eigen::MatrixXd& gain() const { return L_; }          ///< L, n×p
+  const Eigen::VectorXd& estimate() const { return x_; }             ///< x̂ after the last call, n
+  const Eigen::MatrixXd& gain() const { return L_; }                 ///< L, n×p
   const Eigen::MatrixXd& predictedCovariance() const { return P_; }  ///< P, n×n
   const Eigen::MatrixXd& filteredCovariance() const { return Sigma_; }  ///< Σ, n×n
-  const Eigen::MatrixXd& innovationCovariance() const { return S_; }  ///< S, p×p
+  const Eigen::MatrixXd& innovationCovariance() const { return S_; }    ///< S, p×p
   /// (I − L C) A, the transition of the estimate error e(k|k).
   const Eigen::MatrixXd& errorTransition() const { return error_transition_; }
   /// ρ((I − L C) A) < 1 (detectable (A, C), W > 0): the error's decay per sample.

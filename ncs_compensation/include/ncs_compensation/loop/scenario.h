@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ncs_compensation/estimation/steady_state_kalman.h"
 #include "ncs_compensation/loop/loop_simulator.h"
 #include "ncs_compensation/model/markov_chain.h"
 #include "ncs_compensation/model/plant_model.h"
@@ -21,6 +22,15 @@
 namespace ncs {
 
 class YamlReader;
+
+/// The scenario's `estimator:` block (issue 26; config/paper_scenario.yaml is its manual): p
+/// measured entries y = C x + v of the physical state x, and the filter's noise levels.
+struct EstimatorOptions {
+  Eigen::MatrixXd C;  ///< p×n on the physical state x (n = Scenario::measuredStates())
+  Eigen::MatrixXd W;  ///< n×n process covariance per sample, the state's units squared
+  Eigen::MatrixXd V;  ///< p×p measurement covariance, the measured units squared
+  bool enabled() const { return C.size() > 0; }
+};
 
 struct Scenario {
   std::string name;                ///< free text, written into summary.md
@@ -56,6 +66,9 @@ struct Scenario {
   /// impulse is padded with zeros on an augmented model. Applied by the offline simulator and
   /// ncs_plant's PlantSimulator alike; sensor_node (a real plant) refuses them.
   std::vector<Disturbance> disturbances;
+  /// The steady-state Kalman filter on the plant host (key `estimator`, default none: the whole
+  /// state x is measured, as in the paper).
+  EstimatorOptions estimator;
 
   bool isContinuous() const { return continuous.A.size() > 0; }
   /// True when the model state is the augmented X = [x; U(k−1)] (continuous plant, θ > 0).
@@ -76,6 +89,15 @@ struct Scenario {
    *        (@p where names it in an error).
    */
   void resolveModel(const std::string& where);
+
+  bool hasEstimator() const { return estimator.enabled(); }
+  /**
+   * @brief The filter's model for the current T and θ: the model (A, B) for a discrete plant or
+   *        θ = 0; for the augmented model X = [x; U(k−1)] its x rows, A = Φ, B = Γ0 and
+   *        B_delayed = Γ1 (u(k−1) is known, only x is estimated); C, W, V from `estimator`.
+   *        Empty matrices without an estimator.
+   */
+  KalmanModel kalmanModel() const;
 
   PlantModel plantModel() const;
   Predictor predictor() const;
