@@ -216,50 +216,100 @@ TEST(StabilityTool, WithoutUncertaintyTheExactTestDecidesAndAgreesWithTheSdp) {
   EXPECT_EQ(lineWith(slurp(a), "  decided_by:"), "  decided_by: mean_square_test");
   EXPECT_EQ(lineWith(slurp(b), "  decided_by:"), "  decided_by: sdp");
   EXPECT_EQ(lineWith(slurp(a), "  robustness_solves:"), "  robustness_solves: 0");
-  // The scenario with controller.fallback_K given as @p gain (a YAML matrix), written to a file.
-  std::string withFallbackGain(const std::string& name, const std::string& gain) {
-    std::string text = slurp(kPaper);
-    const std::string line = "# fallback_K: [[10.3, 3.38]]";
-    text.replace(text.find(line), line.size(), "fallback_K: " + gain);
-    const std::string path = ::testing::TempDir() + "/" + name;
-    std::ofstream(path) << text;
-    return path;
-  }
+}
 
-  TEST(StabilityTool, FallbackLoopRadiusAndAFallbackGainOfTheWrongSize) {
-    const std::string out = ::testing::TempDir() + "/ncs_stab_fallback.yaml";
-    // K_fb = K by default: rho(A - BK), whose square is the nominal mean-square radius of the
-    // compensated loop (docs/stability.md).
-    Outcome r = runTool("--scenario " + kPaper + " --no-robustness --output " + out + kFast);
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_NE(r.output.find("K_fb = controller.K (no controller.fallback_K)"), std::string::npos)
-        << r.output;
-    const std::string line = lineWith(r.output, "  rho(A - B K_fb) = ");
-    ASSERT_FALSE(line.empty()) << r.output;
-    const double rho = std::stod(line.substr(line.find('=') + 1));
-    EXPECT_NEAR(rho * rho, 0.843444, 1e-6) << line;
-    EXPECT_NE(line.find("-> stable"), std::string::npos) << line;
-    std::string yaml = slurp(out);
-    for (const char* key :
-         {"fallback_loop:", "  gain: controller.K", "  spectral_radius: 0.918", "  stable: true"}) {
-      EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
-    }
-    // K_fb = 0 leaves the open loop: rho(A) = 1.0013 + 0.05, not stable, and said so.
-    r = runTool("--scenario " + withFallbackGain("zero_fb.yaml", "[[0.0, 0.0]]") +
-                " --no-robustness --output " + out + kFast);
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_NE(r.output.find("K_fb = controller.fallback_K"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("rho(A - B K_fb) = 1.0513"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("-> NOT stable"), std::string::npos) << r.output;
-    yaml = slurp(out);
-    EXPECT_NE(yaml.find("  gain: controller.fallback_K"), std::string::npos) << yaml;
-    EXPECT_NE(yaml.find("  stable: false"), std::string::npos) << yaml;
-    // A gain that does not act on the model's state is refused: exit 3, key, value and rule.
-    r = runTool("--scenario " + withFallbackGain("wrong_fb.yaml", "[[1.0, 2.0, 3.0]]") + kFast);
-    EXPECT_EQ(r.exit_code, 3) << r.output;
-    EXPECT_NE(r.output.find("controller.fallback_K"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("1x3"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("must be 1x2"), std::string::npos) << r.output;
+// The scenario with controller.fallback_K given as @p gain (a YAML matrix), written to a file.
+std::string withFallbackGain(const std::string& name, const std::string& gain) {
+  std::string text = slurp(kPaper);
+  const std::string line = "# fallback_K: [[10.3, 3.38]]";
+  text.replace(text.find(line), line.size(), "fallback_K: " + gain);
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(StabilityTool, FallbackLoopRadiusAndAFallbackGainOfTheWrongSize) {
+  const std::string out = ::testing::TempDir() + "/ncs_stab_fallback.yaml";
+  // K_fb = K by default: rho(A - BK), whose square is the nominal mean-square radius of the
+  // compensated loop (docs/stability.md).
+  Outcome r = runTool("--scenario " + kPaper + " --no-robustness --output " + out + kFast);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("K_fb = controller.K (no controller.fallback_K)"), std::string::npos)
+      << r.output;
+  const std::string line = lineWith(r.output, "  rho(A - B K_fb) = ");
+  ASSERT_FALSE(line.empty()) << r.output;
+  const double rho = std::stod(line.substr(line.find('=') + 1));
+  EXPECT_NEAR(rho * rho, 0.843444, 1e-6) << line;
+  EXPECT_NE(line.find("-> stable"), std::string::npos) << line;
+  std::string yaml = slurp(out);
+  for (const char* key :
+       {"fallback_loop:", "  gain: controller.K", "  spectral_radius: 0.918", "  stable: true"}) {
+    EXPECT_NE(yaml.find(key), std::string::npos) << key << "\n" << yaml;
   }
+  // K_fb = 0 leaves the open loop: rho(A) = 1.0013 + 0.05, not stable, and said so.
+  r = runTool("--scenario " + withFallbackGain("zero_fb.yaml", "[[0.0, 0.0]]") +
+              " --no-robustness --output " + out + kFast);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("K_fb = controller.fallback_K"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rho(A - B K_fb) = 1.0513"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("-> NOT stable"), std::string::npos) << r.output;
+  yaml = slurp(out);
+  EXPECT_NE(yaml.find("  gain: controller.fallback_K"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("  stable: false"), std::string::npos) << yaml;
+  // A gain that does not act on the model's state is refused: exit 3, key, value and rule.
+  r = runTool("--scenario " + withFallbackGain("wrong_fb.yaml", "[[1.0, 2.0, 3.0]]") + kFast);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("controller.fallback_K"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1x3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("must be 1x2"), std::string::npos) << r.output;
+}
+
+// The paper scenario with an estimator block appended, written to a file.
+std::string withEstimator(const std::string& name, const std::string& block) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << slurp(kPaper) << "\nestimator:\n" << block;
+  return path;
+}
+
+TEST(StabilityTool, EstimatorErrorRadiusBesideTheVerdicts) {
+  const std::string out = ::testing::TempDir() + "/ncs_stab_estimator.yaml";
+  // Without the block: no estimator line, no estimator key.
+  Outcome r = runTool("--scenario " + kPaper + " --no-robustness --output " + out + kFast);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output.find("rho((I - L C) A)"), std::string::npos) << r.output;
+  EXPECT_EQ(slurp(out).find("estimator:"), std::string::npos);
+  // Both states measured almost without noise: L -> I, (I - L C) A -> 0.
+  r = runTool("--scenario " +
+              withEstimator("est_exact.yaml",
+                            "  C: [[1.0, 0.0], [0.0, 1.0]]\n  measurement_std: [1e-6, 1e-6]\n"
+                            "  process_std: [1.0, 1.0]\n") +
+              " --no-robustness --output " + out + kFast);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::string line = lineWith(r.output, "  rho((I - L C) A) = ");
+  ASSERT_FALSE(line.empty()) << r.output;
+  EXPECT_LT(std::stod(line.substr(line.find('=') + 1)), 1e-3) << line;
+  EXPECT_NE(line.find("-> the estimate error decays"), std::string::npos) << line;
+  std::string yaml = slurp(out);
+  EXPECT_NE(yaml.find("estimator:\n  error_spectral_radius: "), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("  stable: true"), std::string::npos) << yaml;
+  // One noisy entry and a near-exact model: the filter barely corrects, its error keeps the
+  // stable eigenvalue 0.9513 of A and mirrors the unstable 1.0513 to 1/1.0513 = 0.9512.
+  r = runTool("--scenario " +
+              withEstimator("est_slow.yaml",
+                            "  C: [[1.0, 0.0]]\n  measurement_std: [100.0]\n"
+                            "  process_std: [1e-4, 1e-4]\n") +
+              " --no-robustness" + kFast);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  line = lineWith(r.output, "  rho((I - L C) A) = ");
+  EXPECT_NEAR(std::stod(line.substr(line.find('=') + 1)), 0.9513, 2e-4) << line;
+  // An undetectable measurement is refused as the scenario loads: exit 3 with the rank.
+  r = runTool("--scenario " +
+              withEstimator("est_bad.yaml",
+                            "  C: [[1.0, -1.0]]\n  measurement_std: [0.1]\n"
+                            "  process_std: [0.01, 0.01]\n") +
+              kFast);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("rank [lambda I - A; C] = 1 < n = 2"), std::string::npos) << r.output;
+}
 
 }  // namespace

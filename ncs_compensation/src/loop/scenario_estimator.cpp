@@ -18,24 +18,24 @@ Eigen::MatrixXd noiseCovariance(const YamlReader& e, const std::string& std_key,
   }
   if (!by_std && !by_covariance) {
     throw ConfigError(e.where(std_key), "(missing)",
-                      "give " + std_key + " (" + std::to_string(size) + " standard deviations) or " +
-                          covariance_key + " (" + std::to_string(size) + "x" +
-                          std::to_string(size) + ")");
+                      "give " + std_key + " (" + std::to_string(size) +
+                          " standard deviations) or " + covariance_key + " (" +
+                          std::to_string(size) + "x" + std::to_string(size) + ")");
   }
   if (by_std) {
     const Eigen::VectorXd std = e.getVector(std_key);
     if (std.size() != size) {
-      throw ConfigError(e.where(std_key), std::to_string(std.size()) + " entries",
-                        "needs one standard deviation per " + entries + " (" +
-                            std::to_string(size) + ")");
+      throw ConfigError(
+          e.where(std_key), std::to_string(std.size()) + " entries",
+          "needs one standard deviation per " + entries + " (" + std::to_string(size) + ")");
     }
     return covarianceFromStd(std, e.where(std_key));
   }
   const Eigen::MatrixXd covariance = e.getMatrix(covariance_key);
   if (covariance.rows() != size || covariance.cols() != size) {
-    throw ConfigError(e.where(covariance_key), shapeString(covariance),
-                      "must be " + std::to_string(size) + "x" + std::to_string(size) + " (" +
-                          entries + ")");
+    throw ConfigError(
+        e.where(covariance_key), shapeString(covariance),
+        "must be " + std::to_string(size) + "x" + std::to_string(size) + " (" + entries + ")");
   }
   requireCovariance(covariance, e.where(covariance_key));
   return covariance;
@@ -44,8 +44,8 @@ Eigen::MatrixXd noiseCovariance(const YamlReader& e, const std::string& std_key,
 }  // namespace
 
 EstimatorOptions parseEstimator(const YamlReader& e, const Scenario& scenario) {
-  e.rejectUnknownKeys({"C", "measurement_std", "measurement_covariance", "process_std",
-                       "process_covariance"});
+  e.rejectUnknownKeys(
+      {"C", "measurement_std", "measurement_covariance", "process_std", "process_covariance"});
   const int n = scenario.measuredStates();
   EstimatorOptions out;
   out.C = e.getMatrix("C");

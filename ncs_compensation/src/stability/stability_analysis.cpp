@@ -11,6 +11,7 @@
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/estimation/steady_state_kalman.h"
 #include "ncs_compensation/evaluation/results_writer.h"
 
 namespace ncs {
@@ -134,6 +135,10 @@ StabilityReport analyseStability(const Scenario& scenario, const MarkovChain& ch
   }
   r.fallback_radius = spectralRadius(scenario.plant.A - scenario.plant.B * scenario.fallback_K);
   r.fallback_K_is_K = scenario.fallback_K_is_K;
+  if (scenario.hasEstimator()) {
+    r.estimator_radius =
+        SteadyStateKalman(scenario.kalmanModel(), r.scenario_file + ": estimator").errorRadius();
+  }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
@@ -269,6 +274,12 @@ void writeStabilityYaml(const std::string& path, const StabilityReport& r) {
   out << YAML::Key << "spectral_radius" << YAML::Value << formatDouble(r.fallback_radius);
   out << YAML::Key << "stable" << YAML::Value << (r.fallback_radius < 1.0);
   out << YAML::EndMap;
+  if (r.estimator_radius) {
+    out << YAML::Key << "estimator" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "error_spectral_radius" << YAML::Value << formatDouble(*r.estimator_radius);
+    out << YAML::Key << "stable" << YAML::Value << (*r.estimator_radius < 1.0);
+    out << YAML::EndMap;
+  }
   out << YAML::Key << "analysis_time_s" << YAML::Value << formatDouble(r.seconds);
   out << YAML::EndMap;
 
@@ -359,6 +370,15 @@ void printStabilityReport(std::ostream& o, const StabilityReport& r) {
     << (r.fallback_K_is_K ? "controller.K (no controller.fallback_K)" : "controller.fallback_K")
     << "\n  rho(A - B K_fb) = " << fixed(r.fallback_radius) << "  -> "
     << (r.fallback_radius < 1.0 ? "stable" : "NOT stable") << "\n\n";
+  if (r.estimator_radius) {
+    // Block triangular: the estimate error evolves on its own (docs/stability.md).
+    o << "Estimator (scenario estimator: steady-state Kalman filter on the plant host)\n"
+      << "  rho((I - L C) A) = " << fixed(*r.estimator_radius) << "  -> "
+      << (*r.estimator_radius < 1.0 ? "the estimate error decays: the nominal verdicts above hold "
+                                      "for the loop with the estimator"
+                                    : "NOT stable")
+      << "\n\n";
+  }
 
   if (r.certificate) {
     const CertificateCheck& c = *r.certificate;

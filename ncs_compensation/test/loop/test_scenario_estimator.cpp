@@ -37,8 +37,8 @@ TEST(ScenarioEstimator, AbsentByDefaultAndParsedWhenGiven) {
   const Scenario paper = parseScenario(YamlReader::fromString(paperText(), "s.yaml"));
   EXPECT_FALSE(paper.hasEstimator());
   EXPECT_EQ(paper.kalmanModel().A.size(), 0);
-  const Scenario s = withEstimator(
-      "  C: [[1.0, 0.0]]\n  measurement_std: [0.1]\n  process_std: [0.01, 0.02]\n");
+  const Scenario s =
+      withEstimator("  C: [[1.0, 0.0]]\n  measurement_std: [0.1]\n  process_std: [0.01, 0.02]\n");
   ASSERT_TRUE(s.hasEstimator());
   EXPECT_EQ(s.estimator.C, Eigen::RowVector2d(1.0, 0.0));
   EXPECT_NEAR(s.estimator.V(0, 0), 0.01, 1e-15);
@@ -58,9 +58,9 @@ TEST(ScenarioEstimator, AbsentByDefaultAndParsedWhenGiven) {
 
 TEST(ScenarioEstimator, OnTheAugmentedModelOnlyXIsEstimated) {
   // The continuous oscillator at θ = 0.5: model state [x; u(k-1)], 3 entries; the filter's 2.
-  const Scenario s = withEstimator(
-      "  C: [[1.0, 0.0]]\n  measurement_std: [0.01]\n  process_std: [0.001, 0.01]\n",
-      continuousScenarioText());
+  const Scenario s =
+      withEstimator("  C: [[1.0, 0.0]]\n  measurement_std: [0.01]\n  process_std: [0.001, 0.01]\n",
+                    continuousScenarioText());
   ASSERT_TRUE(s.isAugmented());
   const KalmanModel m = s.kalmanModel();
   EXPECT_EQ(m.A, s.plant.A.topLeftCorner(2, 2));
@@ -106,8 +106,7 @@ TEST(ScenarioEstimator, RefusalsNameKeyValueAndRule) {
        "definite, is singular"},
       {"  C: [[1.0, 0.0]]\n" + measurement + "  process_covariance: [[1.0]]\n",
        "estimator.process_covariance: value 1x1 is invalid: must be 2x2 (state)"},
-      {"  C: [[1.0, 0.0], [2.0, 0.0]]\n  measurement_std: [0.1, 0.1]\n" + process,
-       "(accepted)"},
+      {"  C: [[1.0, 0.0], [2.0, 0.0]]\n  measurement_std: [0.1, 0.1]\n" + process, "(accepted)"},
   };
   for (const Case& c : cases) {
     EXPECT_NE(refusal(c.block).find(c.expected), std::string::npos)

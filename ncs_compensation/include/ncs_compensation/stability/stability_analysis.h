@@ -81,7 +81,10 @@ struct StabilityReport {
   /// ρ(A − B K_fb) of the nominal model with K_fb = controller.fallback_K (config/actuator.yaml).
   double fallback_radius = 0.0;
   bool fallback_K_is_K = true;  ///< controller.fallback_K absent: K_fb = controller.K
-  double seconds = 0.0;         ///< wall time of the whole analysis
+  /// With the scenario's `estimator:` block: ρ((I − L C) A) of the steady-state Kalman filter,
+  /// the estimate error's transition (docs/stability.md "With an estimator"); empty without it.
+  std::optional<double> estimator_radius;
+  double seconds = 0.0;  ///< wall time of the whole analysis
 
   /// Nominal mean-square stable and (18) verified feasible.
   bool stable() const { return nominal.stable() && lmi.status == LmiVerdict::kFeasible; }
