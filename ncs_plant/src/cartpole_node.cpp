@@ -8,8 +8,10 @@
 // Private parameters (defaults): cart_mass_kg (1.0), pole_mass_kg (0.1), half_length_m (0.5),
 // gravity_m_s2 (9.81), step_hz (1000), publish_hz (500), initial_angle_rad (0.0), and a
 // disturbance force pulse disturbance_force_n (0: none) for disturbance_duration_s (0.1) starting
-// disturbance_after_s (2.0) after the first command. A command that is not one finite value is
-// refused, logged (throttled) and counted; the counts are logged at shutdown.
+// disturbance_after_s (2.0) after the first command, publish_velocities (true; false: the
+// JointState's velocity array is empty, a plant that measures positions only, for the scenario's
+// estimator block, docs/lab.md "Only positions measured"). A command that is not one finite value
+// is refused, logged (throttled) and counted; the counts are logged at shutdown.
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Float64MultiArray.h>
@@ -49,6 +51,8 @@ int main(int argc, char** argv) {
   double disturbance_force_n = 0.0, initial_angle_rad = 0.0;
   pnh.param("disturbance_force_n", disturbance_force_n, 0.0);
   pnh.param("initial_angle_rad", initial_angle_rad, 0.0);
+  bool publish_velocities = true;
+  pnh.param("publish_velocities", publish_velocities, true);
   if (!std::isfinite(disturbance_force_n) || !(std::abs(initial_angle_rad) < M_PI)) {
     ROS_FATAL("params disturbance_force_n %g / initial_angle_rad %g: must be finite, |angle| < pi",
               disturbance_force_n, initial_angle_rad);
@@ -112,7 +116,7 @@ int main(int argc, char** argv) {
       js.header.stamp = target;
       js.name = {"slider", "hinge"};
       js.position = {x(0), x(1)};
-      js.velocity = {x(2), x(3)};
+      if (publish_velocities) js.velocity = {x(2), x(3)};
       js.effort = {u, 0.0};
       pub.publish(js);
     }

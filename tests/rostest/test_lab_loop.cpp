@@ -7,8 +7,12 @@
 // compensated loop losing the pole where the consistent one holds it, the safe command after a
 // controller kill and the recovery, the safe command as the last command when the actuator stops
 // (SIGINT), and bad configurations refused or counted. The fallbacks: test_lab_fallback.cpp.
+#include <std_msgs/Float64MultiArray.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 
 #include "loop_fixture.h"
 
@@ -268,6 +272,45 @@ TEST_F(LabLoop, ControllerKilledSafeCommandWithinHoldTimeoutThenRecovery) {
       "safe command %.3f s; restart to first fresh packet applied %.3f s\n",
       fresh_to_safe_s, hold_timeout_s, kill_to_safe_s, (recovered.at - restart).toSec());
   RecordProperty("kill_to_safe_s", std::to_string(kill_to_safe_s));
+}
+
+TEST_F(LabLoop, OnlyPositionsMeasuredTheEstimatorHoldsThePole) {
+  // The cart-pole publishes no velocities (an empty velocity array); the sensor reads the two
+  // positions, runs the scenario's Kalman filter and sends x^(k|k) with all four entries.
+  const std::string ns = "/lab_estimator";
+  const Scenario s = parseScenario(paramsAsYaml(ros::NodeHandle(ns), "scenario", true));
+  ASSERT_TRUE(s.hasEstimator());
+  std::mutex mutex;
+  std::vector<std::vector<double>> innovations;
+  ros::NodeHandle nh;
+  const ros::Subscriber sub = nh.subscribe<std_msgs::Float64MultiArray>(
+      ns + "/sensor/innovation", 1000, [&](const std_msgs::Float64MultiArray::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        innovations.push_back(m->data);
+      });
+  makeLoop(ns, "estimator");
+  start(kLabOrder, 0.0);
+  ASSERT_TRUE(waitForK(s.steps, 30.0))
+      << "the run did not complete; logs in " << ncs_test::logDir();
+  const Regulation r = regulation(*rec_, s.steps);
+  const auto counters = rec_->countersAfter("sensor", ros::WallTime::now(), 3.0);
+  loop_->stopAll();
+  EXPECT_GE(r.samples, s.steps - 5) << "samples missing";
+  for (const auto& m : rec_->measurements()) EXPECT_EQ(m.msg.x.size(), 4u) << "k = " << m.msg.k;
+  EXPECT_LT(r.max_angle, 0.3) << "the compensated loop with the estimator keeps the pole up";
+  ASSERT_FALSE(counters.empty());
+  EXPECT_EQ(counters.at("input_dropped_wrong_count"), 0u) << "empty velocity arrays are fine";
+  std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_GE(innovations.size(), static_cast<size_t>(s.steps)) << "one per measured sample";
+  double max_nu = 0.0;
+  for (const auto& d : innovations) {
+    ASSERT_EQ(d.size(), 3u) << "p = 2 innovations, then the NIS";
+    EXPECT_TRUE(std::isfinite(d[2]) && d[2] >= 0.0);
+    max_nu = std::max({max_nu, std::abs(d[0]), std::abs(d[1])});
+  }
+  EXPECT_LT(max_nu, 0.05) << "the prediction x^(k|k-1) stays within 5 cm / 0.05 rad of y(k)";
+  std::printf("estimator: max |phi^| %.3f rad, IAE %.4f, max |innovation| %.4f, %zu updates\n",
+              r.max_angle, r.iae, max_nu, innovations.size());
 }
 
 TEST_F(LabLoop, BadConfigurationsAreRefusedOrCounted) {

@@ -32,11 +32,15 @@ JointField parseJointField(const std::string& text, const std::string& at) {
 
 }  // namespace
 
-SensorOptions parseSensorOptions(const YamlReader& r, int states) {
+SensorOptions parseSensorOptions(const YamlReader& r, int states, bool measured_entries) {
   SensorOptions o;
   const std::string type = r.getString("input_type", "joint_state");
-  const std::string count_rule = "must list exactly n = " + std::to_string(states) +
-                                 " entries (the model's state size), in the model's order";
+  const std::string count_rule =
+      measured_entries ? "must list exactly p = " + std::to_string(states) +
+                             " entries (the measured entries: the rows of the scenario's "
+                             "estimator.C), in C's row order"
+                       : "must list exactly n = " + std::to_string(states) +
+                             " entries (the model's state size), in the model's order";
   if (type == "joint_state") {
     o.input_type = SensorInputType::kJointState;
     if (!r.has("state"))

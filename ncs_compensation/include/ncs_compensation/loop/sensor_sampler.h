@@ -45,11 +45,12 @@ struct SensorOptions {
 };
 
 /**
- * @brief Reads and validates the options for a model with @p states entries in X.
+ * @brief Reads and validates the options for a model with @p states entries in X, or, with
+ *        @p measured_entries (the scenario has an estimator), for its p measured entries.
  * @throws ConfigError naming the parameter, the value and the rule (unknown input_type, a `state`
- *         entry not `joint/position|velocity|effort`, a count other than n, a negative index)
+ *         entry not `joint/position|velocity|effort`, a count other than n (p), a negative index)
  */
-SensorOptions parseSensorOptions(const YamlReader& r, int states);
+SensorOptions parseSensorOptions(const YamlReader& r, int states, bool measured_entries = false);
 
 /// Why an input message was dropped (counted as `input_dropped_<reason>`).
 enum class InputDrop { kUnknownJoint = 0, kWrongCount, kNonFinite, kCount };

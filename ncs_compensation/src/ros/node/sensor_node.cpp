@@ -12,11 +12,25 @@ namespace ncs {
 
 namespace {
 
-SensorOptions sensorOptions(const YamlReader& params, int states) {
-  params.rejectUnknownKeys(
-      withChannelKeys({"input_type", "state", "indices", "max_input_age_s", "start_delay_s",
-                       "connection_timeout_s", "expected_subscribers", "diagnostics"}));
-  return parseSensorOptions(params, states);
+// The entries the sensor reads: the model's n, or the estimator's p measured entries.
+int readEntries(const Scenario& s) {
+  return s.hasEstimator() ? static_cast<int>(s.estimator.C.rows()) : s.measuredStates();
+}
+
+SensorOptions sensorOptions(const YamlReader& params, const Scenario& s) {
+  params.rejectUnknownKeys(withChannelKeys({"input_type", "state", "indices", "max_input_age_s",
+                                            "start_delay_s", "connection_timeout_s",
+                                            "expected_subscribers", "diagnostics", "nis_window"}));
+  return parseSensorOptions(params, readEntries(s), s.hasEstimator());
+}
+
+// ~nis_window: only with the scenario's estimator (default 100 samples).
+int64_t nisWindow(const YamlReader& params, const Scenario& s) {
+  if (!s.hasEstimator() && params.has("nis_window")) {
+    throw ConfigError(params.where("nis_window"), "(set)",
+                      "only with the scenario's estimator block (there is no filter to test)");
+  }
+  return params.getInt("nis_window", 100);
 }
 
 }  // namespace
@@ -32,9 +46,20 @@ SensorNode::SensorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
                    parseDiagnosticThresholds(privateParams(private_nh))),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       session_(newSessionId()),
-      sampler_(sensorOptions(privateParams(private_nh), scenario_.measuredStates()),
-               scenario_.measuredStates(), scenario_.plant.inputSize()),
+      sampler_(sensorOptions(privateParams(private_nh), scenario_), readEntries(scenario_),
+               scenario_.plant.inputSize()),
       current_k_(-scenario_.warmup_steps - 1) {
+  const int64_t nis_window = nisWindow(privateParams(private_nh), scenario_);
+  if (scenario_.hasEstimator()) {
+    estimator_.emplace(scenario_.kalmanModel(), nis_window, "scenario/estimator",
+                       "param " + private_nh.resolveName("nis_window"));
+    innovation_pub_ = private_nh.advertise<std_msgs::Float64MultiArray>("innovation", 10);
+    ROS_INFO(
+        "%s: estimator on %d measured entries, rho((I - L C) A) = %g, NIS band [%g, %g] "
+        "over %ld samples",
+        name().c_str(), estimator_->filter().measured(), estimator_->filter().errorRadius(),
+        estimator_->nis().lower(), estimator_->nis().upper(), static_cast<long>(nis_window));
+  }
   if (!scenario_.disturbances.empty()) {
     throw ConfigError("scenario/disturbances",
                       std::to_string(scenario_.disturbances.size()) + " entries",
@@ -153,11 +178,23 @@ void SensorNode::run() {
     const ros::Time t_k = gridInstant(t0, T, k);
     if (!sleepUntil(t_k, [this] { return stopping(); })) return;
     ncs_compensation::Measurement msg;
+    std_msgs::Float64MultiArray innovation;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       current_k_ = k;
       const PrevInput prev = sampler_.prevInput(k);
-      const SensorTake take = sampler_.take(t_k.toSec());
+      SensorTake take = sampler_.take(t_k.toSec());
+      if (estimator_) {
+        // Predict with the input applied for k - 1 (none before the first sample), update with
+        // the measured entries when fresh: Measurement.x is x^(k|k).
+        const EstimatorSample e =
+            estimator_->sample(k > first_k ? &prev.u : nullptr, take.x ? &*take.x : nullptr);
+        take.x = e.estimate;
+        if (e.estimate) {
+          innovation.data = toStd(e.innovation.nu);
+          innovation.data.push_back(e.innovation.nis);
+        }
+      }
       if (!take.x) {
         if (take.stale_episode_started) {
           ROS_WARN(
@@ -188,10 +225,27 @@ void SensorNode::run() {
     // In a nodelet manager the sample's path to the actuator runs on this thread: no wake-up.
     LoopQueueGroup::InlineScope inline_callbacks(loopGroup());
     measurement_out_->send(msg);
+    if (!innovation.data.empty()) innovation_pub_.publish(innovation);
   }
   ROS_INFO("%s: run complete (k = %ld), %lu stale inputs", name().c_str(),
            static_cast<long>(scenario_.steps), static_cast<unsigned long>(sampler_.staleInputs()));
   publishCounters();
+}
+
+void SensorNode::assess(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!estimator_) return;
+  const NisMonitor& nis = estimator_->nis();
+  status.add("nis_mean", nis.mean());
+  status.add("nis_band", "[" + std::to_string(nis.lower()) + ", " + std::to_string(nis.upper()) +
+                             "] over " + std::to_string(nis.window()) + " samples");
+  if (!nis.inBand()) {
+    status.mergeSummary(diagnostic_msgs::DiagnosticStatus::WARN,
+                        std::string("estimator NIS mean ") + std::to_string(nis.mean()) +
+                            (nis.mean() > nis.upper() ? " above" : " below") +
+                            " its 99 % band: wrong model or wrong noise levels (scenario "
+                            "estimator)");
+  }
 }
 
 CounterSnapshot SensorNode::snapshot() {

@@ -8,6 +8,10 @@
  * it when older than `~max_input_age_s` (no measurement for k, counted as stale_input, warned once
  * per episode) and publishes `measurement` (X(k) in the model's order, k, t_k, session, sequence,
  * u_prev = the actuator's value for k − 1) to the controller channel and the local actuator.
+ * With the scenario's `estimator:` block (issue 26) the input holds the p measured entries and
+ * each sample runs the steady-state Kalman filter (estimation/sample_estimator.h): a prediction
+ * with u_prev, an update with y(k); X(k) is x̂(k|k), `~innovation` carries the p innovations and
+ * the NIS, and the status WARNs when the NIS mean over `~nis_window` leaves its 99 % band.
  * Publishes `~counters` and its status on `/diagnostics` (loop_node_base.h). Parameters:
  * config/sensor.yaml; the scenario under `scenario`.
  */
@@ -20,10 +24,12 @@
 
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "ncs_compensation/AppliedControl.h"
 #include "ncs_compensation/Measurement.h"
+#include "ncs_compensation/estimation/sample_estimator.h"
 #include "ncs_compensation/loop/scenario.h"
 #include "ncs_compensation/loop/sensor_sampler.h"
 #include "ncs_compensation/ros/loop_node/loop_node_base.h"
@@ -47,6 +53,7 @@ class SensorNode : public LoopNodeBase {
   void run();
   void startThreads() override;
   CounterSnapshot snapshot() override;
+  void assess(diagnostic_updater::DiagnosticStatusWrapper& status) override;
 
   Scenario scenario_;
   uint64_t session_;
@@ -56,6 +63,8 @@ class SensorNode : public LoopNodeBase {
   int64_t current_k_;
   uint64_t sequence_ = 0;
   uint64_t applied_other_session_ = 0;
+  std::optional<SampleEstimator> estimator_;  // with the scenario's estimator block
+  ros::Publisher innovation_pub_;             // ~innovation: p innovations, then the NIS
 
   ros::Subscriber state_sub_, applied_sub_;
   std::unique_ptr<ChannelSender<ncs_compensation::Measurement>> measurement_out_;
