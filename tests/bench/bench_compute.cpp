@@ -3,12 +3,15 @@
 // vs the state size n ∈ {2, 8, 20} and the horizon H = m ∈ {3, 10, 50}; q = p = 1 as in the paper.
 // actuatorWorstAge: one tick (accept + apply) at the worst age r = H, the compensated mode against
 // the consistent one (docs/consistent.md: r products by the n×n A), n ∈ {2, 4, 8, 12, 20} ×
-// H ∈ {3, 10, 25, 50}.
+// H ∈ {3, 10, 25, 50}. estimatorStep: one sample of the sensor's steady-state Kalman filter
+// (SampleEstimator::sample: predict with u(k−1), update with y(k), the NIS window) for
+// (n, p) ∈ {(2, 1), (4, 2), (6, 3), (12, 6)}, q = 1 (issue 26: target ≤ 5 µs for n = 6, p = 3).
 //   bench_compute [--benchmark_repetitions=5 --benchmark_report_aggregates_only=true]
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Dense>
 
+#include "ncs_compensation/estimation/sample_estimator.h"
 #include "ncs_compensation/loop/actuator_buffer.h"
 #include "ncs_compensation/model/predictor.h"
 #include "ncs_compensation/model/setpoint_schedule.h"
@@ -86,6 +89,31 @@ void actuatorWorstAge(benchmark::State& state) {
   state.counters["unknown_inputs"] = static_cast<double>(buffer.counters().unknown_inputs);
 }
 
+void estimatorStep(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int p = static_cast<int>(state.range(1));
+  ncs::KalmanModel m;
+  m.A = Eigen::MatrixXd::Random(n, n);
+  m.A *= 0.9 / std::max(1.0, m.A.eigenvalues().cwiseAbs().maxCoeff());  // stable: detectable
+  m.B = Eigen::MatrixXd::Random(n, 1);
+  m.C = Eigen::MatrixXd::Identity(p, n);
+  m.W = 1e-4 * Eigen::MatrixXd::Identity(n, n);
+  m.V = 1e-4 * Eigen::MatrixXd::Identity(p, p);
+  ncs::SampleEstimator estimator(m, 100, "bench_compute", "nis_window");
+  const Eigen::VectorXd u = Eigen::VectorXd::Random(1);
+  const Eigen::VectorXd y = Eigen::VectorXd::Random(p);
+  for (auto _ : state) {
+    ncs::EstimatorSample s = estimator.sample(&u, &y);
+    benchmark::DoNotOptimize(s.estimate->data());
+  }
+}
+
+void estimatorSizes(benchmark::internal::Benchmark* b) {
+  for (const auto& np : {std::pair<int, int>{2, 1}, {4, 2}, {6, 3}, {12, 6}})
+    b->Args({np.first, np.second});
+  b->ArgNames({"n", "p"})->Unit(benchmark::kMicrosecond);
+}
+
 void worstAgeSizes(benchmark::internal::Benchmark* b) {
   for (int mode : {0, 1}) {
     for (int n : {2, 4, 8, 12, 20}) {
@@ -107,4 +135,5 @@ void sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK(predict)->Apply(sizes);
 BENCHMARK(actuatorTick)->Apply(sizes);
 BENCHMARK(actuatorWorstAge)->Apply(worstAgeSizes);
+BENCHMARK(estimatorStep)->Apply(estimatorSizes);
 BENCHMARK_MAIN();
