@@ -12,8 +12,11 @@ source "$(dirname "${BASH_SOURCE[0]}")/junit_checks.sh"
 # One short Google Benchmark case: the header and the case's row must be printed.
 check compute_prints_rows bash -c "'$bin/bench_compute' --benchmark_filter='predict/n:2/m:3' \
   --benchmark_min_time=0.01 2>&1 | grep -q 'predict/n:2/m:3'"
-# 18 predict/tick sizes + 40 worst-age ticks (5 n x 4 H x 2 modes).
-check compute_lists_all_sizes bash -c "test \$('$bin/bench_compute' --benchmark_list_tests | wc -l) -eq 58"
+# 18 predict/tick sizes + 40 worst-age ticks (5 n x 4 H x 2 modes) + 4 estimator sizes.
+check compute_lists_all_sizes bash -c "test \$('$bin/bench_compute' --benchmark_list_tests | wc -l) -eq 62"
+check compute_estimator_step_prints_row bash -c "'$bin/bench_compute' \
+  --benchmark_filter='estimatorStep/n:6/p:3' --benchmark_min_time=0.01 2>&1 | \
+  grep -q 'estimatorStep/n:6/p:3'"
 check compute_consistent_tick_prints_row bash -c "'$bin/bench_compute' \
   --benchmark_filter='actuatorWorstAge/n:2/H:3/consistent:1' --benchmark_min_time=0.01 2>&1 | \
   grep -q 'actuatorWorstAge/n:2/H:3/consistent:1'"
