@@ -86,6 +86,16 @@ private_case command_watch_zero "$bin/actuator_node" /actuator/command_subscribe
 rosparam set /run_logger/output_dir "$work/out"
 private_case timeout_negative "$bin/run_logger_node" /run_logger/timeout_s "-2.0" \
   "timeout_s: value -2.000000 is invalid: must be >= 0 s (0: no timeout)"
+# The sensor's estimator (issue 26): ~nis_window without the scenario's estimator block, and an
+# estimator block whose C misses the paper plant's unstable mode.
+rosparam set /sensor/state "[a/position, b/position]"
+private_case nis_window_without_estimator "$bin/sensor_node" /sensor/nis_window "100" \
+  "nis_window: value (set) is invalid: only with the scenario's estimator block (there is no filter to test)"
+rosparam set /scenario/estimator "{C: [[1.0, -1.0]], measurement_std: [0.1], process_std: [0.01, 0.01]}"
+check sensor_node_refuses_undetectable_estimator expect_refusal \
+  "estimator: value C = [[1, -1]] is invalid: (A, C) must be detectable: rank [lambda I - A; C] = 1 < n = 2" \
+  "$bin/sensor_node"
+rosparam delete /scenario/estimator >/dev/null 2>&1; rosparam delete /sensor >/dev/null 2>&1
 
 # The tools, given the same classes of bad scenario files.
 make_bad() {  # name, sed expression
