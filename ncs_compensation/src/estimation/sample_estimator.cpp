@@ -4,8 +4,7 @@ namespace ncs {
 
 SampleEstimator::SampleEstimator(const KalmanModel& model, int64_t nis_window,
                                  const std::string& where, const std::string& window_where)
-    : filter_(model, where),
-      nis_(static_cast<int>(model.C.rows()), nis_window, window_where) {}
+    : filter_(model, where), nis_(static_cast<int>(model.C.rows()), nis_window, window_where) {}
 
 EstimatorSample SampleEstimator::sample(const Eigen::VectorXd* u_prev, const Eigen::VectorXd* y) {
   if (u_prev) filter_.predict(*u_prev);
