@@ -10,7 +10,10 @@
 // disturbance force pulse disturbance_force_n (0: none) for disturbance_duration_s (0.1) starting
 // disturbance_after_s (2.0) after the first command, publish_velocities (true; false: the
 // JointState's velocity array is empty, a plant that measures positions only, for the scenario's
-// estimator block, docs/lab.md "Only positions measured"). A command that is not one finite value
+// estimator block, docs/lab.md "Only positions measured"), noise_std ([]: none; else one
+// standard deviation per published position, m and rad, each finite and >= 0: Gaussian noise on
+// the published positions only, drawn from (noise_seed (1), publish index) so a run is
+// repeatable; the physics stays noise-free). A command that is not one finite value
 // is refused, logged (throttled) and counted; the counts are logged at shutdown.
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
@@ -18,7 +21,9 @@
 
 #include <cmath>
 #include <mutex>
+#include <vector>
 
+#include "ncs_compensation/model/process_noise.h"
 #include "ncs_plant/cartpole.h"
 
 namespace {
@@ -53,6 +58,19 @@ int main(int argc, char** argv) {
   pnh.param("initial_angle_rad", initial_angle_rad, 0.0);
   bool publish_velocities = true;
   pnh.param("publish_velocities", publish_velocities, true);
+  std::vector<double> noise_std;
+  pnh.param("noise_std", noise_std, std::vector<double>{});
+  int noise_seed = 1;
+  pnh.param("noise_seed", noise_seed, 1);
+  bool noise_ok = noise_std.empty() || noise_std.size() == 2;
+  for (double s : noise_std) noise_ok = noise_ok && std::isfinite(s) && s >= 0.0;
+  if (!noise_ok || noise_seed < 0) {
+    ROS_FATAL(
+        "param %s: value of %zu entries (seed %d) is invalid: one finite std >= 0 per "
+        "published position (slider, hinge), and noise_seed >= 0",
+        pnh.resolveName("noise_std").c_str(), noise_std.size(), noise_seed);
+    return 3;
+  }
   if (!std::isfinite(disturbance_force_n) || !(std::abs(initial_angle_rad) < M_PI)) {
     ROS_FATAL("params disturbance_force_n %g / initial_angle_rad %g: must be finite, |angle| < pi",
               disturbance_force_n, initial_angle_rad);
@@ -116,6 +134,11 @@ int main(int argc, char** argv) {
       js.header.stamp = target;
       js.name = {"slider", "hinge"};
       js.position = {x(0), x(1)};
+      if (!noise_std.empty()) {
+        const Eigen::VectorXd z = ncs::standardNormal(
+            static_cast<uint64_t>(noise_seed), static_cast<uint64_t>(step / publish_every), 2);
+        for (int i = 0; i < 2; ++i) js.position[i] += noise_std[i] * z(i);
+      }
       if (publish_velocities) js.velocity = {x(2), x(3)};
       js.effort = {u, 0.0};
       pub.publish(js);

@@ -15,6 +15,7 @@
 #include <mutex>
 
 #include "loop_fixture.h"
+#include "ncs_compensation/estimation/nis_monitor.h"
 
 namespace ncs {
 namespace {
@@ -302,15 +303,28 @@ TEST_F(LabLoop, OnlyPositionsMeasuredTheEstimatorHoldsThePole) {
   EXPECT_EQ(counters.at("input_dropped_wrong_count"), 0u) << "empty velocity arrays are fine";
   std::lock_guard<std::mutex> lock(mutex);
   EXPECT_GE(innovations.size(), static_cast<size_t>(s.steps)) << "one per measured sample";
-  double max_nu = 0.0;
+  double max_nu = 0.0, nis_sum = 0.0;
+  // The sensor's test, by disjoint windows of ~nis_window = 20 updates.
+  NisMonitor nis(2, 20, "test");
+  int windows = 0, in_band = 0;
   for (const auto& d : innovations) {
     ASSERT_EQ(d.size(), 3u) << "p = 2 innovations, then the NIS";
     EXPECT_TRUE(std::isfinite(d[2]) && d[2] >= 0.0);
     max_nu = std::max({max_nu, std::abs(d[0]), std::abs(d[1])});
+    nis_sum += d[2];
+    nis.add(d[2]);
+    if (nis.full() && ++windows > 0 && nis.inBand()) ++in_band;
   }
   EXPECT_LT(max_nu, 0.05) << "the prediction x^(k|k-1) stays within 5 cm / 0.05 rad of y(k)";
-  std::printf("estimator: max |phi^| %.3f rad, IAE %.4f, max |innovation| %.4f, %zu updates\n",
-              r.max_angle, r.iae, max_nu, innovations.size());
+  // With the noise the filter assumes, most windows' NIS mean lies in its band (the push and the
+  // nonlinearity are not in the filter's model).
+  EXPECT_GE(2 * in_band, windows) << in_band << " of " << windows << " windows in the band";
+  std::printf(
+      "estimator: max |phi^| %.3f rad, IAE %.4f, max |innovation| %.4f, %zu updates, NIS mean "
+      "%.3f (p = 2), %d of %d sliding windows of 20 in the 99 %% band [%.3f, %.3f]\n",
+      r.max_angle, r.iae, max_nu, innovations.size(),
+      nis_sum / static_cast<double>(innovations.size()), in_band, windows, nis.lower(),
+      nis.upper());
 }
 
 TEST_F(LabLoop, BadConfigurationsAreRefusedOrCounted) {
