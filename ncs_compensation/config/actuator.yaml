@@ -73,7 +73,8 @@ apply_on_arrival: false
 # counted as safe_state_plant_silent), since no tick follows then, whatever the fallback.
 hold_timeout_s: 0
 
-# The safe command, q entries within [u_min, u_max]; default zeros.
+# The safe command, q entries within [u_min, u_max]; default the scenario's operating_point.u
+# (u_op, zeros when the scenario has none), the input that holds the plant at its operating point.
 # safe_command: [0.0]
 
 # What replaces the buffer's value after hold_timeout_s without a fresh packet (age <= H), until

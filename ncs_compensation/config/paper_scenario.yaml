@@ -19,7 +19,8 @@ actuator_phase: 0.5
 # Logged samples N, integer > 0: rows and metrics cover k = 0..N-1.
 steps: 200
 
-# Warm-up samples W before k = 0 with the plant at rest and h = 0, integer >= horizon + 1.
+# Warm-up samples W before k = 0 with the plant at rest (at operating_point) and h = C x_op (0
+# without an operating point), integer >= horizon + 1.
 # Default horizon + 1. They fill the actuator buffer (the paper's "initially at a steady state").
 warmup_steps: 4
 
@@ -60,8 +61,8 @@ controller:
   # hold_timeout_s without a fresh packet the actuator outputs u = -K_fb X(k) from the plant's own
   # measurement of instant k, on the plant host, without the network. q x n like K, on the same
   # state (with plant.continuous and actuator_phase > 0 also q x (n+q) on [x; U(k-1)]; a q x n
-  # gain is used as [K_fb 0]); no set-point term: it regulates to X = 0, the operating point the
-  # model was linearized at. {file: gain.yaml} reads the top-level K of that file, as for K.
+  # gain is used as [K_fb 0]); no set-point term: it regulates to the operating point the model
+  # was linearized at, u = u_op - K_fb (X - X_op) (operating_point below; X = 0 by default). {file: gain.yaml} reads the top-level K of that file, as for K.
   # check_stability prints the spectral radius of the fallback loop A - B K_fb (no network).
   # Default: controller.K.
   # fallback_K: [[10.3, 3.38]]
@@ -88,7 +89,8 @@ delay:
   # Age at k = -W, one of `states`. Default: drawn from the stationary distribution.
   # initial_state: 1
 
-# Set-point h(k), piecewise constant, known ahead; 0 before the first step and during warm-up.
+# Set-point h(k), piecewise constant, known ahead, absolute in output units; before the first
+# step and during warm-up the output at the operating point, C x_op (0 by default).
 # The default: a value on controller_node's `setpoint` topic replaces it at run time from the
 # next measurement on (config/controller.yaml, docs/lab_model.md).
 setpoint:
@@ -106,3 +108,13 @@ setpoint:
 # state's units, finite. Several entries add up. sensor_node (a real plant) refuses them.
 # disturbances:
 #   - {k: 50, x: [0.5, 0.0]}
+
+# Operating point (default: zeros, the key absent), the equilibrium the model (A, B, C, K, N) is
+# linearized at, in physical units: x: [n entries] on the physical state x (also for
+# plant.continuous; the model's U(k-1) part is u), u: [q entries], each finite, each optional
+# (default zeros). The plant's topics, Measurement, AppliedControl, the command, u_min/u_max,
+# set-points and the results stay physical; the prediction works on the deviations:
+# U = u_op + N (h - C x_op) - K (X - x_op). The plant starts at rest at x_op (the offline
+# simulator and ncs_plant's plant_node), the actuator outputs u_op until its first fresh packet
+# (bumpless start) and its safe_command defaults to u_op. docs/lab.md "Operating point".
+# operating_point: {x: [0.0, 0.0], u: [0.0]}

@@ -11,7 +11,7 @@ ncs_add_test(cli tool_runner ncs_cli)
 foreach(name discretization markov_chain plant_model predictor)
   ncs_add_test(model ${name} ncs_model)
 endforeach()
-foreach(name actuator_buffer actuator_output command_watch input_consistent loop_simulator measurement_filter
+foreach(name actuator_buffer actuator_output command_watch input_consistent loop_simulator measurement_filter operating_point
              scenario sensor_sampler)
   ncs_add_test(loop ${name} ncs_loop)
 endforeach()

@@ -13,8 +13,9 @@ PlantSimulator::PlantSimulator(PlantModel plant, int64_t first_k,
     : plant_(std::move(plant)),
       disturbances_(std::move(disturbances)),
       k_(first_k),
-      x_(Eigen::VectorXd::Zero(plant_.matrices().stateSize())),
-      last_u_(Eigen::VectorXd::Zero(plant_.matrices().inputSize())) {
+      // At rest: the operating point (zeros by default), held by u_op.
+      x_(plant_.restState()),
+      last_u_(plant_.restInput()) {
   disturb();
 }
 

@@ -55,7 +55,8 @@ ActuatorBuffer::ActuatorBuffer(int inputs, int horizon, ActuatorMode mode, Consi
     : inputs_(inputs),
       horizon_(horizon),
       mode_(mode),
-      last_applied_(Eigen::VectorXd::Zero(inputs)) {
+      last_applied_(Eigen::VectorXd::Zero(inputs)),
+      rest_(Eigen::VectorXd::Zero(inputs)) {
   if (mode == ActuatorMode::kConsistent) {
     if (model.A.size() == 0) {
       throw std::invalid_argument("ActuatorBuffer: the consistent mode needs the nominal model");
@@ -72,8 +73,17 @@ void ActuatorBuffer::resetForPlantSession(uint64_t session) {
   plant_session_ = session;
   has_packet_ = false;
   packet_ = ControlPacket();
-  last_applied_.setZero();
+  last_applied_ = rest_;
   if (mode_ == ActuatorMode::kConsistent) correction_.reset();
+}
+
+void ActuatorBuffer::setRestValue(const Eigen::VectorXd& u) {
+  if (u.size() != inputs_ || !u.allFinite()) {
+    throw std::invalid_argument("ActuatorBuffer: rest value of " + std::to_string(u.size()) +
+                                " entries for " + std::to_string(inputs_) + " inputs");
+  }
+  rest_ = u;
+  if (!has_packet_) last_applied_ = rest_;
 }
 
 AcceptResult ActuatorBuffer::accept(const ControlPacket& packet, int64_t current_k) {

@@ -36,7 +36,8 @@ const char* toString(OutputSource source) {
   return "unknown";
 }
 
-ActuatorOutputOptions parseActuatorOutputOptions(const YamlReader& r, int inputs) {
+ActuatorOutputOptions parseActuatorOutputOptions(const YamlReader& r, int inputs,
+                                                 const Eigen::VectorXd& u_op) {
   ActuatorOutputOptions o;
   const double inf = std::numeric_limits<double>::infinity();
   auto limits = [&](const char* key, double fallback) {
@@ -63,10 +64,14 @@ ActuatorOutputOptions parseActuatorOutputOptions(const YamlReader& r, int inputs
                       "must be in [0, 3600) s (0: hold without limit)");
   }
   o.safe_command = limits("safe_command", 0.0);
+  const bool safe_is_u_op = !r.has("safe_command") && u_op.size() == inputs;
+  if (safe_is_u_op) o.safe_command = u_op;
   for (int i = 0; i < inputs; ++i) {
     if (!(o.safe_command(i) >= o.u_min(i) && o.safe_command(i) <= o.u_max(i))) {
       throw ConfigError(r.where("safe_command") + "[" + std::to_string(i) + "]",
-                        std::to_string(o.safe_command(i)), "must be within [u_min, u_max]");
+                        std::to_string(o.safe_command(i)) +
+                            (safe_is_u_op ? " (default: the scenario's operating_point.u)" : ""),
+                        "must be within [u_min, u_max]");
     }
   }
   const std::string fallback = r.getString("fallback", toString(o.fallback));
@@ -94,6 +99,13 @@ ActuatorOutput::ActuatorOutput(ActuatorOutputOptions options) : options_(std::mo
   if (options_.fallback == FallbackMode::kLocalFeedback &&
       options_.fallback_K.rows() != options_.safe_command.size()) {
     throw std::invalid_argument("ActuatorOutput: local_feedback needs K_fb with q rows, got " +
+                                shapeString(options_.fallback_K));
+  }
+  if (options_.state_op.size() != 0 && (options_.state_op.size() != options_.fallback_K.cols() ||
+                                        options_.u_op.size() != options_.safe_command.size())) {
+    throw std::invalid_argument("ActuatorOutput: operating point of " +
+                                std::to_string(options_.state_op.size()) + " states and " +
+                                std::to_string(options_.u_op.size()) + " inputs for K_fb " +
                                 shapeString(options_.fallback_K));
   }
 }
@@ -155,7 +167,12 @@ void ActuatorOutput::fallback(const Eigen::VectorXd* state, OutputDecision* out)
   }
   if (state && state->size() == options_.fallback_K.cols() && state->allFinite()) {
     missing_in_row_ = 0;
-    clip(-options_.fallback_K * *state, out);
+    if (options_.state_op.size() == state->size() &&
+        options_.u_op.size() == options_.safe_command.size()) {
+      clip(options_.u_op - options_.fallback_K * (*state - options_.state_op), out);
+    } else {
+      clip(-options_.fallback_K * *state, out);
+    }
     out->source = OutputSource::kLocalFeedback;
     return;
   }

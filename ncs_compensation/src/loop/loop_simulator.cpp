@@ -93,10 +93,14 @@ LoopResult simulateLoop(Variant variant, const PlantModel& plant, const Predicto
                                                                : ActuatorMode::kCompensated;
   const PredictorOptions& model = predictor.options();
   ActuatorBuffer buffer(q, H, mode, ConsistentModel{model.A, model.B, model.K});
-  // States before the run are the rest state: a measurement older than the warm-up is still 0.
+  // Bumpless start: before the first packet the actuator outputs u_op (zeros by default).
+  if (model.u_op.size() == q) buffer.setRestValue(model.u_op);
+  // States before the run are the rest state, the operating point X_op (0 by default; physical
+  // units): a measurement older than the warm-up is still X_op.
   std::vector<Eigen::VectorXd> history;  // X(k) at index k + W
   history.reserve(static_cast<size_t>(W + N));
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  const Eigen::VectorXd rest = plant.restState();
+  Eigen::VectorXd x = rest;
   uint64_t sequence = 0;
   for (int64_t k = -W; k < N; ++k) {
     for (const Disturbance& d : options.disturbances)
@@ -107,8 +111,7 @@ LoopResult simulateLoop(Variant variant, const PlantModel& plant, const Predicto
     // A new source index means a new packet reached the actuator before instant k; the same index
     // as before means no newer packet arrived and the buffer ages by one.
     if (!buffer.hasPacket() || s > buffer.packet().source_k) {
-      const Eigen::VectorXd x_s =
-          s < -W ? Eigen::VectorXd::Zero(n) : history[static_cast<size_t>(s + W)];
+      const Eigen::VectorXd x_s = s < -W ? rest : history[static_cast<size_t>(s + W)];
       ControlPacket packet;
       packet.source_k = s;
       packet.sequence = sequence++;

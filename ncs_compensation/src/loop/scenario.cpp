@@ -114,6 +114,29 @@ std::vector<Disturbance> parseDisturbances(const YamlReader& root, int64_t steps
   return out;
 }
 
+// operating_point: {x: [n], u: [q]}, physical units, each default zeros.
+void parseOperatingPoint(const YamlReader& root, Scenario* s) {
+  const int n = s->measuredStates(), q = s->plant.inputSize();
+  s->x_op = Eigen::VectorXd::Zero(n);
+  s->u_op = Eigen::VectorXd::Zero(q);
+  if (!root.has("operating_point")) return;
+  const YamlReader r = root.child("operating_point");
+  r.rejectUnknownKeys({"x", "u"});
+  const auto read = [&](const char* key, int size, const char* what, Eigen::VectorXd* out) {
+    if (!r.has(key)) return;
+    const Eigen::VectorXd v = r.getVector(key);
+    if (v.size() != size) {
+      throw ConfigError(
+          r.where(key), std::to_string(v.size()) + " entries",
+          "must have one entry per " + std::string(what) + " (" + std::to_string(size) + ")");
+    }
+    if (!v.allFinite()) throw ConfigError(r.where(key), matrixString(v), "must be finite");
+    *out = v;
+  };
+  read("x", n, "measured state of the plant", &s->x_op);
+  read("u", q, "input of the plant", &s->u_op);
+}
+
 // sampling_period_s, actuator_phase, steps, seed: the run's timing and length.
 void parseTiming(const YamlReader& root, Scenario* s) {
   s->sampling_period_s = root.getDouble("sampling_period_s");
@@ -291,7 +314,7 @@ void discretizeContinuous(Scenario* scenario) {
 Scenario parseScenario(const YamlReader& root) {
   root.rejectUnknownKeys({"name", "sampling_period_s", "actuator_phase", "steps", "warmup_steps",
                           "seed", "plant", "uncertainty", "controller", "delay", "setpoint",
-                          "disturbances"});
+                          "disturbances", "operating_point"});
   Scenario s;
   s.source = root.location();
   s.name = root.getString("name");
@@ -299,6 +322,7 @@ Scenario parseScenario(const YamlReader& root) {
   bool continuous = false;
   s.plant = parsePlant(root.child("plant"), &continuous);
   if (continuous) s.continuous = s.plant;
+  parseOperatingPoint(root, &s);
   s.uncertainty = parseUncertainty(root.child("uncertainty"), s.plant);
   const YamlReader c = root.child("controller");
   parseController(c, continuous, &s);
@@ -307,6 +331,10 @@ Scenario parseScenario(const YamlReader& root) {
   parseWarmup(root, &s);
   parseDelay(root.child("delay"), &s);
   s.setpoint = parseSetpoint(root.child("setpoint"), s.plant.outputSize());
+  // At rest (warm-up, before the first step) the loop holds the operating point's output.
+  if (s.hasOperatingPoint()) {
+    s.setpoint.setRestValue(s.plant.C * s.modelOperatingPoint(), root.where("operating_point"));
+  }
   s.disturbances = parseDisturbances(root, s.steps, s.measuredStates(), s.plant.stateSize());
   return s;
 }
@@ -331,28 +359,6 @@ void Scenario::setSamplingPeriod(double period_s, const std::string& where) {
   }
   sampling_period_s = period_s;
   resolveModel(where);
-}
-
-Eigen::VectorXd Scenario::modelState(const Eigen::VectorXd& x,
-                                     const Eigen::VectorXd& u_prev) const {
-  if (!isAugmented() || x.size() != continuous.stateSize()) return x;
-  const int n = continuous.stateSize(), q = continuous.inputSize();
-  Eigen::VectorXd X = Eigen::VectorXd::Zero(n + q);
-  X.head(n) = x;
-  if (u_prev.size() == q) X.tail(q) = u_prev;
-  return X;
-}
-
-PlantModel Scenario::plantModel() const {
-  Uncertainty f(uncertainty, plant.uncertaintyRows(), plant.uncertaintyCols(),
-                source + " uncertainty");
-  if (!isContinuous()) return PlantModel(plant, std::move(f));
-  return PlantModel(plant, std::move(f),
-                    ContinuousPlant{continuous.A, continuous.B, sampling_period_s, actuator_phase});
-}
-
-Predictor Scenario::predictor() const {
-  return Predictor(PredictorOptions{plant.A, plant.B, K, N, horizon}, source + " controller");
 }
 
 std::vector<int64_t> Scenario::sampleAges(uint64_t age_seed) const {

@@ -1,6 +1,7 @@
 #include "ncs_compensation/model/plant_model.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/matrix_format.h"
@@ -125,8 +126,26 @@ PlantModel::PlantModel(PlantMatrices matrices, Uncertainty uncertainty, const Co
   late_Bd_ = late.Bd;
 }
 
+void PlantModel::setOperatingPoint(const Eigen::VectorXd& x_op, const Eigen::VectorXd& u_op) {
+  if (x_op.size() != m_.stateSize() || u_op.size() != m_.inputSize()) {
+    throw std::invalid_argument("PlantModel: operating point of " + std::to_string(x_op.size()) +
+                                " states and " + std::to_string(u_op.size()) +
+                                " inputs for a model of " + std::to_string(m_.stateSize()) +
+                                " and " + std::to_string(m_.inputSize()));
+  }
+  const bool zero = x_op.isZero(0.0) && u_op.isZero(0.0);
+  x_op_ = zero ? Eigen::VectorXd() : x_op;
+  u_op_ = zero ? Eigen::VectorXd() : u_op;
+}
+
 Eigen::VectorXd PlantModel::step(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
                                  int64_t k) const {
+  if (x_op_.size() == 0) return deviationStep(x, u, k);
+  return x_op_ + deviationStep(x - x_op_, u - u_op_, k);
+}
+
+Eigen::VectorXd PlantModel::deviationStep(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                                          int64_t k) const {
   const Eigen::MatrixXd df = m_.D * uncertainty_.at(k);
   if (!continuous_) return (m_.A + df * m_.E1) * x + (m_.B + df * m_.E2) * u;
   // Integrated in two pieces, not through the augmented (A, B): the simulated plant is an

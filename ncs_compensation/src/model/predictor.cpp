@@ -49,6 +49,14 @@ Predictor::Predictor(PredictorOptions options, const std::string& where)
     throw ConfigError(where + ".feedforward", matrixString(o.N), "entries must be finite");
   if (o.horizon < 0)
     throw ConfigError(where + ".horizon", std::to_string(o.horizon), "must be >= 0");
+  const auto checkPoint = [&](const Eigen::VectorXd& v, Eigen::Index size, const char* key) {
+    if (v.size() == 0 || (v.size() == size && v.allFinite())) return;
+    throw ConfigError(where + ".operating_point." + key, matrixString(v),
+                      "must have " + std::to_string(size) + " finite entries");
+  };
+  checkPoint(o.x_op, n, "x");
+  checkPoint(o.u_op, q, "u");
+  checkPoint(o.y_op, o.N.cols(), "y");
 }
 
 Prediction Predictor::predict(int64_t s, const Eigen::VectorXd& x_s,
@@ -59,11 +67,25 @@ Prediction Predictor::predict(int64_t s, const Eigen::VectorXd& x_s,
   p.source_k = s;
   p.u.resize(o.B.cols(), columns);
   p.x.resize(o.A.rows(), columns);
-  Eigen::VectorXd x = x_s;
+  if (o.x_op.size() == 0 && o.u_op.size() == 0 && o.y_op.size() == 0) {
+    Eigen::VectorXd x = x_s;
+    for (int j = 0; j < columns; ++j) {
+      p.x.col(j) = x;
+      p.u.col(j) = o.N * h.at(s + j) - o.K * x;
+      x = o.A * x + o.B * p.u.col(j);
+    }
+    return p;
+  }
+  // On the deviations from the operating point; the packet is physical again.
+  const Eigen::VectorXd x_op = o.x_op.size() ? o.x_op : Eigen::VectorXd::Zero(o.A.rows());
+  const Eigen::VectorXd u_op = o.u_op.size() ? o.u_op : Eigen::VectorXd::Zero(o.B.cols());
+  const Eigen::VectorXd y_op = o.y_op.size() ? o.y_op : Eigen::VectorXd::Zero(o.N.cols());
+  Eigen::VectorXd x = x_s - x_op;
   for (int j = 0; j < columns; ++j) {
-    p.x.col(j) = x;
-    p.u.col(j) = o.N * h.at(s + j) - o.K * x;
-    x = o.A * x + o.B * p.u.col(j);
+    p.x.col(j) = x_op + x;
+    const Eigen::VectorXd u = o.N * (h.at(s + j) - y_op) - o.K * x;
+    p.u.col(j) = u_op + u;
+    x = o.A * x + o.B * u;
   }
   return p;
 }

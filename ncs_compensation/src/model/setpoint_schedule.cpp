@@ -55,10 +55,23 @@ void SetpointSchedule::holdFrom(int64_t k, const Eigen::VectorXd& value, const s
   holds_[k] = value;
 }
 
+void SetpointSchedule::setRestValue(const Eigen::VectorXd& value, const std::string& where) {
+  switch (check(value)) {
+    case ValueCheck::kWrongLength:
+      throw ConfigError(where, std::to_string(value.size()) + " entries",
+                        "must have one entry per output (" + std::to_string(outputs_) + ")");
+    case ValueCheck::kNonFinite:
+      throw ConfigError(where, vectorString(value), "entries must be finite");
+    case ValueCheck::kOk:
+      break;
+  }
+  rest_ = value.isZero(0.0) ? Eigen::VectorXd() : value;
+}
+
 Eigen::VectorXd SetpointSchedule::at(int64_t k) const {
   const auto hold = holds_.upper_bound(k);
   if (hold != holds_.begin()) return std::prev(hold)->second;
-  Eigen::VectorXd value = Eigen::VectorXd::Zero(outputs_);
+  Eigen::VectorXd value = rest_.size() ? rest_ : Eigen::VectorXd::Zero(outputs_);
   for (const auto& step : steps_) {
     if (step.k > k) break;
     value = step.value;

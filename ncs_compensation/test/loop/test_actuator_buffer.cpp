@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "ncs_compensation/loop/actuator_buffer.h"
 
@@ -121,6 +122,22 @@ TEST(ActuatorBuffer, APlantRestartForgetsThePacketButKeepsCounting) {
   EXPECT_EQ(buffer.accept(p, 11).reason, DropReason::kStaleSession);
   EXPECT_EQ(buffer.counters().accepted, 1u);
   EXPECT_EQ(buffer.counters().applied, 2u);
+}
+
+TEST(ActuatorBuffer, BumplessStartOutputsTheRestValueUntilTheFirstPacket) {
+  ActuatorBuffer b(1, 3, ActuatorMode::kCompensated);
+  b.setRestValue(Eigen::VectorXd::Constant(1, 2.5));  // the scenario's u_op
+  EXPECT_EQ(b.lastApplied()(0), 2.5);
+  AppliedControl a = b.apply(0);
+  EXPECT_TRUE(a.held);
+  EXPECT_EQ(a.u(0), 2.5);
+  ASSERT_TRUE(b.accept(packet(0, 3, 7.0), 1).accepted);
+  EXPECT_EQ(b.apply(1).u(0), 8.0);
+  // A restarted plant starts at rest again: u_op until its first packet.
+  b.resetForPlantSession(2);
+  EXPECT_EQ(b.apply(2).u(0), 2.5);
+  EXPECT_THROW(b.setRestValue(Eigen::VectorXd::Zero(2)), std::invalid_argument);
+  EXPECT_THROW(b.setRestValue(Eigen::VectorXd::Constant(1, NAN)), std::invalid_argument);
 }
 
 TEST(ActuatorBuffer, ImplausibleStampsAreRefusedByReasonWhateverElseThePacketIs) {

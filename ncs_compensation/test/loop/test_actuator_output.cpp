@@ -216,6 +216,34 @@ TEST(ActuatorOutput, FallbackModesAndTheirRefusals) {
   EXPECT_THROW(ActuatorOutput{no_gain}, std::invalid_argument);
 }
 
+TEST(ActuatorOutput, AnOperatingPointIsTheDefaultSafeCommandAndTheLocalFeedbacksCentre) {
+  const Eigen::VectorXd u_op = Eigen::VectorXd::Constant(1, 1.5);
+  const YamlReader none = YamlReader::fromString("hold_timeout_s: 0.5", "actuator");
+  EXPECT_EQ(parseActuatorOutputOptions(none, 1, u_op).safe_command, u_op);
+  const YamlReader given = YamlReader::fromString("safe_command: [0.25]", "actuator");
+  EXPECT_EQ(parseActuatorOutputOptions(given, 1, u_op).safe_command(0), 0.25);  // as written
+  try {  // u_op outside the limits cannot be the safe command
+    parseActuatorOutputOptions(YamlReader::fromString("u_max: [1.0]", "actuator"), 1, u_op);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("operating_point.u"), std::string::npos) << e.what();
+  }
+  // local_feedback: u = u_op − K_fb (X − X_op), clipped.
+  ActuatorOutputOptions o = localFeedback();
+  o.state_op = Eigen::Vector2d(0.5, -1.0);
+  o.u_op = u_op;
+  ActuatorOutput out(o);
+  out.decide(applied(1.0, 1), 0.0);
+  const Eigen::VectorXd x = Eigen::Vector2d(0.75, -1.5);
+  const OutputDecision d = out.decide(applied(1.0, 5, true), 0.5, &x);
+  EXPECT_EQ(d.source, OutputSource::kLocalFeedback);
+  EXPECT_DOUBLE_EQ(d.u(0), 1.5 - (2.0 * 0.25 + 1.0 * -0.5));
+  const Eigen::VectorXd at_op = o.state_op;
+  EXPECT_DOUBLE_EQ(out.decide(applied(1.0, 6, true), 0.6, &at_op).u(0), 1.5);
+  o.state_op = Eigen::Vector3d(0.5, -1.0, 0.0);  // not on K_fb's state
+  EXPECT_THROW(ActuatorOutput bad(o), std::invalid_argument);
+}
+
 TEST(ActuatorOutput, RefusesBadLimits) {
   EXPECT_THROW(options("u_min: [1]\nu_max: [1]"), ConfigError);
   EXPECT_THROW(options("u_min: [0, 1]"), ConfigError);

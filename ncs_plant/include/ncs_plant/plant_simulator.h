@@ -51,7 +51,8 @@ struct PlantStep {
 class PlantSimulator {
  public:
   /**
-   * @brief Starts at rest (X = 0) at sample index @p first_k (−W for a warm start).
+   * @brief Starts at rest (X = X_op, 0 by default, input u_op) at sample index @p first_k (−W for a
+   * warm start).
    * @param disturbances the scenario's state impulses: X(k) += x before X(k) is sampled, as the
    *        offline simulator does (loop_simulator.h), so a ROS run replays exactly
    */

@@ -102,6 +102,13 @@ class ActuatorBuffer {
    *        counting.
    */
   void resetForPlantSession(uint64_t session);
+  /**
+   * @brief The value output before the first packet and after resetForPlantSession() (bumpless
+   *        start): the scenario's u_op, zeros by default. Also the current value while no packet
+   *        has arrived yet.
+   * @throws std::invalid_argument when @p u has not q finite entries
+   */
+  void setRestValue(const Eigen::VectorXd& u);
 
   /**
    * @brief Offers a packet received while the current sample index is @p current_k.
@@ -121,7 +128,7 @@ class ActuatorBuffer {
   void recordOutput(int64_t k, const Eigen::VectorXd& u);
 
   bool hasPacket() const { return has_packet_; }
-  /// The value applied last (zero before the first apply()).
+  /// The value applied last (the rest value, zero by default, before the first apply()).
   const Eigen::VectorXd& lastApplied() const { return last_applied_; }
   const ControlPacket& packet() const { return packet_; }
   const ActuatorCounters& counters() const { return counters_; }
@@ -139,6 +146,7 @@ class ActuatorBuffer {
   bool has_packet_ = false;
   ControlPacket packet_;
   Eigen::VectorXd last_applied_;
+  Eigen::VectorXd rest_;  // output before the first packet (setRestValue), zeros by default
   ActuatorCounters counters_;
   InputConsistentCorrection correction_;  ///< used in kConsistent only
 };

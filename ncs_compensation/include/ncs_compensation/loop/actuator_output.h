@@ -9,7 +9,8 @@
  * packet:
  *  - safe_command (default): the constant `safe_command`;
  *  - hold_last: the value output last (the safe command when nothing was output yet);
- *  - local_feedback: u = −K_fb X(k) (clipped), with X(k) the plant's own measurement of instant k
+ *  - local_feedback: u = u_op − K_fb (X(k) − X_op) (clipped; −K_fb X(k) without an operating
+ *    point), with X(k) the plant's own measurement of instant k
  *    on the plant host (no network) and K_fb the scenario's `controller.fallback_K`. An instant
  *    without X(k) holds the value output last; after `missing_state_limit` such instants in a row
  *    the safe command is output until X(k) is there again.
@@ -40,7 +41,7 @@ enum class OutputSource : uint8_t {
   kBuffer = 0,         ///< the buffer's decision, clipped (also its hold within hold_timeout_s)
   kSafeCommand = 1,    ///< safe_command (fallback safe_command, or local_feedback without X(k))
   kHoldLast = 2,       ///< the value output last (fallback hold_last, local_feedback without X(k))
-  kLocalFeedback = 3,  ///< −K_fb X(k), clipped
+  kLocalFeedback = 3,  ///< u_op − K_fb (X(k) − X_op), clipped
 };
 /// "buffer", "safe_command", "hold_last", "local_feedback".
 const char* toString(OutputSource source);
@@ -49,23 +50,29 @@ struct ActuatorOutputOptions {
   Eigen::VectorXd u_min;         ///< per input, −inf when unset
   Eigen::VectorXd u_max;         ///< per input, +inf when unset
   double hold_timeout_s = 0;     ///< 0: hold without limit (the simulated plant); else > 0 s
-  Eigen::VectorXd safe_command;  ///< q entries within [u_min, u_max], default zeros
+  Eigen::VectorXd safe_command;  ///< q entries within [u_min, u_max], default u_op (zeros)
   FallbackMode fallback = FallbackMode::kSafeCommand;
   /// H: a decision whose age is above it is not fresh (the uncompensated buffer applies U(s|s) at
   /// any age, so a dead controller must still reach the fallback). Set by the node; no limit here.
   int64_t horizon = std::numeric_limits<int64_t>::max();
   /// local_feedback: K_fb, q × (model states); the node takes it from the scenario.
   Eigen::MatrixXd fallback_K;
+  /// local_feedback: the operating point X_op on the model state and u_op (scenario
+  /// `operating_point`, physical units); empty: zero.
+  Eigen::VectorXd state_op = {};
+  Eigen::VectorXd u_op = {};
   /// local_feedback: instants in a row without X(k) that hold the last value before the safe
   /// command (the node uses plant_silence_periods, rounded up).
   int64_t missing_state_limit = 5;
 };
 /**
- * @brief Reads u_min, u_max, hold_timeout_s, safe_command and fallback for @p inputs = q.
+ * @brief Reads u_min, u_max, hold_timeout_s, safe_command and fallback for @p inputs = q;
+ *        safe_command defaults to @p u_op (the scenario's operating input; empty: zeros).
  * @throws ConfigError naming key, value and rule (hold_last and local_feedback need
  *         hold_timeout_s > 0: with 0 the fallback could never engage)
  */
-ActuatorOutputOptions parseActuatorOutputOptions(const YamlReader& r, int inputs);
+ActuatorOutputOptions parseActuatorOutputOptions(const YamlReader& r, int inputs,
+                                                 const Eigen::VectorXd& u_op = Eigen::VectorXd());
 
 /// One output decision.
 struct OutputDecision {

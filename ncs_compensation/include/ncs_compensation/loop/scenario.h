@@ -56,14 +56,26 @@ struct Scenario {
   /// impulse is padded with zeros on an augmented model. Applied by the offline simulator and
   /// ncs_plant's PlantSimulator alike; sensor_node (a real plant) refuses them.
   std::vector<Disturbance> disturbances;
+  /// Operating point (key `operating_point`, default zeros), physical units: the linearization
+  /// the model (A, B, C, K, N) is about. x_op on the measured state (n entries), u_op q entries.
+  /// Topics, set-points, limits and results are physical; the prediction works on deviations.
+  Eigen::VectorXd x_op;
+  Eigen::VectorXd u_op;  ///< q entries; the actuator's default safe_command and bumpless start
 
   bool isContinuous() const { return continuous.A.size() > 0; }
   /// True when the model state is the augmented X = [x; U(k−1)] (continuous plant, θ > 0).
   bool isAugmented() const { return isContinuous() && plant.stateSize() != continuous.stateSize(); }
   /// Size of the measured state x (the Measurement's x): n, also when the model is augmented.
   int measuredStates() const { return isContinuous() ? continuous.stateSize() : plant.stateSize(); }
-  /// The model state from a measurement: x, or [x; u_prev] when augmented (u_prev empty: at rest).
+  /// The model state from a measurement: x, or [x; u_prev] when augmented (u_prev empty: at rest,
+  /// u_op).
   Eigen::VectorXd modelState(const Eigen::VectorXd& x, const Eigen::VectorXd& u_prev) const;
+  /// True when operating_point has a non-zero entry.
+  bool hasOperatingPoint() const;
+  /// X_op on the model state: x_op, or [x_op; u_op] when augmented (zeros when not given).
+  Eigen::VectorXd modelOperatingPoint() const;
+  /// u_op (zeros when not given), q entries.
+  Eigen::VectorXd operatingInput() const;
   /**
    * @brief Sets T; a continuous plant is discretized again for it (and N = auto recomputed).
    * @throws ConfigError naming @p where when T ≤ 0 or the model cannot be derived.

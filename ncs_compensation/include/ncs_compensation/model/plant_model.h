@@ -100,11 +100,31 @@ class PlantModel {
    */
   PlantModel(PlantMatrices matrices, Uncertainty uncertainty, const ContinuousPlant& continuous);
 
-  /// X(k+1) = (A + D F(k) E1) X(k) + (B + D F(k) E2) U(k); a continuous plant is integrated.
+  /**
+   * @brief X(k+1) = (A + D F(k) E1) X(k) + (B + D F(k) E2) U(k); a continuous plant is integrated.
+   *        With an operating point (setOperatingPoint) the matrices act on the deviations:
+   *        X(k+1) = X_op + (A + D F(k) E1)(X(k) − X_op) + (B + D F(k) E2)(U(k) − u_op), X and U
+   *        in physical units (X_op, u_op an equilibrium of the linearized plant).
+   */
   Eigen::VectorXd step(const Eigen::VectorXd& x, const Eigen::VectorXd& u, int64_t k) const;
+  /**
+   * @brief The linearization point (scenario `operating_point`): @p x_op on the model state
+   *        (n entries, [x_op; u_op] when augmented), @p u_op q entries, physical units. All zeros
+   *        (the default) leaves step() exactly the unshifted eq. (1).
+   * @throws std::invalid_argument when a size does not fit the model
+   */
+  void setOperatingPoint(const Eigen::VectorXd& x_op, const Eigen::VectorXd& u_op);
   /// Y(k) = C X(k).
   Eigen::VectorXd output(const Eigen::VectorXd& x) const { return m_.C * x; }
 
+  /// X_op on the model state (zeros without an operating point): the rest state a run starts in.
+  Eigen::VectorXd restState() const {
+    return x_op_.size() ? x_op_ : Eigen::VectorXd::Zero(m_.stateSize());
+  }
+  /// u_op (zeros without an operating point): the input that keeps restState().
+  Eigen::VectorXd restInput() const {
+    return u_op_.size() ? u_op_ : Eigen::VectorXd::Zero(m_.inputSize());
+  }
   const PlantMatrices& matrices() const { return m_; }
   const Uncertainty& uncertainty() const { return uncertainty_; }
 
@@ -114,6 +134,10 @@ class PlantModel {
   bool continuous_ = false;
   // The exact flow over [t_k, t_k + θT) with U(k−1) and over [t_k + θT, t_k+1) with U(k).
   Eigen::MatrixXd early_Ad_, early_Bd_, late_Ad_, late_Bd_;
+  // The operating point; empty when it is zero (step() then skips the shift, bit for bit).
+  Eigen::VectorXd x_op_, u_op_;
+  Eigen::VectorXd deviationStep(const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                                int64_t k) const;
 };
 
 }  // namespace ncs

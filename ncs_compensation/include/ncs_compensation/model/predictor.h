@@ -5,6 +5,10 @@
  * From measurement X(s) the controller computes, with the nominal model (A, B),
  *   X̂(s|s) = X(s),   U(t|s) = N h(t) − K X̂(t|s),   X̂(t+1|s) = A X̂(t|s) + B U(t|s)
  * for t = s .. s+H. With h = 0 this is eq. (8): X̂(s+i|s) = (A − BK)^i X(s).
+ *
+ * With an operating point (x_op, u_op; scenario `operating_point`) the model acts on deviations:
+ * X̃ = X − x_op, U = u_op + Ũ with Ũ(t|s) = N (h(t) − C x_op) − K X̃(t|s), X̃(t+1|s) = A X̃ + B Ũ.
+ * X(s), h and the packet's U, X̂ stay physical (h absolute, in output units).
  */
 #pragma once
 
@@ -23,6 +27,12 @@ struct PredictorOptions {
   Eigen::MatrixXd K;  ///< q×n state-feedback gain, designed without the network
   Eigen::MatrixXd N;  ///< q×p set-point feed-forward gain
   int horizon = 3;    ///< H ≥ m: the packet holds U(s..s+H|s), H+1 values
+  /// Operating point on the model state (n entries, physical units); empty: zero.
+  Eigen::VectorXd x_op = {};
+  /// Operating input (q entries, physical units); empty: zero.
+  Eigen::VectorXd u_op = {};
+  /// C x_op, the output at the operating point (p entries); empty: zero.
+  Eigen::VectorXd y_op = {};
 };
 
 /// The packet contents computed from one measurement.

@@ -2,8 +2,9 @@
  * @file setpoint_schedule.h
  * @brief The set-point h(k) of eq. (2), known ahead over the whole run.
  *
- * Piecewise constant: h(k) is the value of the last step whose start index is ≤ k, and 0 before
- * the first step (in particular during warm-up, k < 0, the paper's "initially at a steady state").
+ * Piecewise constant: h(k) is the value of the last step whose start index is ≤ k, and the rest
+ * value before the first step (in particular during warm-up, k < 0, the paper's "initially at a
+ * steady state"): 0, or C x_op with a scenario `operating_point` (setRestValue).
  * A set-point received at run time (controller_node's `setpoint` topic) is a hold: from its
  * index on it replaces the schedule, later steps included (docs/lab_model.md).
  */
@@ -49,7 +50,16 @@ class SetpointSchedule {
   void holdFrom(int64_t k, const Eigen::VectorXd& value, const std::string& where,
                 bool keep_earlier = true);
 
-  /// h(k): the latest hold at or before k, else the steps' value (zero before the first step).
+  /**
+   * @brief h before the first step (the warm-up's set-point): the output at the operating point,
+   *        C x_op (zero by default).
+   * @throws ConfigError naming @p where when check(@p value) fails.
+   */
+  void setRestValue(const Eigen::VectorXd& value, const std::string& where);
+  /// The value before the first step (empty: zero).
+  const Eigen::VectorXd& restValue() const { return rest_; }
+
+  /// h(k): the latest hold at or before k, else the steps' value (rest value before the first).
   Eigen::VectorXd at(int64_t k) const;
   const std::vector<SetpointStep>& steps() const { return steps_; }
   int outputs() const { return outputs_; }
@@ -58,6 +68,7 @@ class SetpointSchedule {
   std::vector<SetpointStep> steps_;
   std::map<int64_t, Eigen::VectorXd> holds_;  // run-time set-points by first index
   int outputs_ = 1;
+  Eigen::VectorXd rest_;  // before the first step; empty: zero
 };
 
 }  // namespace ncs

@@ -45,6 +45,10 @@ ActuatorOutputOptions outputOptions(ActuatorOutputOptions o, const Scenario& sce
                                     double plant_silence_periods) {
   o.horizon = scenario.horizon;
   o.fallback_K = scenario.fallback_K;
+  if (scenario.hasOperatingPoint()) {  // local_feedback: u = u_op − K_fb (X − X_op)
+    o.state_op = scenario.modelOperatingPoint();
+    o.u_op = scenario.operatingInput();
+  }
   o.missing_state_limit = static_cast<int64_t>(std::min(std::ceil(plant_silence_periods), 1e15));
   return o;
 }
@@ -71,7 +75,8 @@ ActuatorNode::ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
                                              {"hold_error_s", "hold_warn_fraction"})),
       scenario_(parseScenario(paramsAsYaml(nh, "scenario", true))),
       options_(parseActuatorOptions(privateParams(private_nh), scenario_.plant.inputSize(),
-                                    scenario_.actuator_phase, scenario_.isAugmented())),
+                                    scenario_.actuator_phase, scenario_.isAugmented(),
+                                    scenario_.operatingInput())),
       period_s_(scenario_.sampling_period_s),
       state_wait_s_(kStateWaitFraction * (1.0 - scenario_.actuator_phase) * period_s_),
       // The consistent mode integrates the controller's own nominal model (A, B, K of the
@@ -81,6 +86,8 @@ ActuatorNode::ActuatorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
       output_(outputOptions(options_.output, scenario_, options_.plant_silence_periods)),
       command_(options_.command_subscriber_timeout_s),
       diagnostics_(parseActuatorDiagnostics(privateParams(private_nh))) {
+  // Bumpless start: until the first fresh packet the plant gets u_op (zeros by default).
+  buffer_.setRestValue(scenario_.operatingInput());
   applied_pub_ = nh_.advertise<ncs_compensation::AppliedControl>("applied", 100);
   if (options_.command_output)
     command_pub_ = nh_.advertise<std_msgs::Float64MultiArray>("command", 10);

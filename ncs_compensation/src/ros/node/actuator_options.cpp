@@ -7,7 +7,7 @@
 namespace ncs {
 
 ActuatorNodeOptions parseActuatorOptions(const YamlReader& r, int inputs, double actuator_phase,
-                                         bool model_has_input_delay) {
+                                         bool model_has_input_delay, const Eigen::VectorXd& u_op) {
   r.rejectUnknownKeys(
       withChannelKeys({"mode", "plant_silence_periods", "output_type", "apply_on_arrival", "u_min",
                        "u_max", "hold_timeout_s", "safe_command", "fallback",
@@ -51,7 +51,7 @@ ActuatorNodeOptions parseActuatorOptions(const YamlReader& r, int inputs, double
                       "apply_on_arrival outputs U(s|s) on arrival (the delay-free reference); the "
                       "consistent correction needs the instant grid: set mode compensated");
   }
-  o.output = parseActuatorOutputOptions(r, inputs);
+  o.output = parseActuatorOutputOptions(r, inputs, u_op);
   o.command_subscriber_timeout_s =
       r.getDouble("command_subscriber_timeout_s", o.command_subscriber_timeout_s);
   if (!(o.command_subscriber_timeout_s > 0 && o.command_subscriber_timeout_s < 3600)) {

@@ -48,10 +48,12 @@ struct ActuatorNodeOptions {
   bool command_on_shutdown = true;            ///< command_on_shutdown safe_command (false: none)
 };
 /// @param inputs q; @param actuator_phase θ; a real plant (output_type float64_multi_array) needs
-/// θ = 0 unless @p model_has_input_delay (the augmented model of a continuous plant contains θT)
+/// θ = 0 unless @p model_has_input_delay (the augmented model of a continuous plant contains θT);
+/// safe_command defaults to @p u_op (the scenario's operating input; empty: zeros)
 ActuatorNodeOptions parseActuatorOptions(const class YamlReader& r, int inputs = 1,
                                          double actuator_phase = 0.0,
-                                         bool model_has_input_delay = false);
+                                         bool model_has_input_delay = false,
+                                         const Eigen::VectorXd& u_op = Eigen::VectorXd());
 
 /// The actuator's own diagnostic thresholds (`diagnostics` block of config/actuator.yaml).
 struct ActuatorDiagnostics {
