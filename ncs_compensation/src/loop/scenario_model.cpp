@@ -35,11 +35,10 @@ Eigen::VectorXd Scenario::modelOperatingPoint() const {
 PlantModel Scenario::plantModel() const {
   Uncertainty f(uncertainty, plant.uncertaintyRows(), plant.uncertaintyCols(),
                 source + " uncertainty");
-  PlantModel model =
-      isContinuous() ? PlantModel(plant, std::move(f),
-                                  ContinuousPlant{continuous.A, continuous.B, sampling_period_s,
-                                                  actuator_phase})
-                     : PlantModel(plant, std::move(f));
+  PlantModel model = isContinuous() ? PlantModel(plant, std::move(f),
+                                                 ContinuousPlant{continuous.A, continuous.B,
+                                                                 sampling_period_s, actuator_phase})
+                                    : PlantModel(plant, std::move(f));
   if (hasOperatingPoint()) model.setOperatingPoint(modelOperatingPoint(), operatingInput());
   return model;
 }

@@ -126,8 +126,9 @@ TEST(OperatingPoint, AtRestTheLoopStaysAtTheOperatingPointFromTheStart) {
 }
 
 TEST(OperatingPoint, ADisturbedLoopConvergesToTheOperatingPointWithUToUop) {
-  Scenario s = parse(withSetpoints(paperText(), "0.16", "0.16",
-                                   std::string(kPoint) + "\ndisturbances: [{k: 10, x: [0.3, 0.1]}]"));
+  Scenario s =
+      parse(withSetpoints(paperText(), "0.16", "0.16",
+                          std::string(kPoint) + "\ndisturbances: [{k: 10, x: [0.3, 0.1]}]"));
   s.uncertainty.kind = UncertaintyKind::kZero;
   const Eigen::Vector2d x_op(0.4, -0.2);
   for (const LoopResult& r : runAll(s)) {
