@@ -109,6 +109,8 @@ if(CATKIN_ENABLE_TESTING)
   ncs_rostest(hostile_input.test EXECUTABLE test_hostile_input)
   # The controller's set-point topic (docs/lab_model.md).
   ncs_rostest(setpoint_topic.test EXECUTABLE test_setpoint_topic)
+  # A plant held at an operating point u_op != 0 (docs/lab.md "Operating point").
+  ncs_rostest(operating_point.test EXECUTABLE test_operating_point_loop)
   # Lifecycle faults (docs/testing.md "Reliability"): the test starts, kills (by pid) and restarts
   # the nodes itself (rostest/loop_harness.h).
   ncs_rostest(lifecycle.test EXECUTABLE test_lifecycle
