@@ -57,6 +57,8 @@ node_case horizon_below_m controller/horizon "1" \
 node_case nan_gain controller/K "[[10.3, .nan]]" "controller.K[0][1]: value 'nan' is invalid: must be finite"
 node_case fallback_gain_size controller/fallback_K "[[10.3]]" \
   "controller.fallback_K: value 1x1 is invalid: must be 1x2 (inputs x states), like controller.K: it acts on the same state"
+node_case operating_point_size operating_point/x "[0.5, 0.0, 1.0]" \
+  "operating_point.x: value 3 entries is invalid: must have one entry per measured state of the plant (2)"
 rosparam delete /scenario >/dev/null 2>&1; rosparam load "$scenario" /scenario
 
 # Node-private parameters, each with its own rule.
