@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <optional>
+#include <stdexcept>
+
 #include "ncs_plant/plant_simulator.h"
 
 namespace ncs {
@@ -56,6 +59,22 @@ TEST(PlantSimulator, StepsWithTheAppliedValueAndHoldsOnADeadlineMiss) {
   EXPECT_EQ(sim.rejectedInputs(), 1u);
   EXPECT_EQ(sim.k(), -1);
   EXPECT_EQ(sim.sample().sequence, 1u);
+}
+
+TEST(PlantSimulator, WithAnOperatingPointItStartsThereAndStepsOnTheDeviations) {
+  // x(k+1) = x_op + 0.5 (x - x_op) + (u - u_op): at rest at x_op = 2 held by u_op = 3.
+  PlantModel plant = scalarPlant();
+  plant.setOperatingPoint(Eigen::VectorXd::Constant(1, 2.0), Eigen::VectorXd::Constant(1, 3.0));
+  PlantSimulator sim(plant, -4);
+  EXPECT_EQ(sim.sample().x(0), 2.0);
+  EXPECT_EQ(sim.step(std::nullopt).u(0), 3.0);  // nothing applied yet: u_op is held
+  EXPECT_EQ(sim.sample().x(0), 2.0);
+  sim.step(Eigen::VectorXd::Constant(1, 4.0));  // 2 + 0.5 * 0 + (4 - 3)
+  EXPECT_DOUBLE_EQ(sim.sample().x(0), 3.0);
+  sim.step(Eigen::VectorXd::Constant(1, 3.0));  // 2 + 0.5 * 1 + 0
+  EXPECT_DOUBLE_EQ(sim.sample().x(0), 2.5);
+  EXPECT_THROW(plant.setOperatingPoint(Eigen::VectorXd::Zero(2), Eigen::VectorXd::Zero(1)),
+               std::invalid_argument);
 }
 
 }  // namespace
