@@ -84,7 +84,8 @@ int main(int argc, char** argv) {
   pnh.param<std::string>("results_dir", ncs::g_dir, "/tmp/ncs_rostest_operating_point");
   ncs::g_scenario = ncs::parseScenario(ncs::paramsAsYaml(nh, "scenario", true));
   ros::Subscriber sub = nh.subscribe<ncs_compensation::AppliedControl>(
-      "/compensated/actuator/applied", 1000, [](const ncs_compensation::AppliedControl::ConstPtr& m) {
+      "/compensated/actuator/applied", 1000,
+      [](const ncs_compensation::AppliedControl::ConstPtr& m) {
         std::lock_guard<std::mutex> lock(ncs::g_mutex);
         ncs::g_applied.push_back(*m);
       },
