@@ -15,6 +15,8 @@ foreach(name actuator_buffer actuator_output command_watch input_consistent loop
              scenario sensor_sampler)
   ncs_add_test(loop ${name} ncs_loop)
 endforeach()
+# The operating point's metrics (first step from C x_op) need the evaluation library too.
+target_link_libraries(test_operating_point ncs_evaluation)
 foreach(name metrics paper_claim replay results_writer)
   ncs_add_test(evaluation ${name} ncs_evaluation)
 endforeach()

@@ -63,8 +63,10 @@ RunMetrics computeMetrics(const LoopResult& result) {
     run.held_steps += row.held ? 1 : 0;
   }
   // Segments start where the set-point changes; the first starts at the first row, whose
-  // predecessor is the warm-up set-point 0.
-  Eigen::VectorXd previous = Eigen::VectorXd::Zero(rows.front().setpoint.size());
+  // predecessor is the warm-up set-point: 0, or C x_op with an operating point.
+  const Eigen::Index p = rows.front().setpoint.size();
+  Eigen::VectorXd previous =
+      result.rest_setpoint.size() == p ? result.rest_setpoint : Eigen::VectorXd::Zero(p).eval();
   size_t begin = 0;
   for (size_t i = 1; i <= rows.size(); ++i) {
     if (i == rows.size() || rows[i].setpoint != rows[i - 1].setpoint) {

@@ -87,6 +87,7 @@ LoopResult simulateLoop(Variant variant, const PlantModel& plant, const Predicto
   }
   LoopResult result;
   result.variant = variant;
+  result.rest_setpoint = setpoint.restValue();
   result.rows.reserve(static_cast<size_t>(N));
   const ActuatorMode mode = variant == Variant::kUncompensated ? ActuatorMode::kUncompensated
                             : variant == Variant::kConsistent  ? ActuatorMode::kConsistent

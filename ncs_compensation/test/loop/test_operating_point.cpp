@@ -9,6 +9,7 @@
 #include "loop/continuous_scenario.h"
 #include "ncs_compensation/common/config_error.h"
 #include "ncs_compensation/common/yaml_reader.h"
+#include "ncs_compensation/evaluation/metrics.h"
 #include "ncs_compensation/loop/loop_simulator.h"
 #include "ncs_compensation/loop/scenario.h"
 
@@ -123,6 +124,16 @@ TEST(OperatingPoint, AtRestTheLoopStaysAtTheOperatingPointFromTheStart) {
       EXPECT_NEAR(row.u(0), 0.7, 1e-12) << toString(r.variant) << " k=" << row.k;
     }
   }
+}
+
+TEST(OperatingPoint, TheMetricsMeasureTheFirstStepFromTheOperatingPointsOutput) {
+  const Scenario s = parse(withSetpoints(paperText(), "0.46", "0.16", kPoint));
+  const LoopResult r = runAll(s)[2];
+  EXPECT_NEAR(r.rest_setpoint(0), 0.16, 1e-15);
+  const RunMetrics m = computeMetrics(r);
+  ASSERT_EQ(m.steps.size(), 2u);
+  EXPECT_NEAR(m.steps[0].change, 0.3, 1e-12);  // 0.16 -> 0.46, not 0 -> 0.46
+  EXPECT_NEAR(m.steps[1].change, 0.3, 1e-12);
 }
 
 TEST(OperatingPoint, ADisturbedLoopConvergesToTheOperatingPointWithUToUop) {

@@ -59,6 +59,9 @@ struct LoopResult {
   std::vector<StepRecord> rows;
   ActuatorCounters actuator;
   uint64_t deadline_misses = 0;  ///< always 0 offline; the ROS loop fills it in
+  /// h during the warm-up, the first segment's predecessor in the metrics: C x_op with an
+  /// operating point (SetpointSchedule::restValue()); empty: zero.
+  Eigen::VectorXd rest_setpoint = {};
 };
 
 /// A state impulse (scenario key `disturbances`): X(k) += x at instant k, before the sensor

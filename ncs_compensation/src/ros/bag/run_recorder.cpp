@@ -202,6 +202,7 @@ size_t RunRecorder::writeResults(const std::string& dir, const std::string& sour
     }
     const auto last = log.measurements.find(N);
     if (last != log.measurements.end()) result.deadline_misses = last->second.deadline_misses;
+    result.rest_setpoint = scenario_.setpoint.restValue();
     metrics.push_back(computeMetrics(result));
     writeTrajectory(dir, result, metrics.back());
     writeAges(dir, loopName(result), ages);
