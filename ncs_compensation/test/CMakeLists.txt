@@ -11,10 +11,12 @@ ncs_add_test(cli tool_runner ncs_cli)
 foreach(name discretization markov_chain plant_model predictor)
   ncs_add_test(model ${name} ncs_model)
 endforeach()
-foreach(name actuator_buffer actuator_output command_watch input_consistent loop_simulator measurement_filter
+foreach(name actuator_buffer actuator_output command_watch input_consistent loop_simulator measurement_filter operating_point
              scenario scenario_estimator sensor_sampler)
   ncs_add_test(loop ${name} ncs_loop)
 endforeach()
+# The operating point's metrics (first step from C x_op) need the evaluation library too.
+target_link_libraries(test_operating_point ncs_evaluation)
 foreach(name metrics paper_claim replay results_writer)
   ncs_add_test(evaluation ${name} ncs_evaluation)
 endforeach()

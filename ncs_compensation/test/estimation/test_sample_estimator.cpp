@@ -51,6 +51,30 @@ TEST(SampleEstimator, PredictsWithTheAppliedInputAndUpdatesWhenMeasured) {
   EXPECT_FALSE(e.nis().full());
 }
 
+// With an operating point the filter runs on the deviations: a run at (x_op, u_op) is the run at
+// zero shifted by x_op, its innovations and NIS the same.
+TEST(SampleEstimator, AtAnOperatingPointTheRunIsTheRunAtZeroShifted) {
+  SampleEstimator at_zero(model(), 3, "estimator", "nis_window");
+  SampleEstimator shifted(model(), 3, "estimator", "nis_window");
+  const Eigen::Vector2d x_op(0.5, 0.0);
+  const Eigen::VectorXd u_op = Eigen::VectorXd::Constant(1, 2.35);
+  shifted.setOperatingPoint(x_op, u_op);
+  const Eigen::VectorXd y_op = model().C * x_op;
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, 0.1 * k);
+    const Eigen::VectorXd y = Eigen::VectorXd::Constant(1, 0.01 * k * k);
+    const Eigen::VectorXd u_phys = u + u_op, y_phys = y + y_op;
+    const bool measured = k % 3 != 1;
+    const EstimatorSample a = at_zero.sample(k ? &u : nullptr, measured ? &y : nullptr);
+    const EstimatorSample b = shifted.sample(k ? &u_phys : nullptr, measured ? &y_phys : nullptr);
+    ASSERT_EQ(a.estimate.has_value(), b.estimate.has_value()) << k;
+    if (!a.estimate) continue;
+    EXPECT_LT((*b.estimate - (*a.estimate + x_op)).norm(), 1e-12) << k;
+    EXPECT_NEAR(a.innovation.nis, b.innovation.nis, 1e-9) << k;
+  }
+  EXPECT_EQ(shifted.updates(), at_zero.updates());
+}
+
 TEST(SampleEstimator, RefusalsNameTheFilterOrTheWindow) {
   KalmanModel bad = model();
   bad.C = Eigen::RowVector2d(0.0, 1.0);  // velocity only: the position is not detectable

@@ -42,6 +42,14 @@ class SampleEstimator {
    */
   EstimatorSample sample(const Eigen::VectorXd* u_prev, const Eigen::VectorXd* y);
 
+  /**
+   * @brief The scenario's operating point (x_op: n entries on the estimated state, u_op: q): the
+   *        filter then runs on the deviations the model is linearized for, u − u_op and
+   *        y − C x_op, and gives x̂ = x_op + x̃̂ in physical units; the prior is the plant at rest
+   *        at x_op. Without it (the default) both are zero.
+   */
+  void setOperatingPoint(const Eigen::VectorXd& x_op, const Eigen::VectorXd& u_op);
+
   const SteadyStateKalman& filter() const { return filter_; }
   const NisMonitor& nis() const { return nis_; }
   int64_t updates() const { return updates_; }
@@ -51,6 +59,7 @@ class SampleEstimator {
   SteadyStateKalman filter_;
   NisMonitor nis_;
   int64_t updates_ = 0, predictions_only_ = 0;
+  Eigen::VectorXd x_op_, u_op_, y_op_;  // empty: no operating point
 };
 
 }  // namespace ncs

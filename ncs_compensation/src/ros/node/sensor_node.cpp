@@ -53,6 +53,9 @@ SensorNode::SensorNode(ros::NodeHandle nh, ros::NodeHandle private_nh)
   if (scenario_.hasEstimator()) {
     estimator_.emplace(scenario_.kalmanModel(), nis_window, "scenario/estimator",
                        "param " + private_nh.resolveName("nis_window"));
+    // The model is linearized at the operating point: the filter runs on the deviations.
+    if (scenario_.hasOperatingPoint())
+      estimator_->setOperatingPoint(scenario_.x_op, scenario_.u_op);
     innovation_pub_ = private_nh.advertise<std_msgs::Float64MultiArray>("innovation", 10);
     ROS_INFO(
         "%s: estimator on %d measured entries, rho((I - L C) A) = %g, NIS band [%g, %g] "
