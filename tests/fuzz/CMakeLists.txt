@@ -12,8 +12,10 @@ set(NCS_FUZZ_DIR ${CMAKE_CURRENT_BINARY_DIR})
 set(NCS_FUZZ_FLAGS -std=c++17 -O1 -g -fsanitize=address,undefined -fno-sanitize-recover=undefined
     -I${ncs_compensation_SOURCE_DIR}/include -I${CATKIN_DEVEL_PREFIX}/include
     -I/usr/include/eigen3)
-# The libraries the harnesses exercise (packet: loop + ros/convert; csv: fit, network; scenario: loop).
-set(NCS_FUZZ_LIBRARIES ncs_common ncs_cli ncs_model ncs_loop ncs_network ncs_fit ncs_ros_convert)
+# The libraries the harnesses exercise (packet: loop + ros/convert; csv: fit, network; scenario: loop,
+# with the estimator block it parses: estimation).
+set(NCS_FUZZ_LIBRARIES ncs_common ncs_cli ncs_model ncs_estimation ncs_loop ncs_network ncs_fit
+    ncs_ros_convert)
 set(objects)
 foreach(lib ${NCS_FUZZ_LIBRARIES})
   get_target_property(lib_sources ${lib} SOURCES)
