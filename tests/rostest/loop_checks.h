@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -29,15 +31,25 @@ inline Eigen::VectorXd inputsOf(const ncs_compensation::AppliedControl& a) {
   return Eigen::Map<const Eigen::VectorXd>(a.u.data(), static_cast<Eigen::Index>(a.u.size()));
 }
 
+/// A fresh sample applied from a packet the test's recorder never got is allowed when no packet
+/// of the 10 samples before it was recorded either: the first packets of a publisher that has just
+/// come up (proxy_control started or restarted) can reach the actuator before the recorder's own
+/// connection to it is up. One in the middle of a recorded stretch is a failure.
+constexpr int64_t kRecorderConnectSamples = 10;
+
 /**
  * @brief Every applied sample is what the buffer must give: not held → U(k|s) of a delivered
  *        packet s with 0 ≤ r_k ≤ H; held → the previous value of the plant session repeated (zero
  *        at its start) with r_k > H or no packet yet (§3.3). Within a plant session k rises by one.
+ * @return the packets applied that the recorder missed at a publisher's start (printed)
  */
-inline void expectAppliedFollowsBuffer(
+inline uint64_t expectAppliedFollowsBuffer(
     const std::vector<Received<ncs_compensation::AppliedControl>>& applied,
     const std::vector<Received<ncs_compensation::ControlPacket>>& delivered, int horizon) {
   const auto packets = packetsByKey(delivered);
+  std::set<int64_t> recorded;
+  for (const auto& d : delivered) recorded.insert(d.msg.source_k);
+  std::set<int64_t> unrecorded;
   uint64_t session = 0;
   int64_t last_k = 0;
   Eigen::VectorXd last_u;
@@ -69,7 +81,11 @@ inline void expectAppliedFollowsBuffer(
       if (a.age < 0 || a.age > horizon || a.age != a.k - a.source_k) {
         fail(a, "applied with an inadmissible age");
       } else if (it == packets.end()) {
-        fail(a, "its packet was never delivered to the actuator");
+        const auto before = recorded.lower_bound(a.source_k - kRecorderConnectSamples);
+        if (before != recorded.end() && *before < a.source_k)
+          fail(a, "its packet was never delivered to the actuator");
+        else
+          unrecorded.insert(a.source_k);
       } else if (u != it->second.col(a.age)) {
         fail(a, "u differs from U(k|s) of its packet");
       }
@@ -77,6 +93,16 @@ inline void expectAppliedFollowsBuffer(
     last_u = u;
   }
   EXPECT_EQ(failures, 0);
+  EXPECT_LE(unrecorded.size(), static_cast<size_t>(kRecorderConnectSamples))
+      << "more packets applied without the recorder's copy than a connection's start explains";
+  if (!unrecorded.empty()) {
+    std::printf(
+        "%zu packet(s) applied before the recorder's connection to their publisher "
+        "(s = %ld..%ld)\n",
+        unrecorded.size(), static_cast<long>(*unrecorded.begin()),
+        static_cast<long>(*unrecorded.rbegin()));
+  }
+  return unrecorded.size();
 }
 
 /**
@@ -118,10 +144,14 @@ inline int expectPlayOutThenHold(
 }
 
 /// The actuator's counters equal what the applied stream and the delivery order imply.
+/// @param unrecorded packets the actuator applied that the recorder missed
+///        (expectAppliedFollowsBuffer's result): the accepted counter may exceed the replay's by
+///        that many.
 inline void expectActuatorCounters(
     const std::map<std::string, uint64_t>& c,
     const std::vector<Received<ncs_compensation::AppliedControl>>& applied,
-    const std::vector<Received<ncs_compensation::ControlPacket>>& delivered) {
+    const std::vector<Received<ncs_compensation::ControlPacket>>& delivered,
+    uint64_t unrecorded = 0) {
   ASSERT_FALSE(c.empty()) << "no actuator counters";
   uint64_t on_time = 0, held = 0, late = 0;
   for (const auto& r : applied) {
@@ -136,7 +166,8 @@ inline void expectActuatorCounters(
   EXPECT_EQ(c.at("held"), held);
   EXPECT_EQ(c.at("ticks_late"), late);
   const BufferReplay b = replayBuffer(delivered);
-  EXPECT_EQ(c.at("accepted"), b.accepted);
+  EXPECT_GE(c.at("accepted"), b.accepted);
+  EXPECT_LE(c.at("accepted"), b.accepted + unrecorded);
   EXPECT_EQ(c.at("dropped_duplicate"), b.duplicate);
   // The actuator retires a plant session when the new one's first measurement arrives, the replay
   // when its first packet does: an old packet in between is stale there, older here.

@@ -67,8 +67,10 @@ TEST_F(Lifecycle, ControllerKilledPlaysOutBufferHoldsThenNewSessionWithinOneSeco
     if (a.msg.controller_session != old_session && a.msg.controller_session != 0) seen_new = true;
     if (seen_new) EXPECT_NE(a.msg.controller_session, old_session) << "k = " << a.msg.k;
   }
-  ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
-  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered());
+  const uint64_t unrecorded =
+
+      ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
+  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered(), unrecorded);
   uint64_t session = 0;
   const auto controller = rec_->countersAfter("controller", restart, 3.0, &session);
   EXPECT_NE(session, old_session);
@@ -116,8 +118,10 @@ TEST_F(Lifecycle, ControllerRestartedAtOnceOldPacketsInFlightAreDroppedAsOlder) 
       "dropped; "
       "first new packet applied %.3f s after the start\n",
       static_cast<unsigned long>(stale), (first_new - restart).toSec());
-  ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
-  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered());
+  const uint64_t unrecorded =
+
+      ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
+  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered(), unrecorded);
 }
 
 TEST_F(Lifecycle, PlantRestartedControllerPredictsOnlyFromTheNewSession) {
@@ -179,8 +183,10 @@ TEST_F(Lifecycle, PlantRestartedControllerPredictsOnlyFromTheNewSession) {
       EXPECT_EQ(a.msg.k, -scenario_.warmup_steps);
       break;
     }
-  ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
-  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered());
+  const uint64_t unrecorded =
+
+      ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
+  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered(), unrecorded);
   EXPECT_EQ(counters.at("plant_sessions"), 2u);
   const auto controller = rec_->countersAfter("controller", ros::WallTime::now(), 3.0);
   EXPECT_EQ(controller.at("measurement_new_session"), 2u);
@@ -308,8 +314,10 @@ TEST_P(ProxyRestart, LoopResumesWithFreshPacketsAndTheGapIsCounted) {
   EXPECT_GE(held, 25 - horizon_ - 5);
   std::printf("%s restart: s* = %ld played out, then %d samples held until fresh packets came\n",
               proxy.c_str(), static_cast<long>(s_last), held);
-  ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
-  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered());
+  const uint64_t unrecorded =
+
+      ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
+  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered(), unrecorded);
   ncs_test::expectProxyConserves(rec_->countersAfter(proxy, restart, 3.0), proxy);
 }
 
@@ -330,8 +338,10 @@ TEST_P(StartOrder, LoopReachesSteadyOperation) {
               (ros::WallTime::now() - all_started).toSec());
   EXPECT_TRUE(allUp()) << "a node died or is not the one started";
   const auto counters = finish();
-  ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
-  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered());
+  const uint64_t unrecorded =
+
+      ncs_test::expectAppliedFollowsBuffer(rec_->applied(), rec_->delivered(), horizon_);
+  ncs_test::expectActuatorCounters(counters, rec_->applied(), rec_->delivered(), unrecorded);
 }
 
 INSTANTIATE_TEST_SUITE_P(

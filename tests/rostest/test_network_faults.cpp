@@ -129,8 +129,10 @@ TEST_F(NetworkFaults, CollapseHoldsTheLastInputThenRecoversWithFreshPacketsOnly)
       static_cast<long>(stretch_start), hold_error_s, static_cast<long>(error_k), 1e3 * latency_s,
       held_for_s, (ok_after->at - first_error->at).toSec());
 
-  ncs_test::expectAppliedFollowsBuffer(applied, delivered, horizon_);
-  ncs_test::expectActuatorCounters(counters, applied, delivered);
+  const uint64_t unrecorded =
+
+      ncs_test::expectAppliedFollowsBuffer(applied, delivered, horizon_);
+  ncs_test::expectActuatorCounters(counters, applied, delivered, unrecorded);
   const auto proxy = rec_->countersAfter("proxy_control", ros::WallTime::now(), 3.0);
   ncs_test::expectProxyConserves(proxy, "proxy_control");
   EXPECT_EQ(proxy.at("in_flight"), 0u);
@@ -171,8 +173,10 @@ TEST_F(NetworkFaults, LossBurstsDuplicationAndReorderingAreEachCounted) {
 
   // The actuator's refusals follow from the delivery order: copies as duplicate, overtaken as
   // older.
-  ncs_test::expectAppliedFollowsBuffer(applied, delivered, horizon_);
-  ncs_test::expectActuatorCounters(counters, applied, delivered);
+  const uint64_t unrecorded =
+
+      ncs_test::expectAppliedFollowsBuffer(applied, delivered, horizon_);
+  ncs_test::expectActuatorCounters(counters, applied, delivered, unrecorded);
   EXPECT_GT(counters.at("dropped_duplicate"), 0u);
   EXPECT_GT(counters.at("dropped_older"), 0u);
 
