@@ -122,6 +122,13 @@ table() {  # table LABEL M N SEED OLD(0/1) GAMMA(0/1) [OLD_FORM OLD_METHOD]
   read -r tn rn sn vn gn <<<"$(run "$sc" "$WORK/new.yaml" reduced krylov "$6")"
   to=- ro=- so=- vo=- go=-
   [ "$5" = 1 ] && read -r to ro so vo go <<<"$(run "$sc" "$WORK/old.yaml" "$old_form" "$old_method" "$6")"
+  row "$1" "$2" "$3"
+}
+
+# row LABEL M N: one table row from the new run's tn rn sn vn gn and the old run's to ro so vo go
+# (time, rho, LMI status, variables, gamma; '-' when not run): the time ratio, the gamma
+# difference, and whether both gave the same verdict and gamma (within 1e-3).
+row() {
   local ratio=- dg same=-
   [ "$tn" != - ] && [ "$to" != - ] && ratio="$(/usr/bin/python3 -c "print('%.1f' % ($to / max($tn, 1e-3)))")"
   dg="$(diff_or_dash "$gn" "$go")"
@@ -184,16 +191,7 @@ if [ "$LAB" = 1 ]; then
     EXTRA=(--always-sdp)
     read -r to ro so vo go <<<"$(run "$sc" "$WORK/old.yaml" reduced krylov "$7")"
     EXTRA=()
-    local ratio=- dg same=-
-    [ "$tn" != - ] && [ "$to" != - ] && ratio="$(/usr/bin/python3 -c "print('%.1f' % ($to / max($tn, 1e-3)))")"
-    dg="$(diff_or_dash "$gn" "$go")"
-    if [ "$sn" != - ] && [ "$so" != - ]; then
-      same=yes
-      [ "$sn" != "$so" ] && same=NO
-      [ "$gn" != "$go" ] && { [ "$dg" = - ] || /usr/bin/python3 -c "import sys; sys.exit($dg <= 1e-3)"; } && same=NO
-    fi
-    printf "| %4s | %2d | %2d | %3d | %5s | %5s | %8s | %8s | %6s | %9s | %-10s | %-10s | %8s | %8s | %7s | %4s |\n" \
-      "$1" "$2" "$3" $(($3 * ($2 + 1))) "$vn" "$vo" "$tn" "$to" "$ratio" "$rn" "$sn" "$so" "$gn" "$go" "$dg" "$same"
+    row "$1" "$2" "$3"
   }
   DIP="$ROOT/ncs_compensation/config/double_pendulum_scenario.yaml"
   lab dip 3 6 0 0 "$DIP" 1

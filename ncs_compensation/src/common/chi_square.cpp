@@ -1,5 +1,6 @@
 #include "ncs_compensation/common/chi_square.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -143,6 +144,20 @@ Eigen::MatrixXd transitionCounts(const std::vector<int>& path, int states) {
     if (t > 0) counts(path[t - 1], path[t]) += 1.0;
   }
   return counts;
+}
+
+double chiSquareQuantile(double probability, double dof) {
+  if (!(probability > 0.0 && probability < 1.0) || !(dof > 0.0)) {
+    throw std::invalid_argument("chiSquareQuantile: needs 0 < probability < 1 and dof > 0");
+  }
+  const double tail = 1.0 - probability;
+  double lo = 0.0, hi = std::max(1.0, dof);
+  while (chiSquareSurvival(hi, dof) > tail) hi *= 2.0;
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (chiSquareSurvival(mid, dof) > tail ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
 }
 
 double normalQuantileTwoSided(double confidence) {

@@ -60,7 +60,9 @@ YamlReader YamlReader::fromFile(const std::string& path) {
   }
   std::stringstream buffer;
   buffer << in.rdbuf();
-  return fromString(buffer.str(), path);
+  YamlReader reader = fromString(buffer.str(), path);
+  reader.file_ = path;
+  return reader;
 }
 
 YamlReader YamlReader::fromString(const std::string& text, const std::string& name) {
@@ -94,7 +96,9 @@ YAML::Node YamlReader::required(const std::string& key) const {
 YamlReader YamlReader::child(const std::string& key) const {
   YAML::Node n = required(key);
   if (!n.IsMap()) throw ConfigError(where(key), describe(n), "must be a mapping");
-  return YamlReader(n, where(key));
+  YamlReader c(n, where(key));
+  c.file_ = file_;
+  return c;
 }
 
 void YamlReader::rejectUnknownKeys(const std::vector<std::string>& known) const {

@@ -2,26 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "ncs_compensation/common/chi_square.h"
 #include "ncs_compensation/common/config_error.h"
 
 namespace ncs {
-
-double chiSquareQuantile(double probability, double dof) {
-  if (!(probability > 0.0 && probability < 1.0) || !(dof > 0.0)) {
-    throw std::invalid_argument("chiSquareQuantile: needs 0 < probability < 1 and dof > 0");
-  }
-  const double tail = 1.0 - probability;
-  double lo = 0.0, hi = std::max(1.0, dof);
-  while (chiSquareSurvival(hi, dof) > tail) hi *= 2.0;
-  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (chiSquareSurvival(mid, dof) > tail ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
 
 NisMonitor::NisMonitor(int measured, int64_t window, const std::string& where) {
   if (measured < 1) {

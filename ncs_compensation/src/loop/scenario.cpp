@@ -64,9 +64,9 @@ Eigen::MatrixXd parseGain(const YamlReader& c, const std::string& key,
   if (file.is_relative()) {
     if (scenario_file.empty()) {
       throw ConfigError(k.where("file"), file.string(),
-                        "is relative, and the scenario came from the parameter server without "
-                        "source_file: set scenario/source_file to the scenario file's path (the "
-                        "launch files do) or give an absolute path");
+                        "is relative, and the scenario's own file is unknown (read from the "
+                        "parameter server without source_file): set scenario/source_file to the "
+                        "scenario file's path (the launch files do) or give an absolute path");
     }
     file = std::filesystem::path(scenario_file).parent_path() / file;
   }
@@ -321,17 +321,13 @@ void discretizeContinuous(Scenario* scenario) {
 }
 
 // The file the scenario came from: source_file when given (the launch files set it when they load
-// the scenario onto the parameter server), else the reader's file; empty for a scenario read from
-// the parameter server without it.
+// the scenario onto the parameter server), else the file the reader read; empty for a scenario
+// from the parameter server without it, or from text.
 std::string scenarioFile(const YamlReader& root) {
-  if (root.has("source_file")) {
-    const std::string file = root.getString("source_file");
-    if (file.empty()) throw ConfigError(root.where("source_file"), "''", "must name a file");
-    return file;
-  }
-  std::string location = root.location();
-  if (!location.empty() && location.back() == ':') location.pop_back();
-  return location.rfind("param ", 0) == 0 ? std::string() : location;
+  if (!root.has("source_file")) return root.file();
+  const std::string file = root.getString("source_file");
+  if (file.empty()) throw ConfigError(root.where("source_file"), "''", "must name a file");
+  return file;
 }
 
 }  // namespace

@@ -16,19 +16,6 @@
 namespace ncs {
 namespace {
 
-std::string paperText() {
-  std::ifstream in(NCS_CONFIG_DIR "/paper_scenario.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return at == std::string::npos ? text : text.replace(at, from.size(), to);
-}
-
 Scenario parse(const std::string& text) {
   return parseScenario(YamlReader::fromString(text, "op.yaml"));
 }
@@ -36,19 +23,13 @@ Scenario parse(const std::string& text) {
 // The paper scenario with its two set-point values replaced and @p extra appended.
 std::string withSetpoints(const std::string& text, const std::string& first,
                           const std::string& second, const std::string& extra) {
-  std::string t = replaced(text, "{k: 0, value: [1.0]}", "{k: 0, value: [" + first + "]}");
-  t = replaced(t, "{k: 100, value: [0.0]}", "{k: 100, value: [" + second + "]}");
+  std::string t = replacedOnce(text, "{k: 0, value: [1.0]}", "{k: 0, value: [" + first + "]}");
+  t = replacedOnce(t, "{k: 100, value: [0.0]}", "{k: 100, value: [" + second + "]}");
   return t + "\n" + extra + "\n";
 }
 
 ConfigError errorOf(const std::string& text) {
-  try {
-    parse(text);
-  } catch (const ConfigError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "scenario was accepted";
-  return ConfigError("", "", "");
+  return scenarioErrorOf(text, "op.yaml");
 }
 
 std::vector<LoopResult> runAll(const Scenario& s) {
@@ -62,11 +43,12 @@ std::vector<LoopResult> runAll(const Scenario& s) {
 }
 
 TEST(OperatingPoint, AbsentIsZerosAndExplicitZerosGiveTheSameRunsBitForBit) {
-  const Scenario none = parse(paperText());
+  const Scenario none = parse(paperScenarioText());
   EXPECT_FALSE(none.hasOperatingPoint());
   EXPECT_EQ(none.x_op, Eigen::VectorXd::Zero(2));
   EXPECT_EQ(none.u_op, Eigen::VectorXd::Zero(1));
-  const Scenario zeros = parse(paperText() + "\noperating_point: {x: [0.0, 0.0], u: [0.0]}\n");
+  const Scenario zeros =
+      parse(paperScenarioText() + "\noperating_point: {x: [0.0, 0.0], u: [0.0]}\n");
   EXPECT_FALSE(zeros.hasOperatingPoint());
   const auto a = runAll(none), b = runAll(zeros);
   ASSERT_EQ(a.size(), b.size());
@@ -80,16 +62,16 @@ TEST(OperatingPoint, AbsentIsZerosAndExplicitZerosGiveTheSameRunsBitForBit) {
 }
 
 TEST(OperatingPoint, WrongSizesAndValuesAreRefusedNamingTheKey) {
-  const ConfigError x = errorOf(paperText() + "\noperating_point: {x: [1.0, 2.0, 3.0]}\n");
+  const ConfigError x = errorOf(paperScenarioText() + "\noperating_point: {x: [1.0, 2.0, 3.0]}\n");
   EXPECT_NE(std::string(x.what()).find("operating_point.x"), std::string::npos) << x.what();
   EXPECT_NE(std::string(x.what()).find("3 entries"), std::string::npos) << x.what();
   EXPECT_NE(std::string(x.what()).find("(2)"), std::string::npos) << x.what();
-  const ConfigError u = errorOf(paperText() + "\noperating_point: {u: [1.0, 2.0]}\n");
+  const ConfigError u = errorOf(paperScenarioText() + "\noperating_point: {u: [1.0, 2.0]}\n");
   EXPECT_NE(std::string(u.what()).find("operating_point.u"), std::string::npos) << u.what();
   EXPECT_NE(std::string(u.what()).find("(1)"), std::string::npos) << u.what();
-  const ConfigError nan = errorOf(paperText() + "\noperating_point: {u: [.nan]}\n");
+  const ConfigError nan = errorOf(paperScenarioText() + "\noperating_point: {u: [.nan]}\n");
   EXPECT_NE(std::string(nan.what()).find("operating_point.u"), std::string::npos) << nan.what();
-  const ConfigError key = errorOf(paperText() + "\noperating_point: {y: [1.0]}\n");
+  const ConfigError key = errorOf(paperScenarioText() + "\noperating_point: {y: [1.0]}\n");
   EXPECT_NE(std::string(key.what()).find("operating_point"), std::string::npos) << key.what();
   // A continuous plant's x_op is on the physical state x (n = 2), not on [x; u(k-1)].
   const ConfigError augmented =
@@ -113,7 +95,7 @@ TEST(OperatingPoint, PredictorRefusesAPointOfTheWrongSize) {
 const char* kPoint = "operating_point: {x: [0.4, -0.2], u: [0.7]}";
 
 TEST(OperatingPoint, AtRestTheLoopStaysAtTheOperatingPointFromTheStart) {
-  Scenario s = parse(withSetpoints(paperText(), "0.16", "0.16", kPoint));
+  Scenario s = parse(withSetpoints(paperScenarioText(), "0.16", "0.16", kPoint));
   ASSERT_TRUE(s.hasOperatingPoint());
   EXPECT_NEAR(s.setpoint.at(-1)(0), 0.16, 1e-15);  // the warm-up holds y_op, not 0
   const Eigen::Vector2d x_op(0.4, -0.2);
@@ -127,7 +109,7 @@ TEST(OperatingPoint, AtRestTheLoopStaysAtTheOperatingPointFromTheStart) {
 }
 
 TEST(OperatingPoint, TheMetricsMeasureTheFirstStepFromTheOperatingPointsOutput) {
-  const Scenario s = parse(withSetpoints(paperText(), "0.46", "0.16", kPoint));
+  const Scenario s = parse(withSetpoints(paperScenarioText(), "0.46", "0.16", kPoint));
   const LoopResult r = runAll(s)[2];
   EXPECT_NEAR(r.rest_setpoint(0), 0.16, 1e-15);
   const RunMetrics m = computeMetrics(r);
@@ -138,7 +120,7 @@ TEST(OperatingPoint, TheMetricsMeasureTheFirstStepFromTheOperatingPointsOutput) 
 
 TEST(OperatingPoint, ADisturbedLoopConvergesToTheOperatingPointWithUToUop) {
   Scenario s =
-      parse(withSetpoints(paperText(), "0.16", "0.16",
+      parse(withSetpoints(paperScenarioText(), "0.16", "0.16",
                           std::string(kPoint) + "\ndisturbances: [{k: 10, x: [0.3, 0.1]}]"));
   s.uncertainty.kind = UncertaintyKind::kZero;
   const Eigen::Vector2d x_op(0.4, -0.2);
@@ -168,7 +150,7 @@ void expectShifted(const std::string& base, const Eigen::VectorXd& x_op, double 
 }
 
 TEST(OperatingPoint, DeviationsOfAPhysicalRunAreTheRunAtZero) {
-  expectShifted(paperText(), Eigen::Vector2d(0.4, -0.2), 0.7);
+  expectShifted(paperScenarioText(), Eigen::Vector2d(0.4, -0.2), 0.7);
 }
 
 TEST(OperatingPoint, AnAugmentedModelExtendsThePointWithUop) {

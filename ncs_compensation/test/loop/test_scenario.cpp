@@ -15,30 +15,14 @@
 namespace ncs {
 namespace {
 
-std::string paperText() {
-  std::ifstream in(NCS_CONFIG_DIR "/paper_scenario.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 /// Replaces the first occurrence of @p from in the paper scenario text.
 std::string edited(const std::string& from, const std::string& to) {
-  std::string text = paperText();
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
+  return replacedOnce(paperScenarioText(), from, to);
 }
 
 /// Loads @p text and returns the ConfigError it raises (fails the test if it loads).
 ConfigError errorOf(const std::string& text) {
-  try {
-    parseScenario(YamlReader::fromString(text, "bad.yaml"));
-  } catch (const ConfigError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "scenario was accepted";
-  return ConfigError("", "", "");
+  return scenarioErrorOf(text, "bad.yaml");
 }
 
 TEST(Scenario, LoadsThePaperScenario) {
@@ -230,7 +214,7 @@ TEST(Scenario, ContinuousPlantRefusals) {
 }
 
 TEST(Scenario, FallbackGainDefaultsToKAndActsOnTheSameState) {
-  const Scenario paper = parseScenario(YamlReader::fromString(paperText(), "p.yaml"));
+  const Scenario paper = parseScenario(YamlReader::fromString(paperScenarioText(), "p.yaml"));
   EXPECT_TRUE(paper.fallback_K_is_K);
   EXPECT_EQ(paper.fallback_K, paper.K);
   const std::string line = "# fallback_K: [[10.3, 3.38]]";

@@ -13,18 +13,11 @@
 namespace ncs {
 namespace {
 
-std::string paperText() {
-  std::ifstream in(NCS_CONFIG_DIR "/paper_scenario.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-Scenario withEstimator(const std::string& block, const std::string& base = paperText()) {
+Scenario withEstimator(const std::string& block, const std::string& base = paperScenarioText()) {
   return parseScenario(YamlReader::fromString(base + "\nestimator:\n" + block, "s.yaml"));
 }
 
-std::string refusal(const std::string& block, const std::string& base = paperText()) {
+std::string refusal(const std::string& block, const std::string& base = paperScenarioText()) {
   try {
     withEstimator(block, base);
   } catch (const ConfigError& e) {
@@ -34,7 +27,7 @@ std::string refusal(const std::string& block, const std::string& base = paperTex
 }
 
 TEST(ScenarioEstimator, AbsentByDefaultAndParsedWhenGiven) {
-  const Scenario paper = parseScenario(YamlReader::fromString(paperText(), "s.yaml"));
+  const Scenario paper = parseScenario(YamlReader::fromString(paperScenarioText(), "s.yaml"));
   EXPECT_FALSE(paper.hasEstimator());
   EXPECT_EQ(paper.kalmanModel().A.size(), 0);
   const Scenario s =

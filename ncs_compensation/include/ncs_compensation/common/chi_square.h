@@ -22,6 +22,10 @@ double regularizedGammaP(double a, double x);
 double regularizedGammaQ(double a, double x);
 /// Survival function of the chi-square distribution: Pr{χ²_dof ≥ statistic}, dof > 0.
 double chiSquareSurvival(double statistic, double dof);
+/// x with Pr{χ²_dof ≤ x} = @p probability (0 < probability < 1, dof > 0), by bisection on
+/// chiSquareSurvival() to 1e-12 relative.
+/// @throws std::invalid_argument outside that range (a caller's bug, not a user's input)
+double chiSquareQuantile(double probability, double dof);
 
 /// Outcome of a Pearson test.
 struct ChiSquareResult {

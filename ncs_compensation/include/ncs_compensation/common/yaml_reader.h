@@ -28,6 +28,9 @@ class YamlReader {
 
   /// "file: key.path"
   const std::string& location() const { return location_; }
+  /// The file this mapping was read from (fromFile, and the children of such a reader); empty
+  /// for text or a parameter server's mapping, which have no folder to resolve a relative path in.
+  const std::string& file() const { return file_; }
   std::string where(const std::string& key) const;
   bool has(const std::string& key) const;
   const YAML::Node& node() const { return node_; }
@@ -55,6 +58,7 @@ class YamlReader {
   YAML::Node required(const std::string& key) const;
   YAML::Node node_;
   std::string location_;
+  std::string file_;
 };
 
 /// Converts a YAML scalar to double, throwing ConfigError naming @p where (NaN/Inf rejected).

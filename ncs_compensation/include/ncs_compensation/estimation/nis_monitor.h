@@ -16,10 +16,6 @@
 
 namespace ncs {
 
-/// x with Pr{χ²_dof ≤ x} = @p probability (0 < probability < 1, dof > 0), by bisection on
-/// chiSquareSurvival() to 1e-12 relative.
-double chiSquareQuantile(double probability, double dof);
-
 class NisMonitor {
  public:
   /**

@@ -37,8 +37,8 @@ struct Scenario {
   std::string source;  ///< file it was read from
   /// The scenario's file, against whose folder a relative `controller.K: {file: ...}` resolves:
   /// the key `source_file` when given (the launch files set it, `scenario/source_file`, when they
-  /// load the scenario onto the parameter server), else the file read; empty when read from the
-  /// parameter server without it.
+  /// load the scenario onto the parameter server), else the file read (YamlReader::file()); empty
+  /// when read from the parameter server without it, or from text.
   std::string source_file;
   double sampling_period_s = 0.5;  ///< T > 0
   double actuator_phase = 0.5;     ///< θ in (0, 1): the actuator applies U(k) at t_k + θT
