@@ -2,11 +2,23 @@
 # "N passed, N failed" (sourced by launch_scripts/ncs; docs/testing.md).
 
 # The leaf test targets of a build tree (run_tests_<package>_<kind>_<name>), sorted: new tests
-# are picked up without listing them here.
+# are picked up without listing them here. The aggregates are run_tests, run_tests_<package> and
+# run_tests_<package>_<kind> (a kind is one word: gtest, rostest, a script test's type); a leaf's
+# name may start with another's (test_scenario and test_scenario_estimator are both leaves), so
+# a leaf is told by its shape, with the packages' names from the package.xml files of the
+# build's source tree.
 leaf_test_targets() {
-  make -C "$1" help | awk '$1 == "..." && $2 ~ /^run_tests_/ { t[$2] = 1 }
-    END { for (a in t) { leaf = 1; for (b in t) if (index(b, a "_") == 1) leaf = 0; if (leaf) print a } }' |
-    LC_ALL=C sort
+  local src packages
+  src="$(sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' "$1/CMakeCache.txt")"
+  packages="$(grep -h -m1 -o '<name>[^<]*</name>' "$src"/*/package.xml | sed 's|</*name>||g' |
+    tr '\n' ' ')"
+  make -C "$1" help | awk -v packages="$packages" '
+    BEGIN { n = split(packages, pkg, " ") }
+    $1 == "..." && $2 ~ /^run_tests_/ {
+      t = substr($2, length("run_tests_") + 1)
+      for (i = 1; i <= n; i++)
+        if (index(t, pkg[i] "_") == 1 && index(substr(t, length(pkg[i]) + 2), "_") > 0) print $2
+    }' | LC_ALL=C sort -u
 }
 
 # select_targets BUILD PASS FILTER [TARGET...]: the targets a pass runs, one per line: the named
