@@ -41,16 +41,18 @@ required_args() {
          on && $1 ~ /:$/ { name = substr($1, 1, length($1) - 1);
                            if (index(fixed, " " name " ") == 0) print name ":=" "/tmp/ncs_placeholder_" name }'
 }
-lists_nodes() {  # file
-  local args out
-  mapfile -t args < <(required_args "$1")
-  out="$(roslaunch --nodes "$1" "${args[@]}" 2>&1)" || { echo "$out"; return 1; }
+# The checks below take the file and its required args (required_args, computed once per file:
+# each call is a roslaunch start-up).
+lists_nodes() {  # file, args...
+  local file="$1" out
+  shift
+  out="$(roslaunch --nodes "$file" "$@" 2>&1)" || { echo "$out"; return 1; }
   echo "$out" | grep -q '^/' || { echo "no node listed: $out"; return 1; }
 }
-dump_params() {  # file: its parameters with use_sim_time:=true, as roslaunch sets them
-  local args
-  mapfile -t args < <(required_args "$1")
-  roslaunch --dump-params "$1" use_sim_time:=true "${args[@]}"
+dump_params() {  # file, args...: its parameters with use_sim_time:=true, as roslaunch sets them
+  local file="$1"
+  shift
+  roslaunch --dump-params "$file" use_sim_time:=true "$@"
 }
 takes_use_sim_time() {  # dumped parameters
   grep -qx '/use_sim_time: true' "$1" ||
@@ -68,10 +70,8 @@ sets_scenario_source_file() {  # dumped parameters
       { echo "${ns} is loaded without ${ns}source_file (add <param name=\"scenario/source_file\" value=\"\$(arg scenario)\"/>)"; return 1; }
   done
 }
-setpoint_topic() {  # file
-  local args
-  mapfile -t args < <(required_args "$1")
-  "$PY" "$here/launch_setpoint_topic.py" "$1" "${args[@]}"
+setpoint_topic() {  # file, args...
+  "$PY" "$here/launch_setpoint_topic.py" "$@"
 }
 roslaunch_check() {  # file, options...
   local file="$1"; shift
@@ -85,17 +85,19 @@ for f in "$root"/launch_scripts/launch/*.launch "$root"/tests/bench/*.launch "$r
   [ -e "$f" ] && files+=("$f")
 done
 [ ${#files[@]} -gt 0 ] || { check found_launch_files false; write_junit "$xml" launch_files; exit; }
-# Both checks of a file in a job of their own, $(nproc) at a time (each is a few Python start-ups
+# A file's checks in a job of their own, $(nproc) at a time (each is a few Python start-ups
 # and nothing here runs in real time); the cases are recorded afterwards, in file order.
 one_file() {  # file, name
-  lists_nodes "$1" >"$work/$2.nodes.out" 2>&1
+  local args
+  mapfile -t args < <(required_args "$1")
+  lists_nodes "$1" "${args[@]}" >"$work/$2.nodes.out" 2>&1
   echo $? >"$work/$2.nodes.rc"
   local opts=(-i)
   [[ "$1" == *.test ]] && opts+=(-t)
   roslaunch_check "$1" "${opts[@]}" >"$work/$2.check.out" 2>&1
   echo $? >"$work/$2.check.rc"
   if [[ "$1" == *.launch ]]; then
-    if dump_params "$1" >"$work/$2.params" 2>&1; then
+    if dump_params "$1" "${args[@]}" >"$work/$2.params" 2>&1; then
       takes_use_sim_time "$work/$2.params" >"$work/$2.sim.out" 2>&1
       echo $? >"$work/$2.sim.rc"
       sets_scenario_source_file "$work/$2.params" >"$work/$2.source.out" 2>&1
@@ -104,7 +106,7 @@ one_file() {  # file, name
       cp "$work/$2.params" "$work/$2.sim.out"; echo 1 >"$work/$2.sim.rc"
       cp "$work/$2.params" "$work/$2.source.out"; echo 1 >"$work/$2.source.rc"
     fi
-    setpoint_topic "$1" >"$work/$2.setpoint.out" 2>&1
+    setpoint_topic "$1" "${args[@]}" >"$work/$2.setpoint.out" 2>&1
     echo $? >"$work/$2.setpoint.rc"
   fi
 }

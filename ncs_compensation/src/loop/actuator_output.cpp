@@ -108,6 +108,12 @@ ActuatorOutput::ActuatorOutput(ActuatorOutputOptions options) : options_(std::mo
                                 std::to_string(options_.u_op.size()) + " inputs for K_fb " +
                                 shapeString(options_.fallback_K));
   }
+  // Without an operating point it is zero: one formula, u_op − K_fb (X − X_op), which gives
+  // −K_fb X exactly at zero.
+  if (options_.fallback == FallbackMode::kLocalFeedback && options_.state_op.size() == 0) {
+    options_.state_op = Eigen::VectorXd::Zero(options_.fallback_K.cols());
+    options_.u_op = Eigen::VectorXd::Zero(options_.fallback_K.rows());
+  }
 }
 
 void ActuatorOutput::reset(double now_s) {
@@ -167,12 +173,7 @@ void ActuatorOutput::fallback(const Eigen::VectorXd* state, OutputDecision* out)
   }
   if (state && state->size() == options_.fallback_K.cols() && state->allFinite()) {
     missing_in_row_ = 0;
-    if (options_.state_op.size() == state->size() &&
-        options_.u_op.size() == options_.safe_command.size()) {
-      clip(options_.u_op - options_.fallback_K * (*state - options_.state_op), out);
-    } else {
-      clip(-options_.fallback_K * *state, out);
-    }
+    clip(options_.u_op - options_.fallback_K * (*state - options_.state_op), out);
     out->source = OutputSource::kLocalFeedback;
     return;
   }
